@@ -1,0 +1,87 @@
+cmake_minimum_required(VERSION 3.16)
+project(btfx VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Extrapolating large-scale material BTFs from a small sample and four flatbed scans")
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
+  set(BTFX_TOP_LEVEL ON)
+else()
+  set(BTFX_TOP_LEVEL OFF)
+endif()
+option(BTFX_BUILD_TESTS "Build the test suite" ${BTFX_TOP_LEVEL})
+option(BTFX_BUILD_EXAMPLES "Build the examples and the btfx program" ${BTFX_TOP_LEVEL})
+option(BTFX_BUILD_BENCHMARKS "Build the Catch2 benchmarks" ${BTFX_TOP_LEVEL})
+option(BTFX_NATIVE "Build examples and benchmarks for the local CPU (-march=native)" OFF)
+
+if(BTFX_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nanoflann REQUIRED) # Debian's 1.4.3 reports 1.4.2: ask for no version
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+
+# --- btfx::btfx: the header-only core (Eigen + nanoflann + std::thread) ---
+add_library(btfx INTERFACE)
+add_library(btfx::btfx ALIAS btfx)
+target_include_directories(btfx INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(btfx INTERFACE cxx_std_17)
+target_link_libraries(btfx INTERFACE Eigen3::Eigen nanoflann::nanoflann Threads::Threads)
+
+# --- btfx::image_io: PNG (stb reads 8/16-bit, libpng writes 16-bit), PNM, PFM ---
+pkg_check_modules(STB IMPORTED_TARGET stb)
+find_package(PNG)
+if(STB_FOUND AND PNG_FOUND)
+  add_library(btfx_image_io INTERFACE)
+  add_library(btfx::image_io ALIAS btfx_image_io)
+  set_target_properties(btfx_image_io PROPERTIES EXPORT_NAME image_io)
+  target_link_libraries(btfx_image_io INTERFACE btfx PkgConfig::STB PNG::PNG)
+  target_compile_definitions(btfx_image_io INTERFACE BTFX_HAS_IMAGE_IO=1)
+  set(BTFX_HAVE_IMAGE_IO ON)
+else()
+  message(STATUS "btfx: stb or libpng not found, btfx::image_io (and the examples) disabled")
+  set(BTFX_HAVE_IMAGE_IO OFF)
+endif()
+
+# Warnings for our own targets only; never put on the INTERFACE targets.
+add_library(btfx_warnings INTERFACE)
+target_compile_options(btfx_warnings INTERFACE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wconversion -Wshadow>)
+add_library(btfx_native INTERFACE)
+if(BTFX_NATIVE)
+  target_compile_options(btfx_native INTERFACE -march=native)
+endif()
+
+# --- install + export ---
+install(DIRECTORY include/btfx DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(_btfx_targets btfx)
+if(BTFX_HAVE_IMAGE_IO)
+  list(APPEND _btfx_targets btfx_image_io)
+endif()
+install(TARGETS ${_btfx_targets} EXPORT btfxTargets)
+install(EXPORT btfxTargets NAMESPACE btfx:: DESTINATION ${CMAKE_INSTALL_DATADIR}/btfx/cmake)
+set(BTFX_CONFIG_HAS_IMAGE_IO ${BTFX_HAVE_IMAGE_IO})
+configure_package_config_file(cmake/btfxConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/btfxConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/btfx/cmake)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/btfxConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/btfxConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/btfxConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/btfx/cmake)
+
+if(BTFX_BUILD_EXAMPLES AND BTFX_HAVE_IMAGE_IO)
+  add_subdirectory(examples)
+endif()
+if(BTFX_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BTFX_BUILD_BENCHMARKS AND BTFX_HAVE_IMAGE_IO)
+  add_subdirectory(benchmarks)
+endif()

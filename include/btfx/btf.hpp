@@ -1,0 +1,11 @@
+#pragma once
+/// \file
+/// \brief Module header `btfx/btf`: the TSVD container, compression policies, topview extraction, error metrics.
+#include <btfx/btf/column_source.hpp>
+#include <btfx/btf/exact_svd.hpp>
+#include <btfx/btf/metadata.hpp>
+#include <btfx/btf/randomized_svd.hpp>
+#include <btfx/btf/relative_error.hpp>
+#include <btfx/btf/svd_factors.hpp>
+#include <btfx/btf/topview.hpp>
+#include <btfx/btf/tsvd_btf.hpp>

@@ -1,0 +1,58 @@
+#pragma once
+/// \file
+/// \brief `svd_factors`: the result of a compression policy, S ≈ U diag(σ) Vᵀ, and its conversion to `tsvd_btf`.
+
+#include <btfx/btf/tsvd_btf.hpp>
+
+#include <Eigen/Core>
+
+#include <cmath>
+#include <functional>
+
+BTFX_BEGIN_NAMESPACE
+
+/// Runtime knobs shared by the compression policies.
+struct compression_params {
+  index_t components = 16;          ///< k; clamped to min(rows, cols)
+  index_t oversampling = 10;        ///< p (randomized)
+  int power_iterations = 2;         ///< q (randomized); 2 + 2q passes over the source
+  index_t block_columns = 2048;     ///< texel columns per streamed block
+  std::uint64_t seed = 0x5eed;      ///< for the random test matrix Ω (randomized)
+  std::function<void(int pass, int passes)> progress;  ///< called after every pass over the source
+};
+
+/// S ≈ U diag(σ) Vᵀ with orthonormal columns in U (#rows × k) and V (#cols × k), σ descending.
+struct svd_factors {
+  Eigen::MatrixXd u;
+  Eigen::VectorXd sigma;
+  Eigen::MatrixXd v;
+};
+
+namespace detail {
+/// Makes the largest-magnitude entry of each U column positive (flipping V with it), so that
+/// results do not depend on the sign choices of the SVD routine.
+inline void normalise_signs(svd_factors& f) {
+  for (index_t i = 0; i < f.u.cols(); ++i) {
+    index_t arg = 0;
+    double best = -1;
+    for (index_t r = 0; r < f.u.rows(); ++r)
+      if (std::abs(f.u(r, i)) > best) best = std::abs(f.u(r, i)), arg = r;
+    if (f.u(arg, i) < 0) {
+      f.u.col(i) *= -1.0;
+      f.v.col(i) *= -1.0;
+    }
+  }
+}
+}  // namespace detail
+
+/// Builds a `tsvd_btf` (U, Σ, VΣ) from factors of a measurement matrix of the given layout.
+template <class Real = float>
+tsvd_btf<Real> make_tsvd_btf(const svd_factors& f, angular_sampling sampling, index_t width, index_t height,
+                             index_t channels = 3, btf_metadata meta = {}) {
+  using M = typename tsvd_btf<Real>::matrix;
+  M vs = (f.v * f.sigma.asDiagonal()).template cast<Real>();
+  return tsvd_btf<Real>(f.u.template cast<Real>(), f.sigma.template cast<Real>(), std::move(vs), std::move(sampling),
+                        width, height, channels, std::move(meta));
+}
+
+BTFX_END_NAMESPACE

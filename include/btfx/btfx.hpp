@@ -1,0 +1,7 @@
+#pragma once
+/// \file
+/// \brief Umbrella header: every btfx module that needs only Eigen and nanoflann.
+///
+/// Optional parts have their own headers and CMake targets: `btfx/io/image_io.hpp` (btfx::image_io).
+#include <btfx/btf.hpp>
+#include <btfx/core.hpp>

@@ -1,0 +1,19 @@
+#pragma once
+/// \file
+/// \brief Version, namespace macros and the index type shared by every btfx header.
+
+#include <cstddef>
+#include <cstdint>
+
+#define BTFX_VERSION_MAJOR 0
+#define BTFX_VERSION_MINOR 1
+#define BTFX_VERSION_PATCH 0
+
+// `inline namespace v0` keeps two btfx versions in one program from mixing (ODR).
+#define BTFX_BEGIN_NAMESPACE namespace btfx { inline namespace v0 {
+#define BTFX_END_NAMESPACE } }
+
+BTFX_BEGIN_NAMESPACE
+/// Signed index for texels, rows and components (Eigen's convention).
+using index_t = std::ptrdiff_t;
+BTFX_END_NAMESPACE

@@ -1,0 +1,94 @@
+#include <btfx/btf.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using btfx::index_t;
+namespace {
+/// A matrix with a known, decaying spectrum: U diag(σ) Vᵀ with random orthonormal U, V.
+Eigen::MatrixXd with_spectrum(index_t rows, index_t cols, const Eigen::VectorXd& sigma, unsigned seed) {
+  std::srand(seed);
+  Eigen::HouseholderQR<Eigen::MatrixXd> qu(Eigen::MatrixXd::Random(rows, sigma.size()));
+  Eigen::HouseholderQR<Eigen::MatrixXd> qv(Eigen::MatrixXd::Random(cols, sigma.size()));
+  const Eigen::MatrixXd u = qu.householderQ() * Eigen::MatrixXd::Identity(rows, sigma.size());
+  const Eigen::MatrixXd v = qv.householderQ() * Eigen::MatrixXd::Identity(cols, sigma.size());
+  return u * sigma.asDiagonal() * v.transpose();
+}
+}  // namespace
+
+TEST_CASE("exact TSVD of a low-rank matrix reproduces it", "[btf][tsvd]") {
+  Eigen::VectorXd sigma(4);
+  sigma << 10, 5, 2, 1;
+  const Eigen::MatrixXd s = with_spectrum(60, 80, sigma, 1);
+  btfx::compression_params p;
+  p.components = 4;
+  const auto f = btfx::exact_svd::compress(btfx::make_matrix_source(s), p);
+  CHECK((s - f.u * f.sigma.asDiagonal() * f.v.transpose()).norm() < 1e-10 * s.norm());
+  CHECK(f.sigma(0) == Approx(10).epsilon(1e-12));
+}
+
+TEST_CASE("exact TSVD error equals the tail of the spectrum (Eckart-Young)", "[btf][tsvd]") {
+  Eigen::VectorXd sigma(20);
+  for (index_t i = 0; i < 20; ++i) sigma(i) = std::pow(0.7, double(i));
+  const Eigen::MatrixXd s = with_spectrum(50, 70, sigma, 2);
+  for (index_t k : {1, 5, 12}) {
+    btfx::compression_params p;
+    p.components = k;
+    const auto f = btfx::exact_svd::compress(btfx::make_matrix_source(s), p);
+    const double err = (s - f.u * f.sigma.asDiagonal() * f.v.transpose()).norm();
+    CHECK(err == Approx(sigma.tail(20 - k).norm()).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("randomized TSVD is near-optimal and independent of the block size", "[btf][tsvd]") {
+  Eigen::VectorXd sigma(40);
+  for (index_t i = 0; i < 40; ++i) sigma(i) = std::pow(0.8, double(i));
+  const Eigen::MatrixXd s = with_spectrum(120, 300, sigma, 3);
+  btfx::compression_params p;
+  p.components = 10;
+  p.power_iterations = 2;
+  p.block_columns = 300;
+  const auto whole = btfx::randomized_svd::compress(btfx::make_matrix_source(s), p);
+  p.block_columns = 37;
+  const auto streamed = btfx::randomized_svd::compress(btfx::make_matrix_source(s), p);
+  const double optimal = sigma.tail(30).norm();
+  const double err = (s - whole.u * whole.sigma.asDiagonal() * whole.v.transpose()).norm();
+  CHECK(err <= 1.01 * optimal);
+  CHECK((whole.u - streamed.u).norm() < 1e-9);
+  CHECK((whole.sigma - streamed.sigma).norm() < 1e-9);
+}
+
+TEST_CASE("tsvd_btf checks its layout and truncates", "[btf][tsvd]") {
+  const auto smp = btfx::angular_sampling::coarse();
+  const index_t rows = 3 * smp.light_count() * smp.view_count();
+  Eigen::MatrixXd s = Eigen::MatrixXd::Random(rows, 4 * 3);
+  btfx::compression_params p;
+  p.components = 5;
+  const auto f = btfx::exact_svd::compress(btfx::make_matrix_source(s), p);
+  auto btf = btfx::make_tsvd_btf<float>(f, smp, 4, 3);
+  CHECK(btf.components() == 5);
+  btf.truncate(2);
+  CHECK(btf.components() == 2);
+  CHECK_THROWS_AS(btfx::make_tsvd_btf<float>(f, smp, 5, 3), btfx::error);
+}
+
+TEST_CASE("relative error in the compressed domain matches the decompressed one", "[btf][error]") {
+  const auto smp = btfx::angular_sampling::coarse();
+  const index_t rows = 3 * smp.light_count() * smp.view_count();
+  Eigen::MatrixXd a = Eigen::MatrixXd::Random(rows, 6) * Eigen::MatrixXd::Random(6, 64);
+  Eigen::MatrixXd b = a + 0.1 * Eigen::MatrixXd::Random(rows, 64);
+  btfx::compression_params p;
+  p.components = 6;
+  const auto fa = btfx::exact_svd::compress(btfx::make_matrix_source(a), p);
+  const auto fb = btfx::exact_svd::compress(btfx::make_matrix_source(b), p);
+  const auto ba = btfx::make_tsvd_btf<double>(fa, smp, 8, 8), bb = btfx::make_tsvd_btf<double>(fb, smp, 8, 8);
+  const Eigen::MatrixXd da = fa.u * fa.sigma.asDiagonal() * fa.v.transpose();
+  const Eigen::MatrixXd db = fb.u * fb.sigma.asDiagonal() * fb.v.transpose();
+  const auto e = btfx::relative_error(ba, bb);
+  CHECK(e.path == "compressed-QR");
+  CHECK(e.percent == Approx(100.0 * (da - db).norm() / da.norm()).epsilon(1e-9));
+  const auto same = btfx::relative_error(ba, ba);
+  CHECK(same.path == "compressed-shared-U");
+  CHECK(same.percent == 0.0);
+}
