@@ -1,0 +1,7 @@
+#pragma once
+/// \file
+/// \brief Module header `btfx/extrap`: search policies and extrapolators.
+#include <btfx/extrap/kd_search.hpp>
+#include <btfx/extrap/naive_search.hpp>
+#include <btfx/extrap/pixel_extrapolator.hpp>
+#include <btfx/extrap/search.hpp>

@@ -1,0 +1,38 @@
+#pragma once
+/// \file
+/// \brief Search policy `naive_search`: the reference for Eq. 6, every pair compared in double.
+
+#include <btfx/core/parallel.hpp>
+#include <btfx/extrap/search.hpp>
+
+#include <cmath>
+
+BTFX_BEGIN_NAMESPACE
+
+/// \brief O(#sample · #queries · d) exact search; ties go to the lower index. For tests and small jobs.
+class naive_search {
+ public:
+  void build(const constraint_matrix& data) { data_ = &data; }
+  void query(const constraint_matrix& q, const search_params& p, match_result& out) const {
+    detail::check_queries(*data_, q, "naive_search");
+    out.index.assign(size_t(q.rows()), 0);
+    out.distance.assign(size_t(q.rows()), 0.0);
+    parallel_for(q.rows(), p.threads, [&](index_t b, index_t e) {
+      for (index_t j = b; j < e; ++j) {
+        double best = detail::squared_distance(data_->row(0), q.row(j));
+        index_t arg = 0;
+        for (index_t i = 1; i < data_->rows(); ++i) {
+          const double d = detail::squared_distance(data_->row(i), q.row(j));
+          if (d < best) best = d, arg = i;
+        }
+        out.index[size_t(j)] = arg;
+        out.distance[size_t(j)] = std::sqrt(best);
+      }
+    });
+  }
+
+ private:
+  const constraint_matrix* data_ = nullptr;
+};
+
+BTFX_END_NAMESPACE

@@ -1,0 +1,94 @@
+#pragma once
+/// \file
+/// \brief `pixel_extrapolator<Features, Search>`: the pixel-wise extrapolation of Sec. 3.3 (Eq. 6).
+
+#include <btfx/btf/topview.hpp>
+#include <btfx/btf/tsvd_btf.hpp>
+#include <btfx/extrap/kd_search.hpp>
+#include <btfx/extrap/search.hpp>
+#include <btfx/features/colour.hpp>
+#include <btfx/features/features.hpp>
+#include <btfx/features/histogram_alignment.hpp>
+#include <btfx/features/surface_descriptor.hpp>
+
+#include <chrono>
+#include <string>
+#include <utility>
+#include <vector>
+
+BTFX_BEGIN_NAMESPACE
+
+/// Runtime knobs of an extrapolation.
+struct extrapolation_params {
+  feature_params features;
+  search_params search;
+  double topview_theta_deg = 22.0;  ///< θ_i of the scans (Sec. 3.2.2)
+};
+
+/// The extrapolated BTF and what the run measured.
+template <class Real>
+struct extrapolation_result {
+  tsvd_btf<Real> btf;                   ///< U Σ Ṽᵀ: the sample's U, Σ, with copied eigen-texture rows
+  match_result matches;                 ///< i(j) and its constraint distance, per output texel
+  topview_selection topview;            ///< the sample directions paired with the scans
+  std::vector<double> alignment;        ///< f_c of Eq. 2
+  index_t dimensions = 0;               ///< length of the constraint vectors searched
+  std::vector<std::pair<std::string, double>> stage_seconds;  ///< wall time of each stage
+};
+
+/// \brief For every texel j of the scans, copies row i(j) = argmin_i ‖C^B(i) − C^S(j)‖ of the sample's VΣ
+/// (Eq. 6), where C are the constraint vectors of `Features` over the sample's topview images and the
+/// histogram-aligned scans.
+/// \tparam Features e.g. `features<surface_descriptor, colour>` (the order of Eq. 5)
+/// \tparam Search a SearchPolicy, e.g. `kd_search`
+template <class Features = features<surface_descriptor, colour>, class Search = kd_search>
+class pixel_extrapolator {
+  static_assert(is_search_policy_v<Search>,
+                "btfx: the Search type is not a SearchPolicy: it needs `void build(const constraint_matrix&)` and "
+                "`void query(const constraint_matrix&, const search_params&, match_result&) const` "
+                "(docs/concepts.md#searchpolicy)");
+
+ public:
+  explicit pixel_extrapolator(Search search = {}) : search_(std::move(search)) {}
+
+  /// \param sample the measured small sample
+  /// \param scans four linear images of the large sample on the BTF's texel grid, lit from 0°, 90°, 180°, 270°
+  template <class Real>
+  extrapolation_result<Real> run(const tsvd_btf<Real>& sample, image_set scans, const extrapolation_params& p = {}) {
+    using clock = std::chrono::steady_clock;
+    extrapolation_result<Real> r;
+    auto t0 = clock::now();
+    auto stage = [&](const char* name) {
+      const auto t1 = clock::now();
+      r.stage_seconds.emplace_back(name, std::chrono::duration<double>(t1 - t0).count());
+      t0 = t1;
+    };
+    validate_image_set(scans, "scan");
+    if (scans[0].channels() != sample.channels())
+      detail::fail(errc::invalid_input, "the scans have ", scans[0].channels(), " channels, the sample BTF ",
+                   sample.channels());
+    r.topview = find_topview(sample.sampling(), p.topview_theta_deg);
+    const image_set topviews = topview_images(sample, r.topview);
+    stage("topview");
+    r.alignment = histogram_alignment_factors(topviews, scans);
+    apply_histogram_alignment(scans, r.alignment);
+    const constraint_matrix cb = Features::compute(topviews, p.features);
+    const constraint_matrix cs = Features::compute(scans, p.features);
+    r.dimensions = cb.cols();
+    stage("features");
+    search_.build(cb);
+    stage("index");
+    search_.query(cs, p.search, r.matches);
+    stage("search");
+    typename tsvd_btf<Real>::matrix vs(scans[0].texels(), sample.components());
+    for (index_t j = 0; j < vs.rows(); ++j) vs.row(j) = sample.eigen_textures().row(r.matches.index[size_t(j)]);
+    r.btf = sample.with_eigen_textures(std::move(vs), scans[0].width(), scans[0].height());
+    stage("copy");
+    return r;
+  }
+
+ private:
+  Search search_;
+};
+
+BTFX_END_NAMESPACE

@@ -1,0 +1,63 @@
+#pragma once
+/// \file
+/// \brief The SearchPolicy concept behind Eq. 6, its params and its result (index and distance per query).
+
+#include <btfx/features/feature_params.hpp>
+
+#include <type_traits>
+#include <vector>
+
+BTFX_BEGIN_NAMESPACE
+
+/// Runtime knobs of a search.
+struct search_params {
+  unsigned threads = 0;  ///< 0 = all hardware threads; results do not depend on it
+  double eps = 0.0;      ///< approximate search: accept a neighbour within (1 + eps) of the nearest
+};
+
+/// For each query j: i(j) of Eq. 6 and the Euclidean distance ‖C^B(i) − C^S(j)‖, computed in double.
+struct match_result {
+  std::vector<index_t> index;
+  std::vector<double> distance;
+};
+
+/// \brief Requirements of a SearchPolicy `S` (docs/concepts.md#searchpolicy):
+/// - `void S::build(const constraint_matrix& data)` — index the sample's constraint vectors (kept by reference);
+/// - `void S::query(const constraint_matrix& queries, const search_params&, match_result& out) const` —
+///   thread-safe; exact policies return the lowest index among equally near points.
+template <class S, class = void>
+struct is_search_policy : std::false_type {};
+template <class S>
+struct is_search_policy<S, std::void_t<decltype(std::declval<S&>().build(std::declval<const constraint_matrix&>())),
+                                       decltype(std::declval<const S&>().query(std::declval<const constraint_matrix&>(),
+                                                                               std::declval<const search_params&>(),
+                                                                               std::declval<match_result&>()))>>
+    : std::true_type {};
+template <class S>
+inline constexpr bool is_search_policy_v = is_search_policy<S>::value;
+#ifdef __cpp_concepts
+template <class S>
+concept search_policy = is_search_policy_v<S>;
+#endif
+
+namespace detail {
+/// ‖a − b‖² in double, the distance every policy reports.
+template <class A, class B>
+double squared_distance(const A& a, const B& b) noexcept {
+  double s = 0;
+  for (index_t d = 0; d < a.size(); ++d) {
+    const double t = double(a(d)) - double(b(d));
+    s += t * t;
+  }
+  return s;
+}
+inline void check_queries(const constraint_matrix& data, const constraint_matrix& queries, const char* who) {
+  if (data.rows() < 1) detail::fail(errc::invalid_argument, who, ": no sample constraint vectors to search");
+  if (queries.cols() != data.cols())
+    detail::fail(errc::invalid_argument, who, ": queries have ", queries.cols(), " dimensions, the sample ", data.cols());
+  if (!data.allFinite() || !queries.allFinite())
+    detail::fail(errc::invalid_input, who, ": a constraint vector is not finite");
+}
+}  // namespace detail
+
+BTFX_END_NAMESPACE

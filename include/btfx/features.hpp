@@ -1,0 +1,9 @@
+#pragma once
+/// \file
+/// \brief Module header `btfx/features`: histogram alignment and feature extractors composed into constraint vectors.
+#include <btfx/features/colour.hpp>
+#include <btfx/features/feature_params.hpp>
+#include <btfx/features/features.hpp>
+#include <btfx/features/histogram_alignment.hpp>
+#include <btfx/features/image_set.hpp>
+#include <btfx/features/surface_descriptor.hpp>

@@ -1,0 +1,58 @@
+#pragma once
+/// \file
+/// \brief `simulate_ground_truth`: the ground-truth setting of Sec. 4.1 for a simulated material — the
+/// reference BTF of the whole sample, the BTF of a cut-out (extracted before compression, compressed on its
+/// own) and the four constraint images of the whole sample.
+
+#include <btfx/btf/randomized_svd.hpp>
+#include <btfx/btf/topview.hpp>
+#include <btfx/features/image_set.hpp>
+#include <btfx/sim/dome_simulator.hpp>
+
+BTFX_BEGIN_NAMESPACE
+namespace sim {
+
+struct ground_truth_params {
+  index_t size = 128;         ///< the large sample is size × size texels
+  index_t sample_size = 48;   ///< the measured cut-out is sample_size² texels
+  index_t sample_x = 0, sample_y = 0;  ///< top-left texel of the cut-out in the large sample
+  angular_sampling sampling = angular_sampling::coarse();
+  compression_params compression;      ///< k and the randomized SVD's knobs
+  unsigned threads = 0;
+  double topview_theta_deg = 22.0;
+};
+
+template <class Real = float>
+struct ground_truth {
+  tsvd_btf<Real> reference;  ///< whole material, compressed
+  tsvd_btf<Real> sample;     ///< cut-out, compressed on its own
+  image_set scans;           ///< topview images of the whole material, uncompressed
+  topview_selection topview;
+};
+
+/// \brief Measures a scene on a virtual dome and "scans" it at the sample's topview directions.
+template <class Shading = default_shading, class Real = float, class Scene>
+ground_truth<Real> simulate_ground_truth(const Scene& scene, const ground_truth_params& p) {
+  if (p.size < 1 || p.sample_size < 1 || p.sample_x < 0 || p.sample_y < 0 || p.sample_x + p.sample_size > p.size ||
+      p.sample_y + p.sample_size > p.size)
+    detail::fail(errc::invalid_argument, "simulate: the ", p.sample_size, "² cut-out at (", p.sample_x, ", ", p.sample_y,
+                 ") must lie inside the ", p.size, "² material");
+  ground_truth<Real> g;
+  g.topview = find_topview(p.sampling, p.topview_theta_deg);
+  btf_metadata meta;
+  meta.measurement_setup = "btfx dome simulator";
+  meta.light_source = Scene::name();
+  const surface_map whole = surface_map::of(scene, 0, 0, p.size, p.size, p.threads);
+  const dome_simulator<Shading> dome(whole, p.sampling, p.threads);
+  g.reference = make_tsvd_btf<Real>(randomized_svd::compress(dome, p.compression), p.sampling, p.size, p.size, 3, meta);
+  const surface_map cut = surface_map::of(scene, p.sample_x, p.sample_y, p.sample_size, p.sample_size, p.threads);
+  const dome_simulator<Shading> cut_dome(cut, p.sampling, p.threads);
+  g.sample = make_tsvd_btf<Real>(randomized_svd::compress(cut_dome, p.compression), p.sampling, p.sample_size,
+                                 p.sample_size, 3, meta);
+  const direction view = p.sampling.views[size_t(g.topview.view)];
+  for (size_t o = 0; o < 4; ++o) g.scans[o] = dome.render(p.sampling.lights[size_t(g.topview.lights[o])], view);
+  return g;
+}
+
+}  // namespace sim
+BTFX_END_NAMESPACE
