@@ -5,6 +5,8 @@
 /// Optional parts have their own headers and CMake targets: `btfx/io/image_io.hpp` (btfx::image_io).
 #include <btfx/btf.hpp>
 #include <btfx/core.hpp>
+#include <btfx/device.hpp>
 #include <btfx/extrap.hpp>
 #include <btfx/features.hpp>
+#include <btfx/render.hpp>
 #include <btfx/sim.hpp>

@@ -4,4 +4,5 @@
 #include <btfx/extrap/kd_search.hpp>
 #include <btfx/extrap/naive_search.hpp>
 #include <btfx/extrap/pixel_extrapolator.hpp>
+#include <btfx/extrap/random_search.hpp>
 #include <btfx/extrap/search.hpp>

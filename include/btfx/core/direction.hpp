@@ -8,6 +8,7 @@
 #include <btfx/core/config.hpp>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross()
 
 #include <cmath>
 

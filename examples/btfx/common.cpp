@@ -1,0 +1,40 @@
+// File helpers shared by the btfx commands.
+#include "cli.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <sys/stat.h>
+
+namespace cli {
+
+void make_folder(const std::string& dir) {
+  std::string partial;
+  for (size_t i = 0; i <= dir.size(); ++i) {
+    if (i == dir.size() || dir[i] == '/') {
+      if (!partial.empty() && ::mkdir(partial.c_str(), 0777) != 0 && errno != EEXIST)
+        btfx::detail::fail(btfx::errc::io, "cannot create folder '", partial, "': ", std::strerror(errno));
+    }
+    if (i < dir.size()) partial += dir[i];
+  }
+  struct stat st {};
+  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+    btfx::detail::fail(btfx::errc::io, "'", dir, "' is not a folder");
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  btfx::atomic_file f(path);
+  f.write(text.data(), text.size());
+  f.commit();
+}
+
+void write_preview(const btfx::image<float>& img, const std::string& path, double white) {
+  std::vector<float> lum(size_t(img.texels()));
+  for (index_t t = 0; t < img.texels(); ++t) lum[size_t(t)] = img.planes().row(t).maxCoeff();
+  const size_t at = std::min(lum.size() - 1, size_t(0.99 * double(lum.size())));
+  std::nth_element(lum.begin(), lum.begin() + std::ptrdiff_t(at), lum.end());
+  const double p99 = lum.empty() ? 1.0 : double(lum[at]);
+  btfx::write_png_srgb8(img, path, p99 > 1e-12 ? white / p99 : 1.0);
+}
+
+}  // namespace cli

@@ -1,0 +1,4 @@
+#pragma once
+/// \file
+/// \brief Module header `btfx/device`: the ScanDevice concept.
+#include <btfx/device/scan_device.hpp>
