@@ -1,7 +1,9 @@
 #pragma once
 // Helpers shared by the tests: floating-point traps and a scoped guard for building NaN/Inf inputs.
 #include <cfenv>
+#include <filesystem>
 #include <string>
+#include <vector>
 
 namespace btfx_test {
 
@@ -36,5 +38,15 @@ class fp_traps_off {
 
 /// A path in the test data folder (the working directory of the test run).
 inline std::string data_path(const std::string& name) { return std::string(BTFX_TEST_DATA_DIR) + "/" + name; }
+
+/// Files in the test data folder whose name starts with `prefix` and that look like atomic_file temporaries.
+inline std::vector<std::string> temporaries(const std::string& prefix) {
+  std::vector<std::string> found;
+  for (const auto& entry : std::filesystem::directory_iterator(data_path("")))
+    if (const std::string name = entry.path().filename().string();
+        name.rfind(prefix, 0) == 0 && name.find(".tmp-") != std::string::npos)
+      found.push_back(name);
+  return found;
+}
 
 }  // namespace btfx_test

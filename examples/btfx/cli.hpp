@@ -120,11 +120,16 @@ struct simulation {
 simulation simulate_into(const args& a, const std::string& dir);
 extern const std::vector<std::string> simulate_options;
 
-int simulate(const std::vector<std::string>& argv);
-int extrapolate(const std::vector<std::string>& argv);
-int error(const std::vector<std::string>& argv);
-int render(const std::vector<std::string>& argv);
-int info(const std::vector<std::string>& argv);
-int demo(const std::vector<std::string>& argv);
+/// A subcommand: `btfx NAME ...`. Each command file registers its own (see `command_registrar`), so adding
+/// a command is adding a file.
+struct command {
+  std::string name, usage;
+  int (*run)(const std::vector<std::string>& argv);
+};
+std::vector<command>& commands();
+/// `static const command_registrar r{{"name", "usage line", &function}};` at namespace scope of a command file.
+struct command_registrar {
+  explicit command_registrar(command c) { commands().push_back(std::move(c)); }
+};
 
 }  // namespace cli

@@ -8,6 +8,11 @@
 
 namespace cli {
 
+std::vector<command>& commands() {
+  static std::vector<command> all;
+  return all;
+}
+
 void make_folder(const std::string& dir) {
   std::string partial;
   for (size_t i = 0; i <= dir.size(); ++i) {

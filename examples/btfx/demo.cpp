@@ -73,4 +73,8 @@ int demo(const std::vector<std::string>& argv) {
   return 0;
 }
 
+namespace {
+const command_registrar demo_registrar{{"demo", "[--out DIR] [simulate options]", &demo}};
+}  // namespace
+
 }  // namespace cli

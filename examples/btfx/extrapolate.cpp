@@ -75,4 +75,8 @@ int extrapolate(const std::vector<std::string>& argv) {
   return 0;
 }
 
+namespace {
+const command_registrar extrapolate_registrar{{"extrapolate", "--sample S.btf --scans A B C D [--radius R] [--ws W] [--wc W] [--search kd|naive|random] --out OUT.btf [--report R.json]", &extrapolate}};
+}  // namespace
+
 }  // namespace cli

@@ -57,4 +57,10 @@ int info(const std::vector<std::string>& argv) {
   return 0;
 }
 
+namespace {
+const command_registrar error_registrar{{"error", "REF.btf TEST.btf", &error}};
+const command_registrar render_registrar{{"render", "IN.btf --light THETA,PHI --view THETA,PHI --out IMG.png [--exposure E]", &render}};
+const command_registrar info_registrar{{"info", "IN.btf", &info}};
+}  // namespace
+
 }  // namespace cli

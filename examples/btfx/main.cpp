@@ -1,39 +1,34 @@
 // btfx: the command-line program. Every failure is one line on stderr and a non-zero exit.
 #include "cli.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <new>
 
 namespace {
-const char* usage =
-    "usage: btfx COMMAND [options]   (docs/cli.md)\n"
-    "  simulate --material NAME --size N --sample-size M --k K [--sampling coarse|dome1|ubo2003] --out DIR | --list\n"
-    "  extrapolate --sample S.btf --scans A B C D [--radius R] [--ws W] [--wc W] --out OUT.btf [--report R.json]\n"
-    "  error REF.btf TEST.btf\n"
-    "  render IN.btf --light THETA,PHI --view THETA,PHI --out IMG.png [--exposure E]\n"
-    "  info IN.btf\n"
-    "  demo [--out DIR]\n";
+void print_usage(std::FILE* to) {
+  auto all = cli::commands();
+  std::sort(all.begin(), all.end(), [](const cli::command& a, const cli::command& b) { return a.name < b.name; });
+  std::fputs("usage: btfx COMMAND [options]   (docs/cli.md)\n", to);
+  for (const auto& c : all) std::fprintf(to, "  %s %s\n", c.name.c_str(), c.usage.c_str());
 }
+}  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fputs(usage, stderr);
+    print_usage(stderr);
     return 2;
   }
   const std::string cmd = argv[1];
   const std::vector<std::string> rest(argv + 2, argv + argc);
+  if (cmd == "help" || cmd == "--help" || cmd == "-h") {
+    print_usage(stdout);
+    return 0;
+  }
   try {
-    if (cmd == "simulate") return cli::simulate(rest);
-    if (cmd == "extrapolate") return cli::extrapolate(rest);
-    if (cmd == "error") return cli::error(rest);
-    if (cmd == "render") return cli::render(rest);
-    if (cmd == "info") return cli::info(rest);
-    if (cmd == "demo") return cli::demo(rest);
-    if (cmd == "help" || cmd == "--help" || cmd == "-h") {
-      std::fputs(usage, stdout);
-      return 0;
-    }
+    for (const auto& c : cli::commands())
+      if (c.name == cmd) return c.run(rest);
     std::fprintf(stderr, "btfx: error: unknown command '%s' (btfx help lists the commands)\n", cmd.c_str());
     return 2;
   } catch (const btfx::error& e) {

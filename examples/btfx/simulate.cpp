@@ -51,4 +51,8 @@ int simulate(const std::vector<std::string>& argv) {
   return 0;
 }
 
+namespace {
+const command_registrar simulate_registrar{{"simulate", "--material NAME [--size N] [--sample-size M] [--k K] [--sampling coarse|dome1|ubo2003] [--seed S] --out DIR | --list", &simulate}};
+}  // namespace
+
 }  // namespace cli

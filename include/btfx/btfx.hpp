@@ -8,5 +8,6 @@
 #include <btfx/device.hpp>
 #include <btfx/extrap.hpp>
 #include <btfx/features.hpp>
+#include <btfx/io.hpp>
 #include <btfx/render.hpp>
 #include <btfx/sim.hpp>

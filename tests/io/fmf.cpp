@@ -204,7 +204,6 @@ bytes slurp(const std::string& path) {
   return bytes(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 bool exists(const std::string& path) { return ::access(path.c_str(), F_OK) == 0; }
-std::string temp_of(const std::string& path) { return path + ".tmp-" + std::to_string(::getpid()); }
 
 }  // namespace
 
@@ -742,7 +741,7 @@ TEST_CASE("writing is atomic: failures leave no file and never touch an existing
     CHECK(e.code() == btfx::errc::io);
   }
   CHECK_FALSE(exists(missing));
-  CHECK_FALSE(exists(temp_of(missing)));
+  CHECK_FALSE(exists(btfx_test::data_path("no_such_folder")));
 
   const std::string path = btfx_test::data_path("fmf_atomic.btf");
   btfx::write_fmf(btf, path);
@@ -756,12 +755,12 @@ TEST_CASE("writing is atomic: failures leave no file and never touch an existing
   }
   CHECK_THROWS_AS(btfx::write_fmf(bad, path), btfx::error);
   CHECK(slurp(path) == before);
-  CHECK_FALSE(exists(temp_of(path)));
+  CHECK(btfx_test::temporaries("fmf_atomic.btf").empty());
   auto bad_header = btf;  // fails before any file is created
   bad_header.metadata().image_sensor = std::string(100, 's');
   CHECK_THROWS_AS(btfx::write_fmf(bad_header, path), btfx::error);
   CHECK(slurp(path) == before);
-  CHECK_FALSE(exists(temp_of(path)));
+  CHECK(btfx_test::temporaries("fmf_atomic.btf").empty());
 
   btfx::fmf_write_options w;
   w.scalar_size = 8;

@@ -20,21 +20,12 @@
 using btfx::errc;
 using btfx::index_t;
 using btfx_test::data_path;
+using btfx_test::temporaries;
 using io_test::code_mismatches;
 using io_test::coded_image;
 using io_test::is_error;
 
 namespace {
-/// Files in the test data folder whose name starts with `prefix` and that look like atomic_file temporaries.
-std::vector<std::string> temporaries(const std::string& prefix) {
-  std::vector<std::string> found;
-  for (const auto& entry : std::filesystem::directory_iterator(data_path("")))
-    if (const std::string name = entry.path().filename().string();
-        name.rfind(prefix, 0) == 0 && name.find(".tmp-") != std::string::npos)
-      found.push_back(name);
-  return found;
-}
-
 /// Noise in [0, 1] from a fixed LCG: it does not compress, so a PNG of it is about as large as its samples.
 btfx::image<float> noise(index_t w, index_t h, index_t channels) {
   btfx::image<float> img(w, h, channels);

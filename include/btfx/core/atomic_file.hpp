@@ -5,6 +5,7 @@
 
 #include <btfx/core/error.hpp>
 
+#include <atomic>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -16,7 +17,7 @@ BTFX_BEGIN_NAMESPACE
 class atomic_file {
  public:
   explicit atomic_file(std::string path)
-      : path_(std::move(path)), temp_(path_ + ".tmp-" + std::to_string(::getpid())) {
+      : path_(std::move(path)), temp_(path_ + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(next_serial())) {
     out_.open(temp_, std::ios::binary | std::ios::trunc);
     if (!out_) detail::fail(errc::io, "cannot create '", temp_, "' (for '", path_, "'): check the folder exists and is writable");
   }
@@ -48,6 +49,11 @@ class atomic_file {
   }
 
  private:
+  /// Distinguishes temporaries of threads writing the same path in one process.
+  static unsigned long next_serial() noexcept {
+    static std::atomic<unsigned long> serial{0};
+    return ++serial;
+  }
   std::string path_, temp_;
   std::ofstream out_;
   bool committed_ = false;
