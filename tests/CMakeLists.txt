@@ -8,6 +8,12 @@ file(GLOB BTFX_CORE_TESTS CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/extrap/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/device/*.cpp)
 
+# For quick development builds: -DBTFX_TEST_FILTER=<regex> compiles only the matching test files.
+set(BTFX_TEST_FILTER "" CACHE STRING "regex: build only the test sources that match (development)")
+if(BTFX_TEST_FILTER)
+  list(FILTER BTFX_CORE_TESTS INCLUDE REGEX "${BTFX_TEST_FILTER}")
+endif()
+
 add_executable(btfx_tests test_main.cpp ${BTFX_CORE_TESTS})
 target_link_libraries(btfx_tests PRIVATE btfx::image_io Catch2::Catch2 btfx_warnings)
 target_compile_definitions(btfx_tests PRIVATE BTFX_TEST_DATA_DIR="${CMAKE_CURRENT_BINARY_DIR}/data")

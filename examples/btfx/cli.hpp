@@ -6,6 +6,7 @@
 #include <btfx/io/image_io.hpp>
 #include <btfx/io/report.hpp>
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -131,5 +132,27 @@ std::vector<command>& commands();
 struct command_registrar {
   explicit command_registrar(command c) { commands().push_back(std::move(c)); }
 };
+
+/// A scan device opened by name, type-erased for the command line (`btfx scan`, `btfx scan-set`).
+struct opened_device {
+  std::string name;
+  std::function<btfx::image<float>(const btfx::scan_request&)> acquire;
+  /// Places the sample at an orientation (degrees); empty for real devices, where the user turns it.
+  std::function<void(double orientation_deg)> turn_sample;
+  /// The device options used, as a JSON object (for the scan-set record).
+  std::function<std::string()> options_json;
+};
+/// Opens devices whose name starts with `prefix` ("" = any name no other prefix claims).
+struct device_opener {
+  std::string prefix;
+  std::function<opened_device(const std::string& name)> open;
+};
+std::vector<device_opener>& device_openers();
+/// `static const device_registrar r{{"sim:", &open_sim}};` in the file that provides a kind of device.
+struct device_registrar {
+  explicit device_registrar(device_opener o) { device_openers().push_back(std::move(o)); }
+};
+/// The device called `name`, by the longest matching prefix; a clear error when nothing can open it.
+opened_device open_device(const std::string& name);
 
 }  // namespace cli

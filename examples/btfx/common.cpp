@@ -13,6 +13,23 @@ std::vector<command>& commands() {
   return all;
 }
 
+std::vector<device_opener>& device_openers() {
+  static std::vector<device_opener> all;
+  return all;
+}
+
+opened_device open_device(const std::string& name) {
+  const device_opener* best = nullptr;
+  for (const auto& o : device_openers())
+    if (name.rfind(o.prefix, 0) == 0 && (!best || o.prefix.size() > best->prefix.size())) best = &o;
+  if (!best) {
+    std::string known;
+    for (const auto& o : device_openers()) known += (known.empty() ? "" : ", ") + (o.prefix.empty() ? std::string("<SANE name>") : o.prefix + "NAME");
+    btfx::detail::fail(btfx::errc::device, "no scan device '", name, "': this btfx knows ", known.empty() ? std::string("no devices") : known);
+  }
+  return best->open(name);
+}
+
 void make_folder(const std::string& dir) {
   std::string partial;
   for (size_t i = 0; i <= dir.size(); ++i) {

@@ -25,16 +25,29 @@ struct extrapolation_params {
   double topview_theta_deg = 22.0;  ///< θ_i of the scans (Sec. 3.2.2)
 };
 
-/// The extrapolated BTF and what the run measured.
-template <class Real>
-struct extrapolation_result {
-  tsvd_btf<Real> btf;                   ///< U Σ Ṽᵀ: the sample's U, Σ, with copied eigen-texture rows
+/// What matching the scans against the sample's topview images measured.
+struct match_report {
   match_result matches;                 ///< i(j) and its constraint distance, per output texel
-  topview_selection topview;            ///< the sample directions paired with the scans
   std::vector<double> alignment;        ///< f_c of Eq. 2
   index_t dimensions = 0;               ///< length of the constraint vectors searched
   std::vector<std::pair<std::string, double>> stage_seconds;  ///< wall time of each stage
 };
+
+/// The extrapolated BTF and what the run measured.
+template <class Real>
+struct extrapolation_result : match_report {
+  tsvd_btf<Real> btf;                   ///< U Σ Ṽᵀ: the sample's U, Σ, with copied eigen-texture rows
+  topview_selection topview;            ///< the sample directions paired with the scans
+};
+
+/// Ṽ Σ of Sec. 3.3: row j is row i(j) of the sample's VΣ.
+template <class Real>
+typename tsvd_btf<Real>::matrix copy_eigen_texture_rows(const typename tsvd_btf<Real>::matrix& sample_rows,
+                                                         const match_result& m) {
+  typename tsvd_btf<Real>::matrix vs(index_t(m.index.size()), sample_rows.cols());
+  for (index_t j = 0; j < vs.rows(); ++j) vs.row(j) = sample_rows.row(m.index[size_t(j)]);
+  return vs;
+}
 
 /// \brief For every texel j of the scans, copies row i(j) = argmin_i ‖C^B(i) − C^S(j)‖ of the sample's VΣ
 /// (Eq. 6), where C are the constraint vectors of `Features` over the sample's topview images and the
@@ -51,12 +64,11 @@ class pixel_extrapolator {
  public:
   explicit pixel_extrapolator(Search search = {}) : search_(std::move(search)) {}
 
-  /// \param sample the measured small sample
-  /// \param scans four linear images of the large sample on the BTF's texel grid, lit from 0°, 90°, 180°, 270°
-  template <class Real>
-  extrapolation_result<Real> run(const tsvd_btf<Real>& sample, image_set scans, const extrapolation_params& p = {}) {
+  /// \brief Eq. 1–6 on images: i(j) for every scan texel, given the sample's four topview images.
+  /// Works for any BTF representation that can produce its topview images (TSVD, DFMF, …).
+  match_report match(const image_set& sample_topviews, image_set scans, const extrapolation_params& p = {}) {
     using clock = std::chrono::steady_clock;
-    extrapolation_result<Real> r;
+    match_report r;
     auto t0 = clock::now();
     auto stage = [&](const char* name) {
       const auto t1 = clock::now();
@@ -64,15 +76,13 @@ class pixel_extrapolator {
       t0 = t1;
     };
     validate_image_set(scans, "scan");
-    if (scans[0].channels() != sample.channels())
+    validate_image_set(sample_topviews, "sample topview");
+    if (scans[0].channels() != sample_topviews[0].channels())
       detail::fail(errc::invalid_input, "the scans have ", scans[0].channels(), " channels, the sample BTF ",
-                   sample.channels());
-    r.topview = find_topview(sample.sampling(), p.topview_theta_deg);
-    const image_set topviews = topview_images(sample, r.topview);
-    stage("topview");
-    r.alignment = histogram_alignment_factors(topviews, scans);
+                   sample_topviews[0].channels());
+    r.alignment = histogram_alignment_factors(sample_topviews, scans);
     apply_histogram_alignment(scans, r.alignment);
-    const constraint_matrix cb = Features::compute(topviews, p.features);
+    const constraint_matrix cb = Features::compute(sample_topviews, p.features);
     const constraint_matrix cs = Features::compute(scans, p.features);
     r.dimensions = cb.cols();
     stage("features");
@@ -80,10 +90,24 @@ class pixel_extrapolator {
     stage("index");
     search_.query(cs, p.search, r.matches);
     stage("search");
-    typename tsvd_btf<Real>::matrix vs(scans[0].texels(), sample.components());
-    for (index_t j = 0; j < vs.rows(); ++j) vs.row(j) = sample.eigen_textures().row(r.matches.index[size_t(j)]);
-    r.btf = sample.with_eigen_textures(std::move(vs), scans[0].width(), scans[0].height());
-    stage("copy");
+    return r;
+  }
+
+  /// \param sample the measured small sample
+  /// \param scans four linear images of the large sample on the BTF's texel grid, lit from 0°, 90°, 180°, 270°
+  template <class Real>
+  extrapolation_result<Real> run(const tsvd_btf<Real>& sample, image_set scans, const extrapolation_params& p = {}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    extrapolation_result<Real> r;
+    r.topview = find_topview(sample.sampling(), p.topview_theta_deg);
+    const image_set topviews = topview_images(sample, r.topview);
+    const auto t1 = std::chrono::steady_clock::now();
+    const index_t w = scans[0].width(), h = scans[0].height();
+    static_cast<match_report&>(r) = match(topviews, std::move(scans), p);
+    r.stage_seconds.insert(r.stage_seconds.begin(), {"topview", std::chrono::duration<double>(t1 - t0).count()});
+    const auto t2 = std::chrono::steady_clock::now();
+    r.btf = sample.with_eigen_textures(copy_eigen_texture_rows<Real>(sample.eigen_textures(), r.matches), w, h);
+    r.stage_seconds.emplace_back("copy", std::chrono::duration<double>(std::chrono::steady_clock::now() - t2).count());
     return r;
   }
 
