@@ -14,6 +14,7 @@ option(BTFX_BUILD_TESTS "Build the test suite" ${BTFX_TOP_LEVEL})
 option(BTFX_BUILD_EXAMPLES "Build the examples and the btfx program" ${BTFX_TOP_LEVEL})
 option(BTFX_BUILD_BENCHMARKS "Build the Catch2 benchmarks" ${BTFX_TOP_LEVEL})
 option(BTFX_NATIVE "Build examples and benchmarks for the local CPU (-march=native)" OFF)
+option(BTFX_WERROR "Treat warnings in btfx's own targets as errors (CI)" OFF)
 
 if(BTFX_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -48,13 +49,31 @@ else()
   set(BTFX_HAVE_IMAGE_IO OFF)
 endif()
 
+# --- btfx::sane: sane_scanner, a ScanDevice over libsane (Debian libsane-dev, pkg-config sane-backends) ---
+pkg_check_modules(SANE IMPORTED_TARGET sane-backends)
+if(SANE_FOUND)
+  add_library(btfx_sane INTERFACE)
+  add_library(btfx::sane ALIAS btfx_sane)
+  set_target_properties(btfx_sane PROPERTIES EXPORT_NAME sane)
+  target_link_libraries(btfx_sane INTERFACE btfx PkgConfig::SANE)
+  target_compile_definitions(btfx_sane INTERFACE BTFX_HAS_SANE=1)
+  set(BTFX_HAVE_SANE ON)
+else()
+  message(STATUS "btfx: libsane (sane-backends) not found, btfx::sane and its tests disabled")
+  set(BTFX_HAVE_SANE OFF)
+endif()
+
 # Warnings for our own targets only; never put on the INTERFACE targets.
 add_library(btfx_warnings INTERFACE)
 target_compile_options(btfx_warnings INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wconversion -Wshadow>)
+if(BTFX_WERROR)
+  target_compile_options(btfx_warnings INTERFACE -Werror)
+endif()
 add_library(btfx_native INTERFACE)
 if(BTFX_NATIVE)
-  target_compile_options(btfx_native INTERFACE -march=native)
+  # GCC 12's AVX-512 intrinsics headers trip -Wmaybe-uninitialized under -march=native.
+  target_compile_options(btfx_native INTERFACE -march=native $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 endif()
 
 # --- install + export ---
@@ -63,9 +82,13 @@ set(_btfx_targets btfx)
 if(BTFX_HAVE_IMAGE_IO)
   list(APPEND _btfx_targets btfx_image_io)
 endif()
+if(BTFX_HAVE_SANE)
+  list(APPEND _btfx_targets btfx_sane)
+endif()
 install(TARGETS ${_btfx_targets} EXPORT btfxTargets)
 install(EXPORT btfxTargets NAMESPACE btfx:: DESTINATION ${CMAKE_INSTALL_DATADIR}/btfx/cmake)
 set(BTFX_CONFIG_HAS_IMAGE_IO ${BTFX_HAVE_IMAGE_IO})
+set(BTFX_CONFIG_HAS_SANE ${BTFX_HAVE_SANE})
 configure_package_config_file(cmake/btfxConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/btfxConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/btfx/cmake)

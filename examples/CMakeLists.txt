@@ -1,5 +1,11 @@
 # The btfx command-line program and the teaching examples.
 file(GLOB BTFX_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/btfx/*.cpp)  # a command is a file
+if(NOT TARGET btfx::sane)
+  list(FILTER BTFX_CLI_SOURCES EXCLUDE REGEX "/sane_device\\.cpp$")  # the SANE opener needs libsane
+endif()
 add_executable(btfx_cli ${BTFX_CLI_SOURCES})
 set_target_properties(btfx_cli PROPERTIES OUTPUT_NAME btfx)
 target_link_libraries(btfx_cli PRIVATE btfx::image_io btfx_warnings btfx_native)
+if(TARGET btfx::sane)
+  target_link_libraries(btfx_cli PRIVATE btfx::sane)
+endif()

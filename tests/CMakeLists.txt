@@ -20,11 +20,43 @@ target_compile_definitions(btfx_tests PRIVATE BTFX_TEST_DATA_DIR="${CMAKE_CURREN
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/data)
 catch_discover_tests(btfx_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/data)
 
+# SANE: only with btfx::sane. One executable of its own, run under with_sane_stack.sh, which gives it a private
+# SANE_CONFIG_DIR and a saned on 127.0.0.1 (in a private network namespace when possible) that it stops by PID.
+if(TARGET btfx::sane)
+  file(GLOB BTFX_SANE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/device/sane/*.cpp)
+  add_executable(btfx_sane_tests test_main.cpp ${BTFX_SANE_TESTS})
+  target_link_libraries(btfx_sane_tests PRIVATE btfx::sane Catch2::Catch2 btfx_warnings)
+  target_compile_definitions(btfx_sane_tests PRIVATE BTFX_TEST_DATA_DIR="${CMAKE_CURRENT_BINARY_DIR}/data")
+  # One ctest entry per test file, each with its own stack, so they run in parallel.
+  foreach(_tag frame options scan errors)
+    add_test(NAME sane.${_tag}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/device/sane/with_sane_stack.sh $<TARGET_FILE:btfx_sane_tests> "[${_tag}]")
+  endforeach()
+  add_test(NAME sane.other
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/device/sane/with_sane_stack.sh $<TARGET_FILE:btfx_sane_tests>
+                   "[sane]~[frame]~[options]~[scan]~[errors]")
+  # A hung backend must not hang CI; ctest's kill takes the wrapper's saned with it.
+  set_tests_properties(sane.frame sane.options sane.scan sane.errors sane.other PROPERTIES TIMEOUT 300)
+  # Without a private network namespace the saned instances would share port 6566.
+  execute_process(COMMAND unshare --net true RESULT_VARIABLE _btfx_no_netns OUTPUT_QUIET ERROR_QUIET)
+  if(NOT _btfx_no_netns EQUAL 0)
+    set_tests_properties(sane.frame sane.options sane.scan sane.errors sane.other PROPERTIES RESOURCE_LOCK saned_port)
+  endif()
+endif()
+
 # The command-line program, end to end.
 if(TARGET btfx_cli)
   add_test(NAME cli.round_trip
            COMMAND ${CMAKE_COMMAND} -DBTFX=$<TARGET_FILE:btfx_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_round_trip
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/round_trip.cmake)
+  if(TARGET btfx::sane)
+    add_test(NAME cli.scan
+             COMMAND ${CMAKE_COMMAND} -DBTFX=$<TARGET_FILE:btfx_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_scan
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scan.cmake)
+  endif()
+  add_test(NAME cli.formats
+           COMMAND ${CMAKE_COMMAND} -DBTFX=$<TARGET_FILE:btfx_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_formats
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/formats.cmake)
   add_test(NAME cli.errors
            COMMAND ${CMAKE_COMMAND} -DBTFX=$<TARGET_FILE:btfx_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_errors
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/errors.cmake)
@@ -35,3 +67,14 @@ add_test(NAME consumer.find_package
          COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DBUILD=${PROJECT_BINARY_DIR}
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_work -DCONSUMER=${CMAKE_CURRENT_SOURCE_DIR}/consumer
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+
+# Concept checks give the documented static_assert message (compile-fail cases in tests/compile_fail/).
+get_target_property(_btfx_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+get_target_property(_btfx_nanoflann_inc nanoflann::nanoflann INTERFACE_INCLUDE_DIRECTORIES)
+set(_btfx_cf_flags "-I${PROJECT_SOURCE_DIR}/include")
+foreach(dir ${_btfx_eigen_inc} ${_btfx_nanoflann_inc})
+  string(APPEND _btfx_cf_flags " -I${dir}")
+endforeach()
+add_test(NAME compile_fail.concept_messages
+         COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} "-DFLAGS=${_btfx_cf_flags}"
+                 -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/compile_fail -P ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/run.cmake)

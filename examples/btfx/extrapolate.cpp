@@ -1,5 +1,5 @@
 // btfx extrapolate: Sec. 3.2.2–3.3, from a sample .btf and four scans to the large sample's .btf.
-#include "cli.hpp"
+#include "bonn_files.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -8,7 +8,7 @@ namespace cli {
 
 int extrapolate(const std::vector<std::string>& argv) {
   const auto start = std::chrono::steady_clock::now();
-  const args a(argv, {"sample", "radius", "ws", "wc", "out", "report", "threads", "search", "seed"}, {}, {"scans"});
+  const args a(argv, {"sample", "radius", "ws", "wc", "out", "report", "threads", "search", "seed", "format", "precision"}, {}, {"scans"});
   const std::string sample_path = a.required("sample"), out = a.required("out");
   if (!a.has("scans")) btfx::detail::fail(btfx::errc::invalid_argument, "missing --scans A B C D (0°, 90°, 180°, 270°)");
   btfx::extrapolation_params p;
@@ -18,34 +18,67 @@ int extrapolate(const std::vector<std::string>& argv) {
   p.search.threads = unsigned(a.integer("threads", 0, 0, 1024));
   btfx::features<btfx::surface_descriptor, btfx::colour>::check(p.features);
 
-  const auto sample = btfx::read_fmf<float>(sample_path);
+  const any_btf sample = read_any_btf(sample_path);
+  const std::string format = a.get("format", sample.kind);
   btfx::image_set scans;
   for (size_t o = 0; o < 4; ++o) scans[o] = btfx::read_image(a.list("scans")[o]);
   const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  // The search policy is a compile-time choice; the CLI instantiates the ones it offers.
+  // The search policy is a compile-time choice; the CLI instantiates the ones it offers. A TSVD sample runs
+  // the whole pipeline; a DFMF sample is matched on its decoded topview images and every channel copies
+  // the same texel's eigen-texture rows (Sec. 3.3).
   const std::string search = a.get("search", "kd");
-  btfx::extrapolation_result<float> r;
+  btfx::match_report r;
+  btfx::topview_selection topview;
+  any_btf result;
+  result.kind = sample.kind;
+  auto extrapolate_with = [&](auto extrapolator) {
+    if (sample.kind == "fmf") {
+      auto e = extrapolator.run(sample.tsvd, std::move(scans), p);
+      topview = e.topview;
+      result.tsvd = std::move(e.btf);
+      r = std::move(static_cast<btfx::match_report&>(e));
+      return;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    topview = btfx::find_topview(sample.dfmf.sampling(), p.topview_theta_deg);
+    const btfx::image_set topviews = btfx::topview_images(sample.dfmf, topview);
+    const double topview_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const index_t w = scans[0].width(), h = scans[0].height();
+    r = extrapolator.match(topviews, std::move(scans), p);
+    r.stage_seconds.insert(r.stage_seconds.begin(), {"topview", topview_s});
+    const auto t1 = std::chrono::steady_clock::now();
+    std::vector<btfx::tsvd_btf<float>::matrix> rows;
+    for (index_t c = 0; c < sample.dfmf.channels(); ++c)
+      rows.push_back(btfx::copy_eigen_texture_rows<float>(sample.dfmf.channel(c).eigen_textures(), r.matches));
+    result.dfmf = sample.dfmf.with_eigen_textures(std::move(rows), w, h);
+    r.stage_seconds.emplace_back("copy", std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count());
+  };
   using default_features = btfx::features<btfx::surface_descriptor, btfx::colour>;
   if (search == "kd") {
-    r = btfx::pixel_extrapolator<default_features, btfx::kd_search>().run(sample, std::move(scans), p);
+    extrapolate_with(btfx::pixel_extrapolator<default_features, btfx::kd_search>());
   } else if (search == "naive") {
-    r = btfx::pixel_extrapolator<default_features, btfx::naive_search>().run(sample, std::move(scans), p);
+    extrapolate_with(btfx::pixel_extrapolator<default_features, btfx::naive_search>());
   } else if (search == "random") {
     const btfx::random_search baseline(std::uint64_t(a.integer("seed", 1, 0, 1ll << 62)));
-    r = btfx::pixel_extrapolator<default_features, btfx::random_search>(baseline).run(sample, std::move(scans), p);
+    extrapolate_with(btfx::pixel_extrapolator<default_features, btfx::random_search>(baseline));
   } else {
     btfx::detail::fail(btfx::errc::invalid_argument, "--search must be kd, naive or random, got '", search, "'");
   }
+  const index_t out_w = result.kind == "fmf" ? result.tsvd.width() : result.dfmf.width();
+  const index_t out_h = result.kind == "fmf" ? result.tsvd.height() : result.dfmf.height();
+  const index_t in_w = sample.kind == "fmf" ? sample.tsvd.width() : sample.dfmf.width();
+  const index_t in_h = sample.kind == "fmf" ? sample.tsvd.height() : sample.dfmf.height();
   const auto t_write = std::chrono::steady_clock::now();
-  btfx::write_fmf(r.btf, out);
+  write_any_btf(result, out, format, parse_precision(a.get("precision", "f32")),
+                result.kind == "dfmf" ? result.dfmf.colour().model : btfx::colour_model::rgb);
   const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_write).count();
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   if (a.has("report")) {
     btfx::json_writer j;
     j.begin_object();
-    j.value("sample", sample_path).values("scans", a.list("scans")).value("output", out);
+    j.value("sample", sample_path).value("sample_format", sample.kind).value("output_format", format).values("scans", a.list("scans")).value("output", out);
     j.begin_object("parameters")
         .value("radius", (long long)p.features.radius)
         .value("w_s", p.features.w_s)
@@ -53,11 +86,11 @@ int extrapolate(const std::vector<std::string>& argv) {
         .value("search", search)
         .value("threads", btfx::resolve_threads(p.search.threads))
         .end();
-    j.value("dimensions", (long long)r.dimensions).value("width", (long long)r.btf.width()).value("height", (long long)r.btf.height());
+    j.value("dimensions", (long long)r.dimensions).value("width", (long long)out_w).value("height", (long long)out_h);
     j.begin_object("topview")
-        .value("view", (long long)r.topview.view)
-        .value("light_theta_deg", btfx::rad_to_deg(r.topview.light_theta))
-        .values("lights", std::vector<long long>(r.topview.lights.begin(), r.topview.lights.end()))
+        .value("view", (long long)topview.view)
+        .value("light_theta_deg", btfx::rad_to_deg(topview.light_theta))
+        .values("lights", std::vector<long long>(topview.lights.begin(), topview.lights.end()))
         .end();
     j.values("histogram_alignment", r.alignment);
     double sum = 0, worst = 0;
@@ -70,13 +103,13 @@ int extrapolate(const std::vector<std::string>& argv) {
     write_text(a.get("report", ""), j.str());
   }
   std::printf("extrapolated %lldx%lld texels from a %lldx%lld sample (R = %lld, w_s = %g, w_c = %g, %lld dimensions) in %.3f s -> %s\n",
-              (long long)r.btf.width(), (long long)r.btf.height(), (long long)sample.width(), (long long)sample.height(),
+              (long long)out_w, (long long)out_h, (long long)in_w, (long long)in_h,
               (long long)p.features.radius, p.features.w_s, p.features.w_c, (long long)r.dimensions, total, out.c_str());
   return 0;
 }
 
 namespace {
-const command_registrar extrapolate_registrar{{"extrapolate", "--sample S.btf --scans A B C D [--radius R] [--ws W] [--wc W] [--search kd|naive|random] --out OUT.btf [--report R.json]", &extrapolate}};
+const command_registrar extrapolate_registrar{{"extrapolate", "--sample S.btf --scans A B C D [--radius R] [--ws W] [--wc W] [--search kd|naive|random] --out OUT.btf [--format fmf|dfmf] [--precision f16|f32|f64] [--report R.json]", &extrapolate}};
 }  // namespace
 
 }  // namespace cli

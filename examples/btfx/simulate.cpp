@@ -2,10 +2,11 @@
 #include "cli.hpp"
 
 #include <cstdio>
+#include <type_traits>
 
 namespace cli {
 
-const std::vector<std::string> simulate_options{"material", "size", "sample-size", "k", "sampling", "seed", "threads", "out"};
+const std::vector<std::string> simulate_options{"material", "size", "sample-size", "k", "sampling", "seed", "threads", "effects", "out"};
 
 simulation simulate_into(const args& a, const std::string& dir) {
   btfx::sim::ground_truth_params p;
@@ -19,7 +20,15 @@ simulation simulate_into(const args& a, const std::string& dir) {
   simulation s;
   s.material = a.get("material", "leather");
   const auto seed = std::uint64_t(a.integer("seed", 1, 0, (1ll << 62)));
-  s.truth = btfx::sim::visit_scene(s.material, seed, [&](const auto& scene) { return btfx::sim::simulate_ground_truth(scene, p); });
+  // --effects picks one of a few configurations compiled into the program: the scene's own list, the
+  // local terms only, or every effect (templates are chosen at compile time; the choice among them at run time).
+  const std::string effects = a.get("effects", "scene");
+  s.truth = btfx::sim::visit_scene(s.material, seed, [&](const auto& scene) {
+    using scene_type = std::decay_t<decltype(scene)>;
+    return btfx::sim::visit_effects<scene_type>(effects, [&](auto config) {
+      return btfx::sim::simulate_ground_truth<typename decltype(config)::type>(scene, p);
+    });
+  });
   make_folder(dir);
   btfx::write_fmf(s.truth.reference, dir + "/reference.btf");
   btfx::write_fmf(s.truth.sample, dir + "/sample.btf");
@@ -52,7 +61,7 @@ int simulate(const std::vector<std::string>& argv) {
 }
 
 namespace {
-const command_registrar simulate_registrar{{"simulate", "--material NAME [--size N] [--sample-size M] [--k K] [--sampling coarse|dome1|ubo2003] [--seed S] --out DIR | --list", &simulate}};
+const command_registrar simulate_registrar{{"simulate", "--material NAME [--size N] [--sample-size M] [--k K] [--sampling coarse|dome1|ubo2003] [--effects scene|local|all] [--seed S] --out DIR | --list", &simulate}};
 }  // namespace
 
 }  // namespace cli

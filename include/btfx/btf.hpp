@@ -1,7 +1,10 @@
 #pragma once
 /// \file
 /// \brief Module header `btfx/btf`: the TSVD container, compression policies, topview extraction, error metrics.
+#include <btfx/btf/colour_model.hpp>
 #include <btfx/btf/column_source.hpp>
+#include <btfx/btf/decoded_error.hpp>
+#include <btfx/btf/dfmf_btf.hpp>
 #include <btfx/btf/exact_svd.hpp>
 #include <btfx/btf/metadata.hpp>
 #include <btfx/btf/randomized_svd.hpp>

@@ -1,8 +1,11 @@
 #pragma once
 /// \file
 /// \brief Module header `btfx/extrap`: search policies and extrapolators.
+#include <btfx/extrap/brute_force_search.hpp>
+#include <btfx/extrap/default_search.hpp>
 #include <btfx/extrap/kd_search.hpp>
 #include <btfx/extrap/naive_search.hpp>
+#include <btfx/extrap/pca_search.hpp>
 #include <btfx/extrap/pixel_extrapolator.hpp>
 #include <btfx/extrap/random_search.hpp>
 #include <btfx/extrap/search.hpp>

@@ -1,7 +1,8 @@
 #pragma once
 /// \file
-/// \brief Module header `btfx/io` (core part): Bonn FMF files and JSON reports.
+/// \brief Module header `btfx/io` (core part): Bonn FMF and DFMF files and JSON reports.
 ///
-/// Image files (PNG, PNM, PFM) need the `btfx::image_io` target and `btfx/io/image_io.hpp`.
+/// Image files (PNG, JPEG, PNM, PFM) and image folders (`btfx/io/image_folder.hpp`) need the `btfx::image_io` target and `btfx/io/image_io.hpp`.
+#include <btfx/io/dfmf.hpp>
 #include <btfx/io/fmf.hpp>
 #include <btfx/io/report.hpp>

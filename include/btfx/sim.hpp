@@ -2,10 +2,18 @@
 /// \file
 /// \brief Module header `btfx/sim`: procedural material scenes, shading effects and the dome simulator.
 #include <btfx/sim/catalogue.hpp>
+#include <btfx/sim/cobblestones.hpp>
 #include <btfx/sim/dome_simulator.hpp>
+#include <btfx/sim/embossed_wallpaper.hpp>
+#include <btfx/sim/finished_wood.hpp>
 #include <btfx/sim/ground_truth.hpp>
+#include <btfx/sim/interreflection.hpp>
 #include <btfx/sim/leather.hpp>
+#include <btfx/sim/masking.hpp>
 #include <btfx/sim/noise.hpp>
+#include <btfx/sim/self_shadowing.hpp>
 #include <btfx/sim/shading.hpp>
+#include <btfx/sim/subsurface_blur.hpp>
 #include <btfx/sim/surface_map.hpp>
 #include <btfx/sim/surface_point.hpp>
+#include <btfx/sim/woven_cloth.hpp>

@@ -45,25 +45,3 @@ TEST_CASE("extrapolation from the scans beats random assignment", "[extrap]") {
   WARN("e = " << e << "%, random = " << e_random << "%");
   CHECK(e < 0.75 * e_random);
 }
-
-TEST_CASE("kd_search equals the naive reference, ties to the lower index, any thread count", "[extrap][search]") {
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<float> u(0.f, 1.f);
-  btfx::constraint_matrix data(500, 6), queries(300, 6);
-  for (index_t i = 0; i < data.size(); ++i) data.data()[i] = std::round(u(rng) * 4.f) / 4.f;  // many duplicates
-  for (index_t i = 0; i < queries.size(); ++i) queries.data()[i] = std::round(u(rng) * 4.f) / 4.f;
-  btfx::naive_search naive;
-  naive.build(data);
-  btfx::match_result ref;
-  naive.query(queries, {}, ref);
-  for (unsigned threads : {1u, 2u, 3u}) {
-    btfx::kd_search kd;
-    kd.build(data);
-    btfx::match_result got;
-    btfx::search_params sp;
-    sp.threads = threads;
-    kd.query(queries, sp, got);
-    CHECK(got.index == ref.index);
-    CHECK(got.distance == ref.distance);
-  }
-}

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include "../test_support.hpp"
+#include "bonn_bytes.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -19,52 +20,10 @@ using Catch::Matchers::Contains;
 
 namespace {
 
+using namespace btfx_test;
+
 // ---------------------------------------------------------------------------------------------------------
 // A tiny FMF12FCER file built byte by byte, independently of the library's writer.
-
-using bytes = std::vector<std::uint8_t>;
-
-void put_u8(bytes& b, std::uint8_t v) { b.push_back(v); }
-void put_u16(bytes& b, std::uint16_t v) {
-  b.push_back(std::uint8_t(v & 0xff));
-  b.push_back(std::uint8_t(v >> 8));
-}
-void put_u32(bytes& b, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) b.push_back(std::uint8_t((v >> (8 * i)) & 0xff));
-}
-void put_f32(bytes& b, float f) {
-  std::uint32_t u;
-  std::memcpy(&u, &f, 4);
-  put_u32(b, u);
-}
-void put_text(bytes& b, const std::string& s) { b.insert(b.end(), s.begin(), s.end()); }
-void put_char80(bytes& b, const std::string& s) {
-  put_text(b, s);
-  b.insert(b.end(), 80 - s.size(), 0);
-}
-void put_sized(bytes& b, const std::string& s) {
-  put_u32(b, std::uint32_t(s.size()));
-  put_text(b, s);
-}
-void set_u32(bytes& b, std::size_t at, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) b[at + std::size_t(i)] = std::uint8_t((v >> (8 * i)) & 0xff);
-}
-
-/// Known values of the tiny file: 3 channels, 2 symmetric directions, 3×2 texels, K = 2.
-struct tiny {
-  static constexpr int channels = 3, width = 3, height = 2, k = 2;
-  static constexpr int dirs = 2, rows = channels * dirs * dirs, cols = width * height;
-  // (θ, φ) radians; exactly representable, so double(float) round-trips.
-  static constexpr float theta[dirs] = {0.0f, 0.5f}, phi[dirs] = {0.0f, -1.25f};
-  static float u(int r, int c) { return c == 0 ? 0.25f * float(r + 1) : -0.125f * float(r); }
-  static float sxv(int t, int c) { return c == 0 ? float(t + 1) : 0.5f * float(t) - 1.0f; }
-  static constexpr float sigma[k] = {4.0f, 2.0f};
-  static constexpr float rotation[9] = {1, 0, 0, 0, 0, -1, 0, 1, 0};
-  // Meta size: size 4 + version 4 + 3·80 + ppmm 4 + rgb 12 + cosine 4 + (4 + 4 "<x/>") + count 4 + 3·(4 + 1).
-  static constexpr std::uint32_t meta_size = 4 + 4 + 240 + 4 + 12 + 4 + 8 + 4 + 15;  // 295
-  static constexpr std::size_t sig_len = 10;
-  static constexpr std::size_t views_at = sig_len + meta_size;  // the view count field
-};
 
 /// Variations of the tiny file for the failure cases.
 struct tiny_spec {
@@ -78,29 +37,7 @@ struct tiny_spec {
 
 bytes build_tiny(const tiny_spec& s = {}) {
   bytes b;
-  put_text(b, s.signature);
-  put_u32(b, tiny::meta_size);
-  put_u32(b, 4);  // version
-  put_char80(b, "gonioreflectometer");
-  put_char80(b, "camera");
-  put_char80(b, "led");
-  put_f32(b, 12.5f);                                      // ppmm
-  put_f32(b, 1.0f), put_f32(b, 0.5f), put_f32(b, 2.0f);  // rgb_scale
-  put_u32(b, 1);                                          // cosine flag
-  put_sized(b, "<x/>");
-  put_u32(b, 3);
-  put_sized(b, "R"), put_sized(b, "G"), put_sized(b, "B");
-  put_u32(b, tiny::dirs);  // views
-  for (int v = 0; v < tiny::dirs; ++v) {
-    put_f32(b, tiny::theta[v]), put_f32(b, tiny::phi[v]);
-    put_u32(b, std::uint32_t(s.lights));
-    for (std::size_t l = 0; l < s.lights; ++l) put_f32(b, tiny::theta[l]), put_f32(b, tiny::phi[l]);
-  }
-  put_u32(b, tiny::width), put_u32(b, tiny::height);
-  if (s.signature.back() == 'R') {
-    put_u32(b, 1);
-    for (float x : tiny::rotation) put_f32(b, x);
-  }
+  put_tiny_common(b, s.signature, s.lights);
   if (s.signature == "!FMF12FCER") {
     put_u8(b, std::uint8_t(s.header_version));
     put_u32(b, 0);              // dynamic range flag
@@ -130,38 +67,15 @@ btfx::tsvd_btf<float> tiny_btf() {
     for (int c = 0; c < tiny::k; ++c) vs(t, c) = tiny::sxv(t, c);
   btf::vector sigma(tiny::k);
   sigma << tiny::sigma[0], tiny::sigma[1];
-  std::vector<btfx::direction> dirs;
-  for (int i = 0; i < tiny::dirs; ++i) dirs.push_back({double(tiny::theta[i]), double(tiny::phi[i])});
-  btfx::btf_metadata m;
-  m.measurement_setup = "gonioreflectometer";
-  m.image_sensor = "camera";
-  m.light_source = "led";
-  m.ppmm = 12.5f;
-  m.rgb_scale = {1.0f, 0.5f, 2.0f};
-  m.cosine_included = true;
-  m.xml = "<x/>";
-  m.channel_names = {"R", "G", "B"};
-  std::array<float, 9> rot;
-  std::copy(std::begin(tiny::rotation), std::end(tiny::rotation), rot.begin());
-  m.rotations = {rot};
+  btfx::btf_metadata m = tiny_metadata();
   m.height_map_width = 2;
   m.height_map_height = 1;
   m.height_map = {1.0f, -2.0f};
-  return btf(u, sigma, vs, btfx::angular_sampling::symmetric("tiny", dirs), tiny::width, tiny::height, 3, m);
+  return btf(u, sigma, vs, tiny_sampling(), tiny::width, tiny::height, 3, m);
 }
 
-/// Decodes and expects a btfx::error of `code` whose message contains every one of `parts`.
 void expect_error(const bytes& b, btfx::errc code, std::initializer_list<const char*> parts) {
-  try {
-    (void)btfx::decode_fmf<float>(b.data(), b.size(), {}, "sample.btf");
-    FAIL("decoding did not throw");
-  } catch (const btfx::error& e) {
-    CAPTURE(e.what());
-    CHECK(e.code() == code);
-    CHECK_THAT(e.what(), Contains("sample.btf: field '"));
-    CHECK_THAT(e.what(), Contains(" at byte "));
-    for (const char* p : parts) CHECK_THAT(e.what(), Contains(p));
-  }
+  expect_layout_error([&] { (void)btfx::decode_fmf<float>(b.data(), b.size(), {}, "sample.btf"); }, code, parts);
 }
 
 template <class Real>
@@ -199,10 +113,6 @@ void check_close(const MA& a, const MB& b, int size) {
     }
 }
 
-bytes slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return bytes(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
 bool exists(const std::string& path) { return ::access(path.c_str(), F_OK) == 0; }
 
 }  // namespace

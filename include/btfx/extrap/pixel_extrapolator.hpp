@@ -4,7 +4,7 @@
 
 #include <btfx/btf/topview.hpp>
 #include <btfx/btf/tsvd_btf.hpp>
-#include <btfx/extrap/kd_search.hpp>
+#include <btfx/extrap/default_search.hpp>
 #include <btfx/extrap/search.hpp>
 #include <btfx/features/colour.hpp>
 #include <btfx/features/features.hpp>
@@ -53,8 +53,8 @@ typename tsvd_btf<Real>::matrix copy_eigen_texture_rows(const typename tsvd_btf<
 /// (Eq. 6), where C are the constraint vectors of `Features` over the sample's topview images and the
 /// histogram-aligned scans.
 /// \tparam Features e.g. `features<surface_descriptor, colour>` (the order of Eq. 5)
-/// \tparam Search a SearchPolicy, e.g. `kd_search`
-template <class Features = features<surface_descriptor, colour>, class Search = kd_search>
+/// \tparam Search a SearchPolicy; `default_search` picks an exact one by dimension
+template <class Features = features<surface_descriptor, colour>, class Search = default_search>
 class pixel_extrapolator {
   static_assert(is_search_policy_v<Search>,
                 "btfx: the Search type is not a SearchPolicy: it needs `void build(const constraint_matrix&)` and "

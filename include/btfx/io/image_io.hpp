@@ -1,10 +1,12 @@
 #pragma once
 /// \file
-/// \brief Module header `btfx/io/image_io` (CMake target btfx::image_io): PNG, binary PGM/PPM and PFM files.
+/// \brief Module header `btfx/io/image_io` (CMake target btfx::image_io): PNG, JPEG (read), binary PGM/PPM, PFM and image folders.
 ///
 /// Images in memory hold linear values; integer files map v ↔ v / maxval, and `write_png_srgb8` is the one
 /// display-encoded writer (for renderings). Every writer is atomic (`btfx::atomic_file`).
 #include <btfx/io/image_file.hpp>
+#include <btfx/io/image_folder.hpp>
+#include <btfx/io/jpeg.hpp>
 #include <btfx/io/pfm.hpp>
 #include <btfx/io/png.hpp>
 #include <btfx/io/pnm.hpp>

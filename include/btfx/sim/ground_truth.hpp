@@ -30,23 +30,31 @@ struct ground_truth {
   topview_selection topview;
 };
 
+/// Selects the effects a scene declares (`Scene::effects`) in `simulate_ground_truth`.
+struct scene_shading {};
+
 /// \brief Measures a scene on a virtual dome and "scans" it at the sample's topview directions.
-template <class Shading = default_shading, class Real = float, class Scene>
+/// \tparam ShadingChoice `scene_shading` (the scene's own effect list) or a `shading<...>`.
+/// Both maps carry the halo the effects need, so the cut-out is shaded exactly as inside the whole.
+template <class ShadingChoice = scene_shading, class Real = float, class Scene>
 ground_truth<Real> simulate_ground_truth(const Scene& scene, const ground_truth_params& p) {
+  using Shading = std::conditional_t<std::is_same_v<ShadingChoice, scene_shading>, scene_effects_t<Scene>, ShadingChoice>;
+  const effect_params ep = scene_effect_params(scene);
+  const index_t halo = Shading::halo(ep);
   if (p.size < 1 || p.sample_size < 1 || p.sample_x < 0 || p.sample_y < 0 || p.sample_x + p.sample_size > p.size ||
       p.sample_y + p.sample_size > p.size)
-    detail::fail(errc::invalid_argument, "simulate: the ", p.sample_size, "² cut-out at (", p.sample_x, ", ", p.sample_y,
+    btfx::detail::fail(errc::invalid_argument, "simulate: the ", p.sample_size, "² cut-out at (", p.sample_x, ", ", p.sample_y,
                  ") must lie inside the ", p.size, "² material");
   ground_truth<Real> g;
   g.topview = find_topview(p.sampling, p.topview_theta_deg);
   btf_metadata meta;
   meta.measurement_setup = "btfx dome simulator";
   meta.light_source = Scene::name();
-  const surface_map whole = surface_map::of(scene, 0, 0, p.size, p.size, p.threads);
-  const dome_simulator<Shading> dome(whole, p.sampling, p.threads);
+  const surface_map whole = surface_map::of(scene, 0, 0, p.size, p.size, p.threads, halo);
+  const dome_simulator<Shading> dome(whole, p.sampling, p.threads, ep);
   g.reference = make_tsvd_btf<Real>(randomized_svd::compress(dome, p.compression), p.sampling, p.size, p.size, 3, meta);
-  const surface_map cut = surface_map::of(scene, p.sample_x, p.sample_y, p.sample_size, p.sample_size, p.threads);
-  const dome_simulator<Shading> cut_dome(cut, p.sampling, p.threads);
+  const surface_map cut = surface_map::of(scene, p.sample_x, p.sample_y, p.sample_size, p.sample_size, p.threads, halo);
+  const dome_simulator<Shading> cut_dome(cut, p.sampling, p.threads, ep);
   g.sample = make_tsvd_btf<Real>(randomized_svd::compress(cut_dome, p.compression), p.sampling, p.sample_size,
                                  p.sample_size, 3, meta);
   const direction view = p.sampling.views[size_t(g.topview.view)];

@@ -3,6 +3,8 @@
 /// \brief Scene `leather`: grain cells (Worley) separated by darker creases, with slow colour variation.
 
 #include <btfx/sim/noise.hpp>
+#include <btfx/sim/self_shadowing.hpp>
+#include <btfx/sim/shading.hpp>
 #include <btfx/sim/surface_point.hpp>
 
 #include <algorithm>
@@ -11,13 +13,19 @@
 BTFX_BEGIN_NAMESPACE
 namespace sim {
 
-/// Procedural leather; `grain` is the cell size in texels.
+/// Procedural leather; `grain` is the cell size in texels. Shallow creases: they shadow a little at grazing light.
 struct leather {
   std::uint64_t seed = 1;
   double grain = 6.0;
   double relief = 2.5;  ///< crease depth in texels
 
+  using effects = shading<lambert, ggx_specular, self_shadowing>;
   static std::string name() { return "leather"; }
+  effect_params effect_settings() const noexcept {
+    effect_params p;
+    p.march_reach = 12;  // the relief is ≤ 3 texels: at θ_i = 75° a shadow is at most ~11 texels long
+    return p;
+  }
 
   surface_point at(double x, double y) const noexcept {
     const worley_result w = worley(seed, x / grain, y / grain);

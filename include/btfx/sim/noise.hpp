@@ -18,6 +18,12 @@ inline double lattice(std::uint64_t seed, long long ix, long long iy) noexcept {
 
 inline double smootherstep(double t) noexcept { return t * t * t * (t * (6 * t - 15) + 10); }
 
+/// Hermite step from 0 at `e0` to 1 at `e1`, clamped.
+inline double smoothstep(double e0, double e1, double x) noexcept {
+  const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
+  return t * t * (3 - 2 * t);
+}
+
 /// Value noise in [0, 1) with C² interpolation, lattice spacing 1.
 inline double value_noise(std::uint64_t seed, double x, double y) noexcept {
   const double fx = std::floor(x), fy = std::floor(y);

@@ -7,6 +7,8 @@
 #include <nanoflann.hpp>
 
 #include <cstdint>
+#include <utility>
+#include <vector>
 
 BTFX_BEGIN_NAMESPACE
 namespace detail {
@@ -30,6 +32,13 @@ inline nanoflann::KDTreeSingleIndexAdaptorParams kd_tree_params(std::size_t leaf
 template <class ResultSet>
 void find_neighbours(const kd_tree& tree, ResultSet& rs, const float* query, float eps) {
   tree.findNeighbors(rs, query, nanoflann::SearchParams(32, eps, false));
+}
+
+/// All points with squared distance < r2 (unsorted), into a reused vector.
+inline void radius_search(const kd_tree& tree, const float* query, float r2,
+                          std::vector<std::pair<std::uint32_t, float>>& out) {
+  out.clear();
+  tree.radiusSearch(query, r2, out, nanoflann::SearchParams(32, 0.f, false));
 }
 
 }  // namespace detail
