@@ -56,7 +56,13 @@ void write_preview(const btfx::image<float>& img, const std::string& path, doubl
   const size_t at = std::min(lum.size() - 1, size_t(0.99 * double(lum.size())));
   std::nth_element(lum.begin(), lum.begin() + std::ptrdiff_t(at), lum.end());
   const double p99 = lum.empty() ? 1.0 : double(lum[at]);
-  btfx::write_png_srgb8(img, path, p99 > 1e-12 ? white / p99 : 1.0);
+  // Small BTFs are enlarged by whole texels (nearest), so a 128² result is not a thumbnail.
+  const index_t scale = std::max<index_t>(1, 384 / std::max<index_t>(1, std::min(img.width(), img.height())));
+  btfx::image<float> big(img.width() * scale, img.height() * scale, img.channels());
+  for (index_t y = 0; y < big.height(); ++y)
+    for (index_t x = 0; x < big.width(); ++x)
+      for (index_t c = 0; c < img.channels(); ++c) big(x, y, c) = img(x / scale, y / scale, c);
+  btfx::write_png_srgb8(big, path, p99 > 1e-12 ? white / p99 : 1.0);
 }
 
 }  // namespace cli

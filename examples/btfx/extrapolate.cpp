@@ -8,7 +8,9 @@ namespace cli {
 
 int extrapolate(const std::vector<std::string>& argv) {
   const auto start = std::chrono::steady_clock::now();
-  const args a(argv, {"sample", "radius", "ws", "wc", "out", "report", "threads", "search", "seed", "format", "precision"}, {}, {"scans"});
+  const args a(argv, {"sample", "radius", "ws", "wc", "out", "report", "threads", "search", "seed", "format", "precision",
+                      "eps", "pca-components", "pca-candidates"},
+               {}, {"scans"});
   const std::string sample_path = a.required("sample"), out = a.required("out");
   if (!a.has("scans")) btfx::detail::fail(btfx::errc::invalid_argument, "missing --scans A B C D (0°, 90°, 180°, 270°)");
   btfx::extrapolation_params p;
@@ -27,7 +29,12 @@ int extrapolate(const std::vector<std::string>& argv) {
   // The search policy is a compile-time choice; the CLI instantiates the ones it offers. A TSVD sample runs
   // the whole pipeline; a DFMF sample is matched on its decoded topview images and every channel copies
   // the same texel's eigen-texture rows (Sec. 3.3).
-  const std::string search = a.get("search", "kd");
+  const std::string search = a.get("search", "default");
+  p.search.eps = a.real("eps", 0.0);
+  if (p.search.eps < 0) btfx::detail::fail(btfx::errc::invalid_argument, "--eps must be ≥ 0, got ", p.search.eps);
+  btfx::pca_params pca;
+  pca.components = a.integer("pca-components", 16, 1, 4096);
+  pca.candidates = a.integer("pca-candidates", 16, 1, 4096);
   btfx::match_report r;
   btfx::topview_selection topview;
   any_btf result;
@@ -55,15 +62,22 @@ int extrapolate(const std::vector<std::string>& argv) {
     r.stage_seconds.emplace_back("copy", std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count());
   };
   using default_features = btfx::features<btfx::surface_descriptor, btfx::colour>;
-  if (search == "kd") {
+  if (search == "default") {
+    extrapolate_with(btfx::pixel_extrapolator<default_features, btfx::default_search>());
+  } else if (search == "kd") {
     extrapolate_with(btfx::pixel_extrapolator<default_features, btfx::kd_search>());
+  } else if (search == "brute") {
+    extrapolate_with(btfx::pixel_extrapolator<default_features, btfx::brute_force_search>());
+  } else if (search == "pca" || search == "pca-exact") {
+    pca.exact = search == "pca-exact";
+    extrapolate_with(btfx::pixel_extrapolator<default_features, btfx::pca_search>(btfx::pca_search(pca)));
   } else if (search == "naive") {
     extrapolate_with(btfx::pixel_extrapolator<default_features, btfx::naive_search>());
   } else if (search == "random") {
     const btfx::random_search baseline(std::uint64_t(a.integer("seed", 1, 0, 1ll << 62)));
     extrapolate_with(btfx::pixel_extrapolator<default_features, btfx::random_search>(baseline));
   } else {
-    btfx::detail::fail(btfx::errc::invalid_argument, "--search must be kd, naive or random, got '", search, "'");
+    btfx::detail::fail(btfx::errc::invalid_argument, "--search must be default, kd, brute, pca, pca-exact, naive or random, got '", search, "'");
   }
   const index_t out_w = result.kind == "fmf" ? result.tsvd.width() : result.dfmf.width();
   const index_t out_h = result.kind == "fmf" ? result.tsvd.height() : result.dfmf.height();
@@ -109,7 +123,7 @@ int extrapolate(const std::vector<std::string>& argv) {
 }
 
 namespace {
-const command_registrar extrapolate_registrar{{"extrapolate", "--sample S.btf --scans A B C D [--radius R] [--ws W] [--wc W] [--search kd|naive|random] --out OUT.btf [--format fmf|dfmf] [--precision f16|f32|f64] [--report R.json]", &extrapolate}};
+const command_registrar extrapolate_registrar{{"extrapolate", "--sample S.btf --scans A B C D [--radius R] [--ws W] [--wc W] [--search default|kd|brute|pca|pca-exact|naive|random] [--eps E] [--pca-components P] [--pca-candidates C] --out OUT.btf [--format fmf|dfmf] [--precision f16|f32|f64] [--report R.json]", &extrapolate}};
 }  // namespace
 
 }  // namespace cli

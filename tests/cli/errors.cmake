@@ -2,7 +2,7 @@
 # and no input file touched.
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
-include(${CMAKE_CURRENT_LIST_DIR}/expect.cmake)
+include(${CMAKE_CURRENT_LIST_DIR}/common.cmake)
 
 file(WRITE ${WORK}/garbage.btf "this is not a btf file at all, just some bytes to be rejected by the reader")
 file(SHA256 ${WORK}/garbage.btf before)

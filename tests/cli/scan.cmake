@@ -8,20 +8,12 @@ file(WRITE ${WORK}/busy/dll.conf "test\n")
 file(WRITE ${WORK}/busy/test.conf "read-status-code \"SANE_STATUS_DEVICE_BUSY\"\n")
 set(ENV{SANE_CONFIG_DIR} ${WORK}/sane)
 
-function(run)
-  execute_process(COMMAND ${BTFX} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err
-                  INPUT_FILE ${WORK}/enter)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "btfx ${ARGN} failed (${rc}):\n${out}\n${err}")
-  endif()
-  message(STATUS "${out}")
-endfunction()
-include(${CMAKE_CURRENT_LIST_DIR}/expect.cmake)
+include(${CMAKE_CURRENT_LIST_DIR}/common.cmake)
 set(BTFX_STDIN ${WORK}/enter)
 
 file(WRITE ${WORK}/enter "\n\n\n\n")  # the user presses Enter after turning the sample
-run(scan --device test:0 --orientation 90 --dpi 50 --area 0,0,20,20 --out ${WORK}/one.png)
-run(scan-set --device test:0 --dpi 50 --area 0,0,20,20 --out ${WORK}/set)
+btfx(scan --device test:0 --orientation 90 --dpi 50 --area 0,0,20,20 --out ${WORK}/one.png)
+btfx(scan-set --device test:0 --dpi 50 --area 0,0,20,20 --out ${WORK}/set)
 foreach(f scan_000.png scan_090.png scan_180.png scan_270.png scan_set.json)
   if(NOT EXISTS ${WORK}/set/${f})
     message(FATAL_ERROR "scan-set did not write ${f}")
@@ -40,8 +32,8 @@ if(NOT ihdr STREQUAL "10")
   message(FATAL_ERROR "scan_000.png is not 16-bit (bit depth byte ${ihdr})")
 endif()
 # The set feeds straight into btfx extrapolate.
-run(simulate --size 16 --sampling coarse --out ${WORK}/sim)
-run(extrapolate --sample ${WORK}/sim/sample.btf --scans ${WORK}/set/scan_000.png ${WORK}/set/scan_090.png
+btfx(simulate --size 16 --sampling coarse --out ${WORK}/sim)
+btfx(extrapolate --sample ${WORK}/sim/sample.btf --scans ${WORK}/set/scan_000.png ${WORK}/set/scan_090.png
     ${WORK}/set/scan_180.png ${WORK}/set/scan_270.png --out ${WORK}/extrapolated.btf)
 
 # Without Enter on stdin the scan set stops cleanly.

@@ -1,0 +1,37 @@
+# Shared by the CLI test scripts: run btfx (the program in BTFX) and require success, or expect a clean
+# failure with a one-line message. Standard input comes from BTFX_STDIN when the caller sets it.
+macro(_btfx_stdin)
+  set(input)
+  if(DEFINED BTFX_STDIN)
+    set(input INPUT_FILE ${BTFX_STDIN})
+  endif()
+endmacro()
+
+# btfx(ARGS...): runs btfx, fails the test on a non-zero exit, leaves stdout in `out`.
+function(btfx)
+  _btfx_stdin()
+  execute_process(COMMAND ${BTFX} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err ${input})
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "btfx ${ARGN} failed (${rc}):\n${out}\n${err}")
+  endif()
+  set(out "${out}" PARENT_SCOPE)
+  message(STATUS "btfx ${ARGN}\n${out}")
+endfunction()
+
+# expect_failure(PATTERN ARGS...): btfx must exit non-zero with one stderr line matching PATTERN.
+function(expect_failure pattern)
+  _btfx_stdin()
+  execute_process(COMMAND ${BTFX} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err ${input})
+  if(rc EQUAL 0 OR NOT rc MATCHES "^[0-9]+$")
+    message(FATAL_ERROR "btfx ${ARGN}: expected a clean failure, got '${rc}'\n${out}\n${err}")
+  endif()
+  if(NOT err MATCHES "${pattern}")
+    message(FATAL_ERROR "btfx ${ARGN}: stderr does not match '${pattern}':\n${err}")
+  endif()
+  string(REGEX MATCHALL "\n" lines "${err}")
+  list(LENGTH lines n)
+  if(NOT n EQUAL 1)
+    message(FATAL_ERROR "btfx ${ARGN}: expected exactly one line on stderr:\n${err}")
+  endif()
+  message(STATUS "ok (${rc}): ${err}")
+endfunction()
