@@ -68,7 +68,8 @@ add_library(btfx_warnings INTERFACE)
 target_compile_options(btfx_warnings INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wconversion -Wshadow>)
 if(BTFX_WERROR)
-  target_compile_options(btfx_warnings INTERFACE -Werror)
+  # GCC 12 reports a false -Wrestrict inside libstdc++'s std::string in C++20 mode (GCC bug 105651).
+  target_compile_options(btfx_warnings INTERFACE -Werror $<$<CXX_COMPILER_ID:GNU>:-Wno-error=restrict>)
 endif()
 add_library(btfx_native INTERFACE)
 if(BTFX_NATIVE)

@@ -5,6 +5,7 @@
 #include <btfx/btf/column_source.hpp>
 #include <btfx/btf/decoded_error.hpp>
 #include <btfx/btf/dfmf_btf.hpp>
+#include <btfx/btf/evaluator.hpp>
 #include <btfx/btf/exact_svd.hpp>
 #include <btfx/btf/metadata.hpp>
 #include <btfx/btf/randomized_svd.hpp>
