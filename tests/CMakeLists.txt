@@ -78,3 +78,16 @@ endforeach()
 add_test(NAME compile_fail.concept_messages
          COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} "-DFLAGS=${_btfx_cf_flags}"
                  -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/compile_fail -P ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/run.cmake)
+
+# Examples, smoke-run: each teaching example (examples/, docs/examples.md) runs on small data and checks its output.
+if(TARGET btfx_cli AND TARGET example_extrapolate_minimal)
+  foreach(_example extrapolate_minimal renderer_integration)  # these run on `btfx simulate` output
+    add_test(NAME example.${_example}
+             COMMAND ${CMAKE_COMMAND} -DBTFX=$<TARGET_FILE:btfx_cli> -DEXAMPLE=$<TARGET_FILE:example_${_example}>
+                     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/example_${_example}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/examples/${_example}.cmake)
+  endforeach()
+  foreach(_example custom_scan_device custom_feature custom_search simulate_scene)  # these check themselves
+    add_test(NAME example.${_example} COMMAND example_${_example})
+  endforeach()
+endif()

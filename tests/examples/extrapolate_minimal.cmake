@@ -1,0 +1,18 @@
+# Smoke test of examples/extrapolate_minimal: simulate with the btfx program, extrapolate with the example,
+# and check that the output exists and that `btfx error` against the reference is below 50 %.
+include(${CMAKE_CURRENT_LIST_DIR}/common.cmake)
+example_simulate(${BTFX} ${WORK})
+set(scans ${WORK}/scan_000.png ${WORK}/scan_090.png ${WORK}/scan_180.png ${WORK}/scan_270.png)
+example_run(_out ${EXAMPLE} ${WORK}/sample.btf ${scans} ${WORK}/extrapolated.btf)
+if(NOT EXISTS ${WORK}/extrapolated.btf)
+  message(FATAL_ERROR "extrapolate_minimal wrote no ${WORK}/extrapolated.btf")
+endif()
+example_run(report ${BTFX} error ${WORK}/reference.btf ${WORK}/extrapolated.btf)
+if(NOT report MATCHES "relative_error_percent: ([0-9.eE+-]+)")
+  message(FATAL_ERROR "no relative_error_percent in:\n${report}")
+endif()
+set(e ${CMAKE_MATCH_1})
+if(NOT e LESS 50)
+  message(FATAL_ERROR "extrapolate_minimal: relative error ${e} % is not below 50 %")
+endif()
+message(STATUS "extrapolate_minimal: relative error ${e} %")
