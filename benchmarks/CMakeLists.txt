@@ -1,6 +1,6 @@
 # Catch2 v2 benchmarks. Debian's Catch2WithMain was built without benchmarking, so the benchmarks have
 # their own main and every file sees CATCH_CONFIG_ENABLE_BENCHMARKING.
 find_package(Catch2 REQUIRED)
-add_executable(btfx_benchmarks main.cpp median_listener.cpp compression.cpp extrapolation.cpp search.cpp simulation.cpp)
+add_executable(btfx_benchmarks main.cpp median_listener.cpp compression.cpp eval.cpp extrapolation.cpp search.cpp simulation.cpp)
 target_compile_definitions(btfx_benchmarks PRIVATE CATCH_CONFIG_ENABLE_BENCHMARKING)
 target_link_libraries(btfx_benchmarks PRIVATE btfx::image_io Catch2::Catch2 btfx_warnings btfx_native)

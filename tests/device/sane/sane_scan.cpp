@@ -192,6 +192,11 @@ TEST_CASE("non-blocking reads give the blocking image or a device error, never a
       s.set("read-delay", select);
       same_or_nonblocking_error(s, small_request(16), plain);
     }
-  // A blocking client with the backend's option on gets the image.
-  CHECK(scan_on("net:127.0.0.1:test:0", {{"non-blocking", true}}, small_request(16), "Color").samples == plain.samples);
+  // A blocking client with the backend's option on: through saned this mostly gives the image, but
+  // sane-backends 1.2.1 sometimes answers status -1 (seen under ASan timing); never a wrong image.
+  btfx::sane_scanner blocking = open_test_scanner("net:127.0.0.1:test:0", {});
+  blocking.set("mode", "Color");
+  blocking.set("depth", 16);
+  blocking.set("non-blocking", true);
+  same_or_nonblocking_error(blocking, small_request(16), plain);
 }

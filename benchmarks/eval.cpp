@@ -1,0 +1,60 @@
+// Renderer-facing evaluation at k = 100, one thread: coherent access (a plane rendered row by row under one
+// light and view) and random access (random texels and directions). Throughput = samples / median time.
+#include <btfx/btfx.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <random>
+#include <vector>
+
+namespace {
+using btfx::index_t;
+
+btfx::tsvd_btf<float> random_btf(index_t size, index_t k) {
+  const auto smp = btfx::angular_sampling::dome1();
+  std::mt19937 rng(1);
+  std::normal_distribution<float> n(0.f, 1.f);
+  btfx::tsvd_btf<float>::matrix u(3 * smp.light_count() * smp.view_count(), k), vs(size * size, k);
+  for (index_t i = 0; i < u.size(); ++i) u.data()[i] = n(rng);
+  for (index_t i = 0; i < vs.size(); ++i) vs.data()[i] = n(rng);
+  return btfx::tsvd_btf<float>(u, btfx::tsvd_btf<float>::vector::Ones(k), vs, smp, size, size);
+}
+
+template <class Evaluator>
+float render_plane(const Evaluator& ev, index_t size, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) {
+  float sum = 0;
+  for (index_t y = 0; y < size; ++y)
+    for (index_t x = 0; x < size; ++x) sum += ev.eval((double(x) + 0.3) / double(size), (double(y) + 0.6) / double(size), wi, wo).sum();
+  return sum;
+}
+}  // namespace
+
+TEST_CASE("eval throughput, k = 100, Dome I sampling, 256² texels, one thread", "[eval]") {
+  const auto btf = random_btf(256, 100);
+  const index_t n = 256 * 256;
+  const Eigen::Vector3d wi = btfx::direction::from_degrees(40, 30).vector(), wo = btfx::direction::from_degrees(20, 200).vector();
+  const btfx::btf_evaluator<float, btfx::nearest_direction, btfx::nearest_texel> nn(btf);
+  const btfx::btf_evaluator<float, btfx::nearest_direction, btfx::bilinear_texels> nb(btf);
+  const btfx::btf_evaluator<float, btfx::knn_directions<3>, btfx::bilinear_texels> kb(btf);
+  BENCHMARK("coherent 65536 samples: nearest direction, nearest texel") { return render_plane(nn, 256, wi, wo); };
+  BENCHMARK("coherent 65536 samples: nearest direction, bilinear") { return render_plane(nb, 256, wi, wo); };
+  BENCHMARK("coherent 65536 samples: 3-nearest directions (9 pairs), bilinear") { return render_plane(kb, 256, wi, wo); };
+
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> u01(0, 1);
+  std::vector<btfx::eval_sample> samples(static_cast<size_t>(n));
+  for (auto& s : samples) {
+    s.u = u01(rng), s.v = u01(rng);
+    s.wi = btfx::direction::from_degrees(80 * u01(rng), 360 * u01(rng)).vector();
+    s.wo = btfx::direction::from_degrees(80 * u01(rng), 360 * u01(rng)).vector();
+  }
+  std::vector<Eigen::Array3f> out(samples.size());
+  BENCHMARK("random 65536 samples: nearest direction, nearest texel") {
+    nn.eval_batch(samples.data(), samples.size(), out.data());
+    return out[0](0);
+  };
+  BENCHMARK("random 65536 samples: 3-nearest directions, bilinear") {
+    kb.eval_batch(samples.data(), samples.size(), out.data());
+    return out[0](0);
+  };
+}
