@@ -66,7 +66,7 @@ TEST_CASE("search R = 0, w_s = 0, w_c = 1 (12 dimensions), 128² -> 512²", "[se
   BENCHMARK("brute_force_search (blocked GEMM)") { return search(bf, w).index[0]; };
   // Baseline: stock nanoflann over an Eigen matrix, float distances, no tie handling.
   BENCHMARK("baseline: nanoflann KDTreeEigenMatrixAdaptor") {
-    using tree_t = nanoflann::KDTreeEigenMatrixAdaptor<btfx::constraint_matrix, -1, nanoflann::metric_L2_Simple, false>;
+    using tree_t = nanoflann::KDTreeEigenMatrixAdaptor<btfx::constraint_matrix, -1, nanoflann::metric_L2_Simple, true>;
     tree_t tree(int(w.sample.cols()), std::cref(w.sample), 16);
     std::vector<index_t> idx(size_t(w.output.rows()));
     btfx::parallel_for(w.output.rows(), 0, [&](index_t b, index_t e) {
