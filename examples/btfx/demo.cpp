@@ -3,7 +3,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <random>
 
 namespace cli {
 
@@ -26,12 +25,11 @@ int demo(const std::vector<std::string>& argv) {
   const auto t2 = std::chrono::steady_clock::now();
 
   const auto e = btfx::relative_error(g.reference, r.btf);
-  // Baseline: every output texel copies a random sample texel.
-  std::mt19937 rng(1);
-  std::uniform_int_distribution<index_t> pick(0, g.sample.texels() - 1);
-  btfx::tsvd_btf<float>::matrix random_rows(g.reference.texels(), g.sample.components());
-  for (index_t j = 0; j < random_rows.rows(); ++j) random_rows.row(j) = g.sample.eigen_textures().row(pick(rng));
-  const auto e_random = btfx::relative_error(g.reference, g.sample.with_eigen_textures(random_rows, g.reference.width(), g.reference.height()));
+  // Baseline: every output texel copies a random sample texel (the random_search policy).
+  const auto e_random = btfx::relative_error(
+      g.reference, btfx::pixel_extrapolator<btfx::features<btfx::surface_descriptor, btfx::colour>, btfx::random_search>()
+                       .run(g.sample, g.scans)
+                       .btf);
 
   // Pictures: reference | extrapolated under three lights, the scans, the sample.
   const btfx::direction view = btfx::direction::from_degrees(0, 0);
