@@ -67,15 +67,10 @@ class brute_force_search {
     // |fl(‖a‖² − 2a·b + ‖b‖²) − exact| ≲ d·u·(‖a‖² + ‖b‖²) per pair; 8× margin.
     const float bound = best + 8.f * float(centred_.cols() + 2) * std::numeric_limits<float>::epsilon() *
                                    (qn + float(max_norm_)) + std::numeric_limits<float>::min();
-    double best_d = std::numeric_limits<double>::max();
-    index_t arg = -1;
+    auto nearest = detail::make_nearest_candidate(*data_, query);
     for (index_t i = 0; i < screen.size(); ++i)
-      if (screen(i) <= bound) {
-        const double d = detail::squared_distance(data_->row(i), query);
-        if (d < best_d) best_d = d, arg = i;  // ascending i: ties keep the lower index
-      }
-    out.index[size_t(j)] = arg;
-    out.distance[size_t(j)] = std::sqrt(best_d);
+      if (screen(i) <= bound) nearest.consider(i);
+    nearest.store(out, j);
   }
 
   index_t query_block_ = 256, data_block_ = 4096;

@@ -41,14 +41,9 @@ class kd_search {
       for (index_t j = b; j < e; ++j) {
         rs.clear();
         detail::find_neighbours(*tree_, rs, q.row(j).data(), float(p.eps));
-        index_t arg = -1;
-        double best = std::numeric_limits<double>::max();
-        for (std::uint32_t i : rs.candidates) {
-          const double d = detail::squared_distance(cloud_.m->row(index_t(i)), q.row(j));
-          if (d < best || (d == best && index_t(i) < arg)) best = d, arg = index_t(i);
-        }
-        out.index[size_t(j)] = arg;
-        out.distance[size_t(j)] = std::sqrt(best);
+        auto nearest = detail::make_nearest_candidate(*cloud_.m, q.row(j));
+        for (std::uint32_t i : rs.candidates) nearest.consider(index_t(i));
+        nearest.store(out, j);
       }
     });
   }

@@ -19,14 +19,9 @@ class naive_search {
     out.distance.assign(size_t(q.rows()), 0.0);
     parallel_for(q.rows(), p.threads, [&](index_t b, index_t e) {
       for (index_t j = b; j < e; ++j) {
-        double best = detail::squared_distance(data_->row(0), q.row(j));
-        index_t arg = 0;
-        for (index_t i = 1; i < data_->rows(); ++i) {
-          const double d = detail::squared_distance(data_->row(i), q.row(j));
-          if (d < best) best = d, arg = i;
-        }
-        out.index[size_t(j)] = arg;
-        out.distance[size_t(j)] = std::sqrt(best);
+        auto nearest = detail::make_nearest_candidate(*data_, q.row(j));
+        for (index_t i = 0; i < data_->rows(); ++i) nearest.consider(i);
+        nearest.store(out, j);
       }
     });
   }

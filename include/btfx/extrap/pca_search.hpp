@@ -74,19 +74,13 @@ class pca_search {
         nanoflann::KNNResultSet<float, std::uint32_t> rs(c);
         rs.init(idx.data(), dist.data());
         detail::find_neighbours(*tree_, rs, reduced.data(), float(sp.eps));
-        double best = std::numeric_limits<double>::max();
-        index_t arg = -1;
-        auto consider = [&](std::uint32_t i) {
-          const double d = detail::squared_distance(data_->row(index_t(i)), q.row(j));
-          if (d < best || (d == best && index_t(i) < arg)) best = d, arg = index_t(i);
-        };
-        for (size_t k = 0; k < rs.size(); ++k) consider(idx[k]);
+        auto nearest = detail::make_nearest_candidate(*data_, q.row(j));
+        for (size_t k = 0; k < rs.size(); ++k) nearest.consider(index_t(idx[k]));
         if (params_.exact) {
-          detail::radius_search(*tree_, reduced.data(), float(best * (1 + 1e-4)) + 1e-30f, within);
-          for (const auto& w : within) consider(w.first);
+          detail::radius_search(*tree_, reduced.data(), float(nearest.squared() * (1 + 1e-4)) + 1e-30f, within);
+          for (const auto& w : within) nearest.consider(index_t(w.first));
         }
-        out.index[size_t(j)] = arg;
-        out.distance[size_t(j)] = std::sqrt(best);
+        nearest.store(out, j);
       }
     });
   }

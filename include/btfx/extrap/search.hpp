@@ -4,7 +4,10 @@
 
 #include <btfx/features/feature_params.hpp>
 
+#include <cmath>
+#include <limits>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 BTFX_BEGIN_NAMESPACE
@@ -51,6 +54,34 @@ double squared_distance(const A& a, const B& b) noexcept {
   }
   return s;
 }
+/// The nearest of the candidates offered, by squared distance in double; ties go to the lower index
+/// whatever order the candidates come in (the rule every exact policy follows).
+template <class Query>
+class nearest_candidate {
+ public:
+  nearest_candidate(const constraint_matrix& data, Query query) noexcept : data_(data), query_(std::move(query)) {}
+  void consider(index_t i) noexcept {
+    const double d = squared_distance(data_.row(i), query_);
+    if (d < best_ || (d == best_ && i < index_)) best_ = d, index_ = i;
+  }
+  double squared() const noexcept { return best_; }
+  /// Stores the winner as match j of `out`.
+  void store(match_result& out, index_t j) const noexcept {
+    out.index[size_t(j)] = index_;
+    out.distance[size_t(j)] = std::sqrt(best_);
+  }
+
+ private:
+  const constraint_matrix& data_;
+  Query query_;  // by value: an Eigen row expression is a view, cheap to copy, and often a temporary
+  double best_ = std::numeric_limits<double>::max();
+  index_t index_ = -1;
+};
+template <class Query>
+nearest_candidate<Query> make_nearest_candidate(const constraint_matrix& data, const Query& query) noexcept {
+  return nearest_candidate<Query>(data, query);  // copies the view, not the data
+}
+
 inline void check_queries(const constraint_matrix& data, const constraint_matrix& queries, const char* who) {
   if (data.rows() < 1) detail::fail(errc::invalid_argument, who, ": no sample constraint vectors to search");
   if (queries.cols() != data.cols())
