@@ -36,7 +36,9 @@ if(TARGET btfx::sane)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/device/sane/with_sane_stack.sh $<TARGET_FILE:btfx_sane_tests>
                    "[sane]~[frame]~[options]~[scan]~[errors]")
   # A hung backend must not hang CI; ctest's kill takes the wrapper's saned with it.
-  set_tests_properties(sane.frame sane.options sane.scan sane.errors sane.other PROPERTIES TIMEOUT 300)
+  # They talk to a real saned with read delays and timeouts: run them alone, not beside the parallel suite
+  # (sane.errors failed once on a machine loaded by two builds).
+  set_tests_properties(sane.frame sane.options sane.scan sane.errors sane.other PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
   # Without a private network namespace the saned instances would share port 6566.
   execute_process(COMMAND unshare --net true RESULT_VARIABLE _btfx_no_netns OUTPUT_QUIET ERROR_QUIET)
   if(NOT _btfx_no_netns EQUAL 0)
