@@ -6,7 +6,8 @@ file(GLOB BTFX_CORE_TESTS CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/btf/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/features/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/extrap/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/device/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/device/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/hard_cases/*.cpp)
 
 # For quick development builds: -DBTFX_TEST_FILTER=<regex> compiles only the matching test files.
 set(BTFX_TEST_FILTER "" CACHE STRING "regex: build only the test sources that match (development)")
@@ -46,22 +47,19 @@ if(TARGET btfx::sane)
   endif()
 endif()
 
-# The command-line program, end to end.
+# The command-line program, end to end: tests/cli/<name>.cmake is the ctest cli.<name>
+# (common.cmake is their shared helper; scan.cmake needs the SANE backend).
 if(TARGET btfx_cli)
-  add_test(NAME cli.round_trip
-           COMMAND ${CMAKE_COMMAND} -DBTFX=$<TARGET_FILE:btfx_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_round_trip
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/round_trip.cmake)
-  if(TARGET btfx::sane)
-    add_test(NAME cli.scan
-             COMMAND ${CMAKE_COMMAND} -DBTFX=$<TARGET_FILE:btfx_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_scan
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scan.cmake)
-  endif()
-  add_test(NAME cli.formats
-           COMMAND ${CMAKE_COMMAND} -DBTFX=$<TARGET_FILE:btfx_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_formats
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/formats.cmake)
-  add_test(NAME cli.errors
-           COMMAND ${CMAKE_COMMAND} -DBTFX=$<TARGET_FILE:btfx_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_errors
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/errors.cmake)
+  file(GLOB _btfx_cli_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cmake)
+  foreach(_script IN LISTS _btfx_cli_scripts)
+    get_filename_component(_name ${_script} NAME_WE)
+    if(_name STREQUAL "common" OR (_name STREQUAL "scan" AND NOT TARGET btfx::sane))
+      continue()
+    endif()
+    add_test(NAME cli.${_name}
+             COMMAND ${CMAKE_COMMAND} -DBTFX=$<TARGET_FILE:btfx_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_${_name}
+                     -P ${_script})
+  endforeach()
 endif()
 
 # A consumer project built against the *installed* tree with find_package(btfx).
