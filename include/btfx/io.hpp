@@ -5,4 +5,5 @@
 /// Image files (PNG, JPEG, PNM, PFM) and image folders (`btfx/io/image_folder.hpp`) need the `btfx::image_io` target and `btfx/io/image_io.hpp`.
 #include <btfx/io/dfmf.hpp>
 #include <btfx/io/fmf.hpp>
+#include <btfx/io/json_reader.hpp>
 #include <btfx/io/report.hpp>
