@@ -4,6 +4,7 @@
 /// DFMF with a colour model other than RGB): both matrices decoded texel block by texel block and compared,
 /// never held whole. Linear pairs use the compressed-domain `relative_error` instead.
 
+#include <btfx/core/finite.hpp>
 #include <btfx/btf/column_source.hpp>
 #include <btfx/btf/dfmf_btf.hpp>
 #include <btfx/btf/relative_error.hpp>
@@ -35,7 +36,7 @@ relative_error_result decoded_relative_error(const RefSource& reference, const T
     const index_t n = std::min(block, cols - c0);
     reference.read_columns(c0, n, a.leftCols(n));
     test.read_columns(c0, n, b.leftCols(n));
-    if (!a.leftCols(n).allFinite() || !b.leftCols(n).allFinite())
+    if (!detail::all_finite(a.leftCols(n)) || !detail::all_finite(b.leftCols(n)))
       detail::fail(errc::invalid_input, "relative_error: texels ", c0, "…", c0 + n - 1, " decode to non-finite values");
     ref2 += a.leftCols(n).squaredNorm();
     diff2 += (a.leftCols(n) - b.leftCols(n)).squaredNorm();

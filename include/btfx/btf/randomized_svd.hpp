@@ -3,6 +3,7 @@
 /// \brief Compression policy `randomized_svd`: Halko–Martinsson–Tropp randomized range finder with power
 /// iterations, streaming over a ColumnSource in 2 + 2q passes.
 
+#include <btfx/core/finite.hpp>
 #include <btfx/btf/column_source.hpp>
 #include <btfx/btf/svd_factors.hpp>
 #include <btfx/core/random.hpp>
@@ -80,7 +81,7 @@ struct randomized_svd {
     for (index_t c0 = 0; c0 < src.cols(); c0 += p.block_columns) {
       const index_t n = std::min(p.block_columns, src.cols() - c0);
       src.read_columns(c0, n, block.leftCols(n));
-      if (!block.leftCols(n).allFinite())
+      if (!detail::all_finite(block.leftCols(n)))
         detail::fail(errc::invalid_input, "randomized_svd: texel columns ", c0, "…", c0 + n - 1,
                      " of the measurement matrix have non-finite values");
       f(c0, n, block.leftCols(n));

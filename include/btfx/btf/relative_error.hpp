@@ -2,6 +2,7 @@
 /// \file
 /// \brief The relative error e of Sec. 4.1, e = 100 · ‖S' − S_rec‖_F / ‖S'‖_F, computed in the compressed domain.
 
+#include <btfx/core/finite.hpp>
 #include <btfx/btf/tsvd_btf.hpp>
 
 #include <Eigen/QR>
@@ -52,8 +53,8 @@ relative_error_result relative_error(const tsvd_btf<Real>& reference, const tsvd
     detail::fail(errc::invalid_argument, "relative_error: layouts differ (reference ", reference.rows(), " rows × ",
                  reference.width(), "x", reference.height(), " texels, test ", test.rows(), " rows × ", test.width(),
                  "x", test.height(), ")");
-  if (!reference.eigen_abrdfs().allFinite() || !reference.eigen_textures().allFinite() ||
-      !test.eigen_abrdfs().allFinite() || !test.eigen_textures().allFinite())
+  if (!detail::all_finite(reference.eigen_abrdfs()) || !detail::all_finite(reference.eigen_textures()) ||
+      !detail::all_finite(test.eigen_abrdfs()) || !detail::all_finite(test.eigen_textures()))
     detail::fail(errc::invalid_input, "relative_error: a BTF factor has non-finite values");
   relative_error_result r;
   const index_t k1 = reference.components(), k2 = test.components();

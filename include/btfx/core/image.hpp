@@ -2,6 +2,7 @@
 /// \file
 /// \brief `image<Real>`: a planar multi-channel image; pixel (x, y) is texel x + width·y, row 0 on top.
 
+#include <btfx/core/finite.hpp>
 #include <btfx/core/config.hpp>
 #include <btfx/core/error.hpp>
 
@@ -42,7 +43,7 @@ class image {
   auto plane(index_t c) const noexcept { return planes_.col(c); }
 
   /// True when every pixel is finite (screen before any ordered comparison).
-  bool all_finite() const noexcept { return planes_.allFinite(); }
+  bool all_finite() const noexcept { return detail::all_finite(planes_); }
 
  private:
   static index_t checked_count(index_t w, index_t h) {

@@ -19,30 +19,52 @@ BTFX_BEGIN_NAMESPACE
 /// tree order. So the result set keeps every candidate within a small relative slack of the best float
 /// distance; they are re-measured in double and the nearest (lowest index on ties) wins. With eps = 0 the
 /// result equals `naive_search` for any thread count.
+///
+/// nanoflann sums squared differences in float, which overflows near 1e19 and loses everything to underflow
+/// near 1e-19. Data whose largest magnitude lies outside [2^-40, 2^40] are indexed as a copy scaled by a
+/// power of two (exact in float) into [1, 2); a query whose scaled values exceed 2^50 is compared with every
+/// sample vector in double instead of through the tree.
 class kd_search {
  public:
   kd_search() = default;
   explicit kd_search(std::size_t leaf_size) : leaf_size_(leaf_size) {}
 
   void build(const constraint_matrix& data) {
-    if (data.rows() < 1) detail::fail(errc::invalid_argument, "kd_search: no sample constraint vectors to index");
-    if (!data.allFinite()) detail::fail(errc::invalid_input, "kd_search: a sample constraint vector is not finite");
-    cloud_.m = &data;
+    detail::check_data(data, "kd_search");
+    data_ = &data;
+    const double peak = double(data.cwiseAbs().maxCoeff());
+    scale_ = peak > max_plain || (peak > 0 && peak < min_plain) ? detail::power_of_two_scale(peak) : 1.0;
+    if (scale_ != 1.0) {
+      scaled_ = (data.cast<double>() * scale_).cast<float>();
+      cloud_.m = &scaled_;
+    } else {
+      scaled_.resize(0, 0);
+      cloud_.m = &data;
+    }
     tree_ = std::make_unique<detail::kd_tree>(int(data.cols()), cloud_, detail::kd_tree_params(leaf_size_));
     tree_->buildIndex();
   }
 
   void query(const constraint_matrix& q, const search_params& p, match_result& out) const {
-    detail::check_queries(*cloud_.m, q, "kd_search");
+    if (!data_) detail::fail(errc::invalid_argument, "kd_search: query() before build()");
+    detail::check_queries(*data_, q, "kd_search");
+    detail::check_search_params(p, "kd_search");
     out.index.assign(size_t(q.rows()), 0);
     out.distance.assign(size_t(q.rows()), 0.0);
     parallel_for(q.rows(), p.threads, [&](index_t b, index_t e) {
       near_ties rs;
+      Eigen::RowVectorXf scaled(q.cols());
       for (index_t j = b; j < e; ++j) {
-        rs.clear();
-        detail::find_neighbours(*tree_, rs, q.row(j).data(), float(p.eps));
-        auto nearest = detail::make_nearest_candidate(*cloud_.m, q.row(j));
-        for (std::uint32_t i : rs.candidates) nearest.consider(index_t(i));
+        auto nearest = detail::make_nearest_candidate(*data_, q.row(j));
+        if (double(q.row(j).cwiseAbs().maxCoeff()) * scale_ > far_limit) {
+          nearest.consider_all();
+        } else {
+          rs.clear();
+          const float* point = q.row(j).data();
+          if (scale_ != 1.0) point = (scaled = (q.row(j).cast<double>() * scale_).cast<float>()).data();
+          detail::find_neighbours(*tree_, rs, point, float(p.eps));
+          for (std::uint32_t i : rs.candidates) nearest.consider(index_t(i));
+        }
         nearest.store(out, j);
       }
     });
@@ -79,7 +101,12 @@ class kd_search {
     std::size_t size() const noexcept { return candidates.size(); }
   };
 
+  static constexpr double max_plain = 1099511627776.0, min_plain = 1.0 / max_plain;  // 2^±40
+  static constexpr double far_limit = 1125899906842624.0;                            // 2^50
   std::size_t leaf_size_ = 16;
+  const constraint_matrix* data_ = nullptr;
+  double scale_ = 1;
+  constraint_matrix scaled_;  ///< the data × scale_, only when scale_ ≠ 1
   detail::constraint_cloud cloud_;
   std::unique_ptr<detail::kd_tree> tree_;
 };

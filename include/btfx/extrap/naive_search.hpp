@@ -14,13 +14,15 @@ class naive_search {
  public:
   void build(const constraint_matrix& data) { data_ = &data; }
   void query(const constraint_matrix& q, const search_params& p, match_result& out) const {
+    if (!data_) detail::fail(errc::invalid_argument, "naive_search: query() before build()");
     detail::check_queries(*data_, q, "naive_search");
+    detail::check_search_params(p, "naive_search");
     out.index.assign(size_t(q.rows()), 0);
     out.distance.assign(size_t(q.rows()), 0.0);
     parallel_for(q.rows(), p.threads, [&](index_t b, index_t e) {
       for (index_t j = b; j < e; ++j) {
         auto nearest = detail::make_nearest_candidate(*data_, q.row(j));
-        for (index_t i = 0; i < data_->rows(); ++i) nearest.consider(i);
+        nearest.consider_all();
         nearest.store(out, j);
       }
     });

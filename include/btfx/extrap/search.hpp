@@ -2,7 +2,10 @@
 /// \file
 /// \brief The SearchPolicy concept behind Eq. 6, its params and its result (index and distance per query).
 
+#include <btfx/core/finite.hpp>
 #include <btfx/features/feature_params.hpp>
+
+#include <Eigen/Core>
 
 #include <cmath>
 #include <limits>
@@ -64,6 +67,10 @@ class nearest_candidate {
     const double d = squared_distance(data_.row(i), query_);
     if (d < best_ || (d == best_ && i < index_)) best_ = d, index_ = i;
   }
+  /// Every sample vector: the direct scan of `naive_search`, and the fallback of the others.
+  void consider_all() noexcept {
+    for (index_t i = 0; i < data_.rows(); ++i) consider(i);
+  }
   double squared() const noexcept { return best_; }
   /// Stores the winner as match j of `out`.
   void store(match_result& out, index_t j) const noexcept {
@@ -82,13 +89,28 @@ nearest_candidate<Query> make_nearest_candidate(const constraint_matrix& data, c
   return nearest_candidate<Query>(data, query);  // copies the view, not the data
 }
 
-inline void check_queries(const constraint_matrix& data, const constraint_matrix& queries, const char* who) {
+/// The sample's constraint vectors: at least one, of at least one dimension, all finite.
+inline void check_data(const constraint_matrix& data, const char* who) {
   if (data.rows() < 1) detail::fail(errc::invalid_argument, who, ": no sample constraint vectors to search");
+  if (data.cols() < 1) detail::fail(errc::invalid_argument, who, ": the constraint vectors have no dimensions");
+  if (!all_finite(data))
+    detail::fail(errc::invalid_input, who, ": a sample constraint vector is not finite (NaN or Inf in the features)");
+}
+inline void check_queries(const constraint_matrix& data, const constraint_matrix& queries, const char* who) {
+  check_data(data, who);
   if (queries.cols() != data.cols())
     detail::fail(errc::invalid_argument, who, ": queries have ", queries.cols(), " dimensions, the sample ", data.cols());
-  if (!data.allFinite() || !queries.allFinite())
-    detail::fail(errc::invalid_input, who, ": a constraint vector is not finite");
+  for (index_t j = 0; j < queries.rows(); ++j)
+    if (!all_finite(queries.row(j)))
+      detail::fail(errc::invalid_input, who, ": query constraint vector ", j, " is not finite (NaN or Inf in the scans)");
 }
+/// eps must lie in [0, 1e30] (it becomes a float factor of distances inside nanoflann).
+inline void check_search_params(const search_params& p, const char* who) {
+  if (!std::isfinite(p.eps) || p.eps < 0 || p.eps > 1e30)
+    detail::fail(errc::invalid_argument, who, ": eps = ", p.eps, " must be a number in [0, 1e30]");
+}
+/// The power of two that brings `peak` (> 0, finite) into [1, 2): scaling by it is exact in float.
+inline double power_of_two_scale(double peak) noexcept { return peak > 0 ? std::ldexp(1.0, -std::ilogb(peak)) : 1.0; }
 }  // namespace detail
 
 BTFX_END_NAMESPACE

@@ -28,19 +28,23 @@ inline std::string lower_extension(const std::string& path) {
 }
 }  // namespace detail
 
+/// \brief Decodes a PNG, binary PGM/PPM (P5/P6) or PFM file held in memory, recognised by its content.
+/// Integer samples v become v / maxval (linear); row 0 is the top row. `name` names the bytes in errors.
+/// \throws btfx::error `errc::format` if the content is not one of these formats or is truncated or corrupt.
+inline image<float> decode_image(const std::vector<unsigned char>& bytes, const std::string& name) {
+  if (bytes.size() >= 4 && bytes[0] == 0x89 && bytes[1] == 'P' && bytes[2] == 'N' && bytes[3] == 'G')
+    return detail::decode_png(bytes, name);
+  if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == 'F' || bytes[1] == 'f')) return detail::decode_pfm(bytes, name);
+  if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '7') return detail::decode_pnm(bytes, name);
+  detail::fail(errc::format, "'", name, "': not a PNG, binary PGM/PPM (P5/P6) or PFM file",
+               bytes.empty() ? " (the file is empty)" : "", "; read_image recognises files by their content");
+}
+
 /// \brief Reads a PNG, binary PGM/PPM (P5/P6) or PFM file, recognised by its content (not its extension).
 /// Integer samples v become v / maxval (linear); row 0 is the top row.
 /// \throws btfx::error `errc::io` if the file cannot be read, `errc::format` if the content is not one of these
 /// formats or is truncated or corrupt.
-inline image<float> read_image(const std::string& path) {
-  const std::vector<unsigned char> bytes = detail::read_file_bytes(path);
-  if (bytes.size() >= 4 && bytes[0] == 0x89 && bytes[1] == 'P' && bytes[2] == 'N' && bytes[3] == 'G')
-    return detail::decode_png(bytes, path);
-  if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == 'F' || bytes[1] == 'f')) return detail::decode_pfm(bytes, path);
-  if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '7') return detail::decode_pnm(bytes, path);
-  detail::fail(errc::format, "'", path, "': not a PNG, binary PGM/PPM (P5/P6) or PFM file",
-               bytes.empty() ? " (the file is empty)" : "", "; read_image recognises files by their content");
-}
+inline image<float> read_image(const std::string& path) { return decode_image(detail::read_file_bytes(path), path); }
 
 /// \brief Writes `img` in the format its extension names (case-insensitive): `.png` (1–4 channels), `.pgm`
 /// (1 channel), `.ppm` (3 channels), `.pnm` (1 or 3), `.pfm` (1 or 3, 32-bit float).
