@@ -20,25 +20,60 @@ btfx::tsvd_btf<float> random_btf(index_t size, index_t k) {
   return btfx::tsvd_btf<float>(u, btfx::tsvd_btf<float>::vector::Ones(k), vs, smp, size, size);
 }
 
+/// A plane seen by a perspective camera under a point light: ω_i and ω_o change a little per sample,
+/// as in a renderer (coherent: neighbouring samples pick the same measured directions).
 template <class Evaluator>
-float render_plane(const Evaluator& ev, index_t size, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) {
+float render_plane(const Evaluator& ev, index_t size) {
+  const Eigen::Vector3d light(0.6, 0.35, 0.9), eye(-0.2, -0.1, 1.2);
+  float sum = 0;
+  for (index_t y = 0; y < size; ++y)
+    for (index_t x = 0; x < size; ++x) {
+      const double u = (double(x) + 0.3) / double(size), v = (double(y) + 0.6) / double(size);
+      const Eigen::Vector3d p(u - 0.5, 0.5 - v, 0);
+      sum += ev.eval(u, v, (light - p).normalized(), (eye - p).normalized()).sum();
+    }
+  return sum;
+}
+/// The same plane under a distant light and an orthographic camera, one `eval(u, v, ω_i, ω_o)` per sample.
+template <class Evaluator>
+float render_plane_distant(const Evaluator& ev, index_t size, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) {
   float sum = 0;
   for (index_t y = 0; y < size; ++y)
     for (index_t x = 0; x < size; ++x) sum += ev.eval((double(x) + 0.3) / double(size), (double(y) + 0.6) / double(size), wi, wo).sum();
+  return sum;
+}
+/// As `render_plane_distant`, with the direction lookup hoisted out of the loop (`directions`).
+template <class Evaluator>
+float render_plane_fixed(const Evaluator& ev, index_t size, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) {
+  const auto d = ev.directions(wi, wo);
+  float sum = 0;
+  for (index_t y = 0; y < size; ++y)
+    for (index_t x = 0; x < size; ++x) sum += ev.eval(d, (double(x) + 0.3) / double(size), (double(y) + 0.6) / double(size)).sum();
   return sum;
 }
 }  // namespace
 
 TEST_CASE("eval throughput, k = 100, Dome I sampling, 256² texels, one thread", "[eval]") {
   const auto btf = random_btf(256, 100);
+  const auto btf_half = btf.with_storage<btfx::half>();
   const index_t n = 256 * 256;
   const Eigen::Vector3d wi = btfx::direction::from_degrees(40, 30).vector(), wo = btfx::direction::from_degrees(20, 200).vector();
   const btfx::btf_evaluator<float, btfx::nearest_direction, btfx::nearest_texel> nn(btf);
   const btfx::btf_evaluator<float, btfx::nearest_direction, btfx::bilinear_texels> nb(btf);
   const btfx::btf_evaluator<float, btfx::knn_directions<3>, btfx::bilinear_texels> kb(btf);
-  BENCHMARK("coherent 65536 samples: nearest direction, nearest texel") { return render_plane(nn, 256, wi, wo); };
-  BENCHMARK("coherent 65536 samples: nearest direction, bilinear") { return render_plane(nb, 256, wi, wo); };
-  BENCHMARK("coherent 65536 samples: 3-nearest directions (9 pairs), bilinear") { return render_plane(kb, 256, wi, wo); };
+  const btfx::btf_evaluator<float, btfx::barycentric_directions, btfx::bilinear_texels> bb(btf);
+  const btfx::btf_evaluator<float, btfx::nearest_direction, btfx::nearest_texel, btfx::half> nn_half(btf_half);
+  const btfx::btf_evaluator<float, btfx::barycentric_directions, btfx::bilinear_texels, btfx::half> bb_half(btf_half);
+  BENCHMARK("distant 65536 samples: nearest direction, nearest texel") { return render_plane_distant(nn, 256, wi, wo); };
+  BENCHMARK("distant 65536 samples: barycentric, bilinear") { return render_plane_distant(bb, 256, wi, wo); };
+  BENCHMARK("coherent 65536 samples: nearest direction, nearest texel") { return render_plane(nn, 256); };
+  BENCHMARK("coherent 65536 samples: nearest direction, bilinear") { return render_plane(nb, 256); };
+  BENCHMARK("coherent 65536 samples: 3-nearest directions (9 pairs), bilinear") { return render_plane(kb, 256); };
+  BENCHMARK("coherent 65536 samples: barycentric (9 pairs), bilinear") { return render_plane(bb, 256); };
+  BENCHMARK("coherent 65536 samples: nearest, nearest texel, half storage") { return render_plane(nn_half, 256); };
+  BENCHMARK("coherent 65536 samples: barycentric, bilinear, half storage") { return render_plane(bb_half, 256); };
+  BENCHMARK("fixed directions 65536 samples: nearest direction, nearest texel") { return render_plane_fixed(nn, 256, wi, wo); };
+  BENCHMARK("fixed directions 65536 samples: barycentric, bilinear") { return render_plane_fixed(bb, 256, wi, wo); };
 
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u01(0, 1);
@@ -55,6 +90,10 @@ TEST_CASE("eval throughput, k = 100, Dome I sampling, 256² texels, one thread",
   };
   BENCHMARK("random 65536 samples: 3-nearest directions, bilinear") {
     kb.eval_batch(samples.data(), samples.size(), out.data());
+    return out[0](0);
+  };
+  BENCHMARK("random 65536 samples: barycentric, bilinear") {
+    bb.eval_batch(samples.data(), samples.size(), out.data());
     return out[0](0);
   };
 }

@@ -7,6 +7,7 @@
 #include <btfx/core/config.hpp>
 #include <btfx/core/direction.hpp>
 #include <btfx/core/error.hpp>
+#include <btfx/core/half.hpp>
 #include <btfx/core/image.hpp>
 #include <btfx/core/parallel.hpp>
 #include <btfx/core/random.hpp>

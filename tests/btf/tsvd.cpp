@@ -2,7 +2,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 using btfx::index_t;
 namespace {
@@ -91,4 +93,58 @@ TEST_CASE("relative error in the compressed domain matches the decompressed one"
   const auto same = btfx::relative_error(ba, ba);
   CHECK(same.path == "compressed-shared-U");
   CHECK(same.percent == 0.0);
+}
+
+TEST_CASE("half storage: U and VΣ in f16, values within f16 rounding, half the memory", "[btf][tsvd][half]") {
+  Eigen::VectorXd sigma(6);
+  sigma << 8, 4, 2, 1, 0.5, 0.25;
+  const auto smp = btfx::angular_sampling::coarse();
+  const index_t rows = 3 * smp.light_count() * smp.view_count();
+  const Eigen::MatrixXd s = with_spectrum(rows, 6 * 5, sigma, 5);
+  btfx::compression_params p;
+  p.components = 6;
+  const auto f = btfx::exact_svd::compress(btfx::make_matrix_source(s), p);
+  const auto full = btfx::make_tsvd_btf<float>(f, smp, 6, 5);
+  const auto h = btfx::make_tsvd_btf<float, btfx::half>(f, smp, 6, 5);
+  static_assert(std::is_same_v<decltype(h)::storage, btfx::half>);
+  CHECK(sizeof(*h.eigen_abrdfs().data()) == 2);
+  CHECK(h.with_storage<btfx::half>().eigen_textures().cast<float>() == h.eigen_textures().cast<float>());
+  double worst = 0, bound = 0;
+  for (index_t r = 0; r < rows; r += 13)
+    for (index_t t = 0; t < 30; ++t) {
+      worst = std::max(worst, std::abs(h.value(r, t) - full.value(r, t)));
+      // each factor rounds by ≤ 2^-11 relative
+      bound = std::max(bound, 2.1 * std::ldexp(1.0, -11) *
+                                  (full.eigen_abrdfs().row(r).cwiseAbs().cast<double>().dot(full.eigen_textures().row(t).cwiseAbs().cast<double>())));
+    }
+  CHECK(worst > 0);
+  CHECK(worst <= bound);
+  CHECK(h.with_storage<float>().value(3, 4) == h.value(3, 4));  // widening is exact
+}
+
+TEST_CASE("crop keeps the region's eigen-texture rows, U and Σ", "[btf][tsvd][crop]") {
+  const auto smp = btfx::angular_sampling::coarse();
+  const index_t rows = 3 * smp.light_count() * smp.view_count();
+  std::srand(9);
+  using M = btfx::tsvd_btf<double>::matrix;
+  btfx::btf_metadata meta;
+  meta.height_map_width = 7, meta.height_map_height = 5;
+  for (int i = 0; i < 35; ++i) meta.height_map.push_back(float(i));
+  const btfx::tsvd_btf<double> btf(M::Random(rows, 3), Eigen::Vector3d(3, 2, 1), M::Random(35, 3), smp, 7, 5, 3, meta);
+  const auto c = btf.crop(2, 1, 4, 3);
+  CHECK(c.width() == 4);
+  CHECK(c.height() == 3);
+  CHECK(c.eigen_abrdfs() == btf.eigen_abrdfs());
+  CHECK(c.sigma() == btf.sigma());
+  for (index_t y = 0; y < 3; ++y)
+    for (index_t x = 0; x < 4; ++x) {
+      CHECK(c.value(x, y, 1, 5, 7) == btf.value(x + 2, y + 1, 1, 5, 7));
+      CHECK(c.metadata().height_map[size_t(x + 4 * y)] == float(x + 2 + 7 * (y + 1)));
+    }
+  CHECK(c.metadata().height_map_width == 4);
+  CHECK(btf.crop(0, 0, 7, 5).eigen_textures() == btf.eigen_textures());
+  CHECK_THROWS_AS(btf.crop(4, 0, 4, 5), btfx::error);   // 4 + 4 > 7
+  CHECK_THROWS_AS(btf.crop(0, -1, 2, 2), btfx::error);
+  CHECK_THROWS_AS(btf.crop(0, 0, 0, 2), btfx::error);
+  CHECK_THROWS_WITH(btf.crop(0, 3, 2, 3), Catch::Contains("7×5"));
 }

@@ -2,12 +2,16 @@
 /// \file
 /// \brief `btf_evaluator`: per-sample evaluation of a TSVD BTF for renderers, eval(u, v, ω_i, ω_o) → RGB.
 ///
-/// Angular interpolation policies: `nearest_direction` and `knn_directions<K>` (modified Shepard weights,
-/// continuous, exact at measured directions). Spatial policies: `nearest_texel` and `bilinear_texels`,
-/// both wrapping. Evaluation is `noexcept`, allocation-free and thread-safe: all tables are built once in
-/// the constructor. The cost per sample is about (4 + pairs · channels) · k multiply-adds: the eigen-texture
-/// rows are blended first, then dotted with the blended eigen-ABRDF rows.
+/// Angular interpolation policies: `nearest_direction`, `knn_directions<K>` (modified Shepard weights) and
+/// `barycentric_directions` (Delaunay triangulation of the measured directions in parabolic coordinates,
+/// the 3 × 3 light–view vertex pairs). Spatial policies: `nearest_texel` and `bilinear_texels`, both
+/// wrapping. Evaluation is `noexcept`, allocation-free and thread-safe: every table is built once in the
+/// constructor. Per sample the eigen-texture rows of the spatial taps are blended first (taps · k
+/// multiply-adds), then dotted with the U rows of every (light, view, channel) (pairs · channels · k), all
+/// over contiguous rows with Eigen's vectorised kernels, in chunks on the stack.
 
+#include <btfx/btf/detail/delaunay.hpp>
+#include <btfx/btf/detail/direction_table.hpp>
 #include <btfx/btf/tsvd_btf.hpp>
 
 #include <Eigen/Core>
@@ -15,204 +19,293 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 BTFX_BEGIN_NAMESPACE
 
-/// Angular policy: the measured light and view nearest to ω_i and ω_o.
-struct nearest_direction {
-  static constexpr int count = 1;
+namespace detail {
+/// out[c] += w · (a + c·stride)·b over n entries for c < nc ≤ 3, in one pass over b: fixed-size Eigen
+/// arrays keep W lanes per row in registers (vectorised for SSE, AVX or AVX-512 alike).
+template <class Real>
+inline void accumulate_dots(const Real* a, index_t stride, index_t nc, const Real* b, index_t n, Real w,
+                            std::array<Real, 3>& out) noexcept {
+  constexpr index_t W = 16;
+  using lanes = Eigen::Array<Real, W, 1>;
+  using lanes_map = Eigen::Map<const lanes>;
+  lanes s0 = lanes::Zero(), s1 = lanes::Zero(), s2 = lanes::Zero();
+  index_t j = 0;
+  for (; j + W <= n; j += W) {
+    const lanes bj = lanes_map(b + j);
+    s0 += lanes_map(a + j) * bj;
+    if (nc > 1) s1 += lanes_map(a + stride + j) * bj;
+    if (nc > 2) s2 += lanes_map(a + 2 * stride + j) * bj;
+  }
+  std::array<Real, 3> t{s0.sum(), s1.sum(), s2.sum()};
+  for (; j < n; ++j)
+    for (index_t c = 0; c < nc; ++c) t[size_t(c)] += a[c * stride + j] * b[j];
+  for (index_t c = 0; c < nc; ++c) out[size_t(c)] += w * t[size_t(c)];
+}
+
+/// Measured directions and their weights (summing to 1) chosen by an angular policy for one direction.
+template <int N>
+struct angular_weights {
+  std::array<int, N> idx{};
+  std::array<float, N> w{};
+  int used = 0;
 };
-/// Angular policy: the K nearest measured lights × the K nearest views, weighted by modified Shepard
-/// weights w = ((r − d) / (r · d))² with r the distance of the (K + 1)-th neighbour, so weights reach 0
-/// before a neighbour leaves the set (continuous) and a measured direction reproduces its value exactly.
+}  // namespace detail
+
+/// \brief Angular policy: the measured light and view nearest to ω_i and ω_o (chord distance on the unit
+/// sphere, ties to the lower index).
+struct nearest_direction {
+  static constexpr int count = 1;  ///< measured directions per query direction
+  /// Built once from the measured directions; `weigh` is the per-sample lookup.
+  class table {
+   public:
+    explicit table(const std::vector<direction>& dirs) : t_(dirs, 1) {}
+    detail::angular_weights<1> weigh(const Eigen::Vector3d& w) const noexcept {
+      detail::angular_weights<1> r;
+      std::array<float, 1> dist{};
+      t_.nearest<1>(detail::upper_unit(w).cast<float>(), r.idx, dist);
+      r.w[0] = 1, r.used = 1;
+      return r;
+    }
+
+   private:
+    detail::direction_table t_;
+  };
+};
+
+/// \brief Angular policy: the K nearest measured lights × the K nearest views, weighted by modified
+/// Shepard weights w = ((r − d) / (r · d))² with d the chord distance and r that of the (K + 1)-th
+/// neighbour, so weights reach 0 before a neighbour leaves the set (continuous) and a measured direction
+/// reproduces its value exactly.
 template <int K = 3>
 struct knn_directions {
   static_assert(K >= 1 && K <= 8, "knn_directions<K>: K must be 1 … 8");
   static constexpr int count = K;
+  class table {
+   public:
+    explicit table(const std::vector<direction>& dirs) : t_(dirs, K + 1) {}
+    detail::angular_weights<K> weigh(const Eigen::Vector3d& w) const noexcept {
+      detail::angular_weights<K> r;
+      std::array<int, K + 1> idx{};
+      std::array<float, K + 1> d{};
+      const int found = t_.nearest<K + 1>(detail::upper_unit(w).cast<float>(), idx, d);
+      if (K == 1 || found <= 1 || d[0] < 1e-6f) {  // nearest, or on a measured direction
+        r.idx[0] = idx[0], r.w[0] = 1, r.used = 1;
+        return r;
+      }
+      const int m = std::min(found - 1, K);
+      const float radius = found > K ? d[size_t(K)] : d[size_t(found - 1)] * 1.0001f + 1e-6f;
+      float sum = 0;
+      for (int i = 0; i < m; ++i) {
+        const float s = std::max(0.f, radius - d[size_t(i)]) / (radius * d[size_t(i)]);
+        r.idx[size_t(i)] = idx[size_t(i)], r.w[size_t(i)] = s * s, sum += s * s;
+      }
+      r.used = m;
+      if (!(sum > 0)) {  // all K at the same distance as the (K + 1)-th: fall back to the nearest
+        r.w[0] = 1, r.used = 1;
+        return r;
+      }
+      for (int i = 0; i < m; ++i) r.w[size_t(i)] /= sum;
+      return r;
+    }
+
+   private:
+    detail::direction_table t_;
+  };
 };
+
+/// \brief Angular policy: barycentric weights in the Delaunay triangle (parabolic coordinates
+/// x/(1+z), y/(1+z)) that contains ω; 3 lights × 3 views = 9 pairs.
+///
+/// Exact at measured directions, continuous everywhere (neighbouring triangles share their edge's
+/// weights). Outside the hull of the measured directions (e.g. beyond Dome I's 75° ring) ω is clamped to
+/// the nearest point of the hull boundary. The walk that finds the triangle starts at the nearest measured
+/// direction (from the O(1) lookup grid), so it takes a step or two.
+struct barycentric_directions {
+  static constexpr int count = 3;
+  class table {
+   public:
+    explicit table(const std::vector<direction>& dirs) : nearest_(dirs, 1), mesh_(parabolic(dirs)) {}
+    detail::angular_weights<3> weigh(const Eigen::Vector3d& w_in) const noexcept {
+      detail::angular_weights<3> r;
+      const Eigen::Vector3d w = detail::upper_unit(w_in);
+      std::array<int, 1> seed{};
+      std::array<float, 1> dist{};
+      nearest_.nearest<1>(w.cast<float>(), seed, dist);
+      if (dist[0] < 1e-7f) {  // on a measured direction: its value, bit for bit
+        r.idx[0] = seed[0], r.w[0] = 1, r.used = 1;
+        return r;
+      }
+      const detail::simplex_weights s = mesh_.locate(detail::to_parabolic(w), seed[0]);
+      for (int i = 0; i < s.used; ++i) r.idx[size_t(i)] = s.v[size_t(i)], r.w[size_t(i)] = float(s.w[size_t(i)]);
+      r.used = s.used;
+      return r;
+    }
+    /// The triangulation (for tests and pictures).
+    const detail::planar_delaunay& mesh() const noexcept { return mesh_; }
+
+   private:
+    static std::vector<Eigen::Vector2d> parabolic(const std::vector<direction>& dirs) {
+      std::vector<Eigen::Vector2d> p;
+      for (const auto& d : dirs) p.push_back(detail::to_parabolic(detail::upper_unit(d.vector())));
+      return p;
+    }
+    detail::direction_table nearest_;
+    detail::planar_delaunay mesh_;
+  };
+};
+
 /// Spatial policy: the texel containing (u, v).
 struct nearest_texel {};
 /// Spatial policy: bilinear over the four surrounding texel centres, wrapping at the borders.
 struct bilinear_texels {};
 
-namespace detail {
-
-/// Measured directions with a lookup grid in parabolic coordinates (x/(1+z), y/(1+z)): each cell lists the
-/// measured directions nearest its centre, so a query compares against a handful instead of all.
-class direction_table {
- public:
-  static constexpr int grid = 48, per_cell = 12;
-
-  direction_table() = default;
-  explicit direction_table(const std::vector<direction>& dirs) {
-    for (const auto& d : dirs) vec_.push_back(d.vector().cast<float>());
-    const int n = int(vec_.size()), keep = std::min(per_cell, n);
-    cells_.assign(size_t(grid * grid * per_cell), -1);
-    std::vector<std::pair<float, int>> order(static_cast<size_t>(n));
-    for (int cy = 0; cy < grid; ++cy)
-      for (int cx = 0; cx < grid; ++cx) {
-        const Eigen::Vector3f c = from_parabolic((float(cx) + 0.5f) / grid * 2 - 1, (float(cy) + 0.5f) / grid * 2 - 1);
-        for (int i = 0; i < n; ++i) order[size_t(i)] = {-c.dot(vec_[size_t(i)]), i};
-        std::partial_sort(order.begin(), order.begin() + keep, order.end());
-        for (int k = 0; k < keep; ++k) cells_[size_t((cy * grid + cx) * per_cell + k)] = order[size_t(k)].second;
-      }
-  }
-
-  /// The `count` nearest measured directions to unit vector w (any w: below the horizon it is clamped to
-  /// it) with distances (angles, radians), nearest first; returns how many were found.
-  template <int N>
-  int nearest(const Eigen::Vector3f& w_in, std::array<int, N>& idx, std::array<float, N>& ang) const noexcept {
-    Eigen::Vector3f w(w_in.x(), w_in.y(), std::max(w_in.z(), 0.f));
-    const float len = w.norm();
-    w = len > 0 ? Eigen::Vector3f(w / len) : Eigen::Vector3f(0, 0, 1);
-    const float px = w.x() / (1 + w.z()), py = w.y() / (1 + w.z());
-    const int cx = std::clamp(int((px + 1) * 0.5f * grid), 0, grid - 1), cy = std::clamp(int((py + 1) * 0.5f * grid), 0, grid - 1);
-    int found = 0;
-    for (int k = 0; k < per_cell; ++k) {
-      const int i = cells_[size_t((cy * grid + cx) * per_cell + k)];
-      if (i < 0) break;
-      const float a = 2 * std::asin(std::min(1.f, 0.5f * (w - vec_[size_t(i)]).norm()));  // exact near 0
-      int pos = std::min(found, N);
-      while (pos > 0 && (ang[size_t(pos - 1)] > a || (ang[size_t(pos - 1)] == a && idx[size_t(pos - 1)] > i))) {
-        if (pos < N) ang[size_t(pos)] = ang[size_t(pos - 1)], idx[size_t(pos)] = idx[size_t(pos - 1)];
-        --pos;
-      }
-      if (pos < N) ang[size_t(pos)] = a, idx[size_t(pos)] = i;
-      found = std::min(found + 1, N);
-    }
-    return found;
-  }
-
- private:
-  static Eigen::Vector3f from_parabolic(float x, float y) noexcept {
-    const float r2 = std::min(1.f, x * x + y * y);
-    return Eigen::Vector3f(2 * x, 2 * y, 1 - r2) / (1 + r2);
-  }
-  std::vector<Eigen::Vector3f> vec_;
-  std::vector<int> cells_;
-};
-
-/// Angular weights of a policy: indices and weights summing to 1.
-template <class Angular>
-struct angular_weights {
-  static constexpr int n = Angular::count;
-  std::array<int, n> idx{};
-  std::array<float, n> w{};
-  int used = 0;
-};
-
-template <class Angular>
-angular_weights<Angular> weigh(const direction_table& t, const Eigen::Vector3f& w) noexcept {
-  angular_weights<Angular> r;
-  constexpr int n = Angular::count;
-  std::array<int, n + 1> idx{};
-  std::array<float, n + 1> ang{};
-  const int found = t.nearest<n + 1>(w, idx, ang);
-  if (n == 1 || found <= 1 || ang[0] < 1e-6f) {  // nearest, or exactly on a measured direction
-    r.idx[0] = idx[0];
-    r.w[0] = 1;
-    r.used = 1;
-    return r;
-  }
-  const int m = std::min(found - 1, n);
-  const float radius = found > n ? ang[size_t(n)] : ang[size_t(found - 1)] * 1.0001f + 1e-6f;
-  float sum = 0;
-  for (int k = 0; k < m; ++k) {
-    const float s = std::max(0.f, radius - ang[size_t(k)]) / (radius * ang[size_t(k)]);
-    r.idx[size_t(k)] = idx[size_t(k)];
-    r.w[size_t(k)] = s * s;
-    sum += s * s;
-  }
-  r.used = m;
-  if (!(sum > 0)) {
-    r.w[0] = 1, r.used = 1;
-    return r;
-  }
-  for (int k = 0; k < m; ++k) r.w[size_t(k)] /= sum;
-  return r;
-}
-
-}  // namespace detail
-
 /// One evaluation request (for `eval_batch`).
 struct eval_sample {
-  double u = 0, v = 0;                 ///< texture coordinates, wrapping; texel x = u · width − ½
+  double u = 0, v = 0;                       ///< texture coordinates, wrapping; texel x = u · width − ½
   Eigen::Vector3d wi{0, 0, 1}, wo{0, 0, 1};  ///< light and view in the local frame (z = normal)
 };
 
 /// \brief Renderer-facing evaluation of a `tsvd_btf` (kept by reference: it must outlive the evaluator).
-/// \tparam Angular `nearest_direction` or `knn_directions<K>`
+///
+/// The constructor throws `errc::invalid_argument` for an empty BTF or more than 4 channels and
+/// `errc::invalid_input` when U or VΣ hold a non-finite value (naming the row and component).
+/// \tparam Real the BTF's computation type (float or double)
+/// \tparam Angular `nearest_direction`, `knn_directions<K>` or `barycentric_directions`
 /// \tparam Spatial `nearest_texel` or `bilinear_texels`
-template <class Real = float, class Angular = nearest_direction, class Spatial = bilinear_texels>
+/// \tparam Storage the BTF's storage type (`Real` or `half`; half is widened to `Real` chunk by chunk)
+template <class Real = float, class Angular = nearest_direction, class Spatial = bilinear_texels, class Storage = Real>
 class btf_evaluator {
+  static constexpr int pairs_max = Angular::count * Angular::count;
+  static constexpr index_t chunk = 128;  // components per stack chunk
+  using stored_map = Eigen::Map<const Eigen::Matrix<Storage, Eigen::Dynamic, 1>>;
+
  public:
-  explicit btf_evaluator(const tsvd_btf<Real>& btf)
+  using btf_type = tsvd_btf<Real, Storage>;
+
+  /// The angular part of a sample, `directions(ω_i, ω_o)`: compute it once for many samples that share
+  /// their light and view (a plane under a distant light and an orthographic camera).
+  struct direction_pairs {
+    std::array<const Storage*, pairs_max> rows{};  ///< U row of channel 0; channel c is rows[p] + c·k
+    std::array<Real, pairs_max> w{};
+    int count = 0;
+  };
+
+  explicit btf_evaluator(const btf_type& btf)
       : btf_(&btf), lights_(btf.sampling().lights), views_(btf.sampling().views) {
-    if (btf.texels() < 1 || btf.components() < 1)
-      detail::fail(errc::invalid_argument, "btf_evaluator: the BTF is empty");
+    if (btf.texels() < 1 || btf.components() < 1) detail::fail(errc::invalid_argument, "btf_evaluator: the BTF is empty");
     if (btf.channels() > 4) detail::fail(errc::invalid_argument, "btf_evaluator: at most 4 channels, got ", btf.channels());
+    // Once here, so eval() stays branch-free and its outputs finite (one pass over the factors).
+    require_finite(btf.eigen_abrdfs(), "U (eigen-ABRDFs)", "measurement row");
+    require_finite(btf.eigen_textures(), "VΣ (eigen-textures)", "texel");
+  }
+  /// The BTF is kept by reference: a temporary would dangle.
+  explicit btf_evaluator(const btf_type&&) = delete;
+
+  /// The measured (light, view) pairs and weights the angular policy picks for ω_i, ω_o.
+  direction_pairs directions(const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) const noexcept {
+    const auto lw = lights_.weigh(wi);
+    const auto vw = views_.weigh(wo);
+    direction_pairs d;
+    const index_t k = btf_->components();
+    const Storage* u = btf_->eigen_abrdfs().data();
+    for (int a = 0; a < lw.used; ++a)
+      for (int b = 0; b < vw.used; ++b, ++d.count) {
+        d.w[size_t(d.count)] = Real(lw.w[size_t(a)]) * Real(vw.w[size_t(b)]);
+        d.rows[size_t(d.count)] = u + btf_->row(0, lw.idx[size_t(a)], vw.idx[size_t(b)]) * k;
+      }
+    return d;
   }
 
   /// Linear RGB (first three channels; missing ones are 0) at (u, v) for light ω_i and view ω_o.
+  /// Non-finite inputs give the value at (0, 0) and the normal.
   Eigen::Array3f eval(double u, double v, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) const noexcept {
-    // Spatial taps (texel, weight).
-    std::array<index_t, 4> tex{};
-    std::array<float, 4> tw{};
-    int taps = 0;
-    const index_t w = btf_->width(), h = btf_->height();
-    const double fu = u - std::floor(u), fv = v - std::floor(v);  // wrap
-    if constexpr (std::is_same_v<Spatial, nearest_texel>) {
-      const index_t x = std::min<index_t>(w - 1, index_t(fu * double(w))), y = std::min<index_t>(h - 1, index_t(fv * double(h)));
-      tex[0] = x + w * y, tw[0] = 1, taps = 1;
-    } else {
-      const double x = fu * double(w) - 0.5, y = fv * double(h) - 0.5;
-      const double x0 = std::floor(x), y0 = std::floor(y);
-      const float ax = float(x - x0), ay = float(y - y0);
-      const index_t xi = wrap(index_t(x0), w), yi = wrap(index_t(y0), h);
-      const index_t xj = wrap(xi + 1, w), yj = wrap(yi + 1, h);
-      tex = {xi + w * yi, xj + w * yi, xi + w * yj, xj + w * yj};
-      tw = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
-      taps = 4;
-    }
-    const auto lw = detail::weigh<Angular>(lights_, wi.cast<float>());
-    const auto vw = detail::weigh<Angular>(views_, wo.cast<float>());
-    // Measurement rows and their weights for every (light, view) pair and channel.
-    constexpr int max_pairs = Angular::count * Angular::count;
-    std::array<const Real*, max_pairs * 4> rows{};
-    std::array<float, max_pairs> pw{};
-    int pairs = 0;
-    const index_t nc = std::min<index_t>(btf_->channels(), 3);
-    for (int a = 0; a < lw.used; ++a)
-      for (int b = 0; b < vw.used; ++b, ++pairs) {
-        pw[size_t(pairs)] = lw.w[size_t(a)] * vw.w[size_t(b)];
-        for (index_t c = 0; c < nc; ++c)
-          rows[size_t(pairs * 4 + c)] = btf_->eigen_abrdfs().row(btf_->row(c, lw.idx[size_t(a)], vw.idx[size_t(b)])).data();
+    return eval(directions(wi, wo), u, v);
+  }
+
+  /// `eval` with the angular part computed beforehand by `directions`.
+  Eigen::Array3f eval(const direction_pairs& d, double u, double v) const noexcept {
+    std::array<const Storage*, 4> tex{};
+    std::array<Real, 4> tw{};
+    spatial_taps(u, v, tex, tw);
+    const index_t k = btf_->components(), nc = std::min<index_t>(btf_->channels(), 3);
+    std::array<Real, 3> acc{0, 0, 0};
+    alignas(64) Real blend[chunk];
+    for (index_t j0 = 0; j0 < k; j0 += chunk) {
+      const index_t n = std::min(chunk, k - j0);
+      const Real* b = blend;  // the VΣ rows of the taps, blended
+      Eigen::Map<Eigen::Matrix<Real, Eigen::Dynamic, 1>> bm(blend, n);
+      if constexpr (std::is_same_v<Spatial, nearest_texel>) {
+        if constexpr (std::is_same_v<Storage, Real>) b = tex[0] + j0;
+        else bm = stored_map(tex[0] + j0, n).template cast<Real>();
+      } else {
+        bm = tw[0] * stored_map(tex[0] + j0, n).template cast<Real>() + tw[1] * stored_map(tex[1] + j0, n).template cast<Real>() +
+             tw[2] * stored_map(tex[2] + j0, n).template cast<Real>() + tw[3] * stored_map(tex[3] + j0, n).template cast<Real>();
       }
-    std::array<const Real*, 4> vs{};
-    for (int t = 0; t < taps; ++t) vs[size_t(t)] = btf_->eigen_textures().row(tex[size_t(t)]).data();
-    std::array<float, 3> acc{0, 0, 0};
-    const index_t k = btf_->components();
-    for (index_t j = 0; j < k; ++j) {
-      float blend = 0;  // VΣ row blended over the spatial taps
-      for (int t = 0; t < taps; ++t) blend += tw[size_t(t)] * float(vs[size_t(t)][j]);
-      for (int p = 0; p < pairs; ++p)
-        for (index_t c = 0; c < nc; ++c) acc[size_t(c)] += pw[size_t(p)] * float(rows[size_t(p * 4 + c)][j]) * blend;
+      for (int p = 0; p < d.count; ++p) {
+        const Storage* r = d.rows[size_t(p)] + j0;
+        if constexpr (std::is_same_v<Storage, Real>) {
+          detail::accumulate_dots(r, k, nc, b, n, d.w[size_t(p)], acc);
+        } else {
+          alignas(64) Real urow[3 * chunk];
+          for (index_t c = 0; c < nc; ++c)
+            Eigen::Map<Eigen::Matrix<Real, Eigen::Dynamic, 1>>(urow + c * chunk, n) = stored_map(r + c * k, n).template cast<Real>();
+          detail::accumulate_dots<Real>(urow, chunk, nc, b, n, d.w[size_t(p)], acc);
+        }
+      }
     }
-    return {acc[0], acc[1], acc[2]};
+    return {float(acc[0]), float(acc[1]), float(acc[2])};
   }
 
-  /// `out[i] = eval(samples[i])` for n samples.
+  /// `out[i] = eval(samples[i])` for n samples; consecutive samples with the same ω_i, ω_o share one
+  /// direction lookup.
   void eval_batch(const eval_sample* samples, std::size_t n, Eigen::Array3f* out) const noexcept {
-    for (std::size_t i = 0; i < n; ++i) out[i] = eval(samples[i].u, samples[i].v, samples[i].wi, samples[i].wo);
+    direction_pairs d;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i == 0 || samples[i].wi != samples[i - 1].wi || samples[i].wo != samples[i - 1].wo)
+        d = directions(samples[i].wi, samples[i].wo);
+      out[i] = eval(d, samples[i].u, samples[i].v);
+    }
   }
 
-  const tsvd_btf<Real>& btf() const noexcept { return *btf_; }
+  const btf_type& btf() const noexcept { return *btf_; }
+  const typename Angular::table& light_table() const noexcept { return lights_; }
+  const typename Angular::table& view_table() const noexcept { return views_; }
 
  private:
-  static index_t wrap(index_t i, index_t n) noexcept { return ((i % n) + n) % n; }
-  const tsvd_btf<Real>* btf_;
-  detail::direction_table lights_, views_;
+  static void require_finite(const typename btf_type::matrix& m, const char* what, const char* row_name) {
+    for (index_t r = 0; r < m.rows(); ++r)
+      for (index_t j = 0; j < m.cols(); ++j)
+        if (!std::isfinite(float(m(r, j))))
+          detail::fail(errc::invalid_input, "btf_evaluator: ", what, " has a non-finite value at ", row_name, " ", r,
+                       ", component ", j, "; the BTF cannot be evaluated");
+  }
+  /// Texel rows and weights of the spatial policy at (u, v), wrapping.
+  void spatial_taps(double u, double v, std::array<const Storage*, 4>& tex, std::array<Real, 4>& tw) const noexcept {
+    const index_t w = btf_->width(), h = btf_->height(), k = btf_->components();
+    const Storage* vs = btf_->eigen_textures().data();
+    if (!std::isfinite(u) || !std::isfinite(v)) u = v = 0;
+    const double fu = u - std::floor(u), fv = v - std::floor(v);  // [0, 1)
+    if constexpr (std::is_same_v<Spatial, nearest_texel>) {
+      const index_t x = std::min<index_t>(w - 1, index_t(fu * double(w))), y = std::min<index_t>(h - 1, index_t(fv * double(h)));
+      tex[0] = vs + (x + w * y) * k, tw[0] = 1;
+    } else {
+      const double x = fu * double(w) - 0.5, y = fv * double(h) - 0.5;  // in [−½, n − ½]
+      const double x0 = std::floor(x), y0 = std::floor(y);
+      const Real ax = Real(x - x0), ay = Real(y - y0);
+      const index_t xi = x0 < 0 ? w - 1 : std::min(index_t(x0), w - 1), yi = y0 < 0 ? h - 1 : std::min(index_t(y0), h - 1);
+      const index_t xj = xi + 1 == w ? 0 : xi + 1, yj = yi + 1 == h ? 0 : yi + 1;
+      tex = {vs + (xi + w * yi) * k, vs + (xj + w * yi) * k, vs + (xi + w * yj) * k, vs + (xj + w * yj) * k};
+      tw = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
+    }
+  }
+
+  const btf_type* btf_;
+  typename Angular::table lights_, views_;
 };
 
 BTFX_END_NAMESPACE

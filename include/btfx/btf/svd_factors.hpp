@@ -46,13 +46,14 @@ inline void normalise_signs(svd_factors& f) {
 }  // namespace detail
 
 /// Builds a `tsvd_btf` (U, Σ, VΣ) from factors of a measurement matrix of the given layout.
-template <class Real = float>
-tsvd_btf<Real> make_tsvd_btf(const svd_factors& f, angular_sampling sampling, index_t width, index_t height,
-                             index_t channels = 3, btf_metadata meta = {}) {
-  using M = typename tsvd_btf<Real>::matrix;
-  M vs = (f.v * f.sigma.asDiagonal()).template cast<Real>();
-  return tsvd_btf<Real>(f.u.template cast<Real>(), f.sigma.template cast<Real>(), std::move(vs), std::move(sampling),
-                        width, height, channels, std::move(meta));
+/// \tparam Storage element type of U and VΣ (`half` halves the memory; see `tsvd_btf`)
+template <class Real = float, class Storage = Real>
+tsvd_btf<Real, Storage> make_tsvd_btf(const svd_factors& f, angular_sampling sampling, index_t width, index_t height,
+                                      index_t channels = 3, btf_metadata meta = {}) {
+  using M = typename tsvd_btf<Real, Storage>::matrix;
+  M vs = (f.v * f.sigma.asDiagonal()).template cast<Real>().template cast<Storage>();
+  return tsvd_btf<Real, Storage>(M(f.u.template cast<Real>().template cast<Storage>()), f.sigma.template cast<Real>(),
+                                 std::move(vs), std::move(sampling), width, height, channels, std::move(meta));
 }
 
 BTFX_END_NAMESPACE

@@ -5,11 +5,14 @@
 #include <btfx/btf/metadata.hpp>
 #include <btfx/core/angular_sampling.hpp>
 #include <btfx/core/error.hpp>
+#include <btfx/core/half.hpp>
 
 #include <Eigen/Core>
 
 #include <string>
+#include <type_traits>
 #include <utility>
+#include <vector>
 
 BTFX_BEGIN_NAMESPACE
 
@@ -18,13 +21,19 @@ BTFX_BEGIN_NAMESPACE
 /// `eigen_abrdfs()` is U (#rows × k, row c + nC·(l + nL·v)); `sigma()` is Σ (k); `eigen_textures()`
 /// is VΣ (#texels × k, texel x + width·y, y = 0 the top image row). A value is the dot product of a
 /// row of U and a row of VΣ. Rows are stored contiguously (row-major), as in the Bonn files.
-/// \tparam Real float or double.
-template <class Real = float>
+/// \tparam Real float or double: the type values are computed in (and Σ is kept in).
+/// \tparam Storage the element type of U and VΣ: `Real`, or `half` to halve the memory (computation
+/// stays in `Real`; f16 keeps about 3 significant digits, ±65504). `with_storage<S>()` converts.
+template <class Real = float, class Storage = Real>
 class tsvd_btf {
+  static_assert(std::is_same_v<Real, float> || std::is_same_v<Real, double>, "tsvd_btf<Real>: Real must be float or double");
+  static_assert(is_storage_scalar_v<Storage>, "tsvd_btf<Real, Storage>: Storage must be float, double or btfx::half");
+
  public:
   using scalar = Real;
-  using matrix = Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  using vector = Eigen::Matrix<Real, Eigen::Dynamic, 1>;
+  using storage = Storage;
+  using matrix = Eigen::Matrix<Storage, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;  ///< U and VΣ
+  using vector = Eigen::Matrix<Real, Eigen::Dynamic, 1>;                                     ///< Σ
 
   tsvd_btf() = default;
   /// \param u U, #rows × k with #rows = channels · #lights · #views
@@ -76,6 +85,38 @@ class tsvd_btf {
   /// A copy with the same U, Σ and sampling but new eigen-texture rows (the extrapolation result, Sec. 3.3).
   tsvd_btf with_eigen_textures(matrix eigen_textures, index_t width, index_t height) const {
     return tsvd_btf(u_, sigma_, std::move(eigen_textures), sampling_, width, height, channels_, meta_);
+  }
+
+  /// \brief The texel region [x, x + w) × [y, y + h) as a BTF of its own: same U, Σ and sampling, the VΣ rows
+  /// of the region. A height map of the same size as the BTF is cropped with it; one of another size is
+  /// dropped (it no longer describes the region). Throws `errc::invalid_argument` when the region is empty or
+  /// not inside width() × height().
+  tsvd_btf crop(index_t x, index_t y, index_t w, index_t h) const {
+    if (w < 1 || h < 1 || x < 0 || y < 0 || x > width_ - w || y > height_ - h)
+      detail::fail(errc::invalid_argument, "tsvd_btf::crop: region x = ", x, ", y = ", y, ", ", w, "×", h,
+                   " is not a non-empty part of the ", width_, "×", height_, " texels");
+    matrix vs(w * h, components());
+    for (index_t r = 0; r < h; ++r) vs.middleRows(r * w, w) = vs_.middleRows(x + width_ * (y + r), w);
+    btf_metadata meta = meta_;
+    if (meta.height_map_width == width_ && meta.height_map_height == height_ && index_t(meta.height_map.size()) == texels()) {
+      std::vector<float> hm(static_cast<std::size_t>(w * h));
+      for (index_t r = 0; r < h; ++r)
+        for (index_t c = 0; c < w; ++c) hm[std::size_t(c + w * r)] = meta.height_map[std::size_t(x + c + width_ * (y + r))];
+      meta.height_map = std::move(hm);
+      meta.height_map_width = w, meta.height_map_height = h;
+    } else {
+      meta.height_map.clear();
+      meta.height_map_width = meta.height_map_height = 0;
+    }
+    return tsvd_btf(u_, sigma_, std::move(vs), sampling_, w, h, channels_, std::move(meta));
+  }
+
+  /// The same BTF with U and VΣ stored as `S` (e.g. `half`: rounded to nearest, through float).
+  template <class S>
+  tsvd_btf<Real, S> with_storage() const {
+    using M = typename tsvd_btf<Real, S>::matrix;
+    return tsvd_btf<Real, S>(M(u_.template cast<S>()), sigma_, M(vs_.template cast<S>()), sampling_, width_, height_,
+                             channels_, meta_);
   }
 
  private:

@@ -1,0 +1,227 @@
+#pragma once
+/// \file
+/// \brief A small Delaunay triangulation (Bowyer–Watson) of measured directions in parabolic coordinates,
+/// with walking point location and clamping to the hull, for the barycentric angular policy (internal).
+
+#include <btfx/core/config.hpp>
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <numeric>
+#include <utility>
+#include <vector>
+
+BTFX_BEGIN_NAMESPACE
+namespace detail {
+
+/// Twice the signed area of (a, b, p): > 0 when p is left of a → b.
+inline double orient2d(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& p) noexcept {
+  return (b.x() - a.x()) * (p.y() - a.y()) - (b.y() - a.y()) * (p.x() - a.x());
+}
+
+/// Up to three vertices with barycentric weights (≥ 0, summing to 1).
+struct simplex_weights {
+  std::array<int, 3> v{};
+  std::array<double, 3> w{};
+  int used = 0;
+};
+
+/// \brief Delaunay triangulation of ≤ a few thousand planar points (O(n²) construction, built once).
+///
+/// Measured samplings are rings of constant θ, i.e. many co-circular points, where the Delaunay
+/// triangulation is not unique: construction runs on copies jittered by ~1e-9 (deterministic), which picks
+/// one valid triangulation; every test after that uses the exact coordinates. Duplicate points are kept
+/// out (the first of equal points stands for all). Collinear sets (or fewer than three points) have no
+/// triangles: location then clamps to the polyline through them.
+class planar_delaunay {
+ public:
+  planar_delaunay() = default;
+  explicit planar_delaunay(std::vector<Eigen::Vector2d> pts) : pts_(std::move(pts)) {
+    const int n = int(pts_.size());
+    if (n == 0) return;
+    build_triangles();
+    build_adjacency();
+    if (tris_.empty()) build_polyline();
+  }
+
+  const std::vector<std::array<int, 3>>& triangles() const noexcept { return tris_; }
+  const std::vector<std::array<int, 2>>& hull_edges() const noexcept { return hull_; }
+  const Eigen::Vector2d& point(int i) const noexcept { return pts_[size_t(i)]; }
+
+  /// Barycentric weights of p in the triangle containing it, found by a walk from a triangle of `seed`
+  /// (any vertex near p); outside the hull, the nearest point of the hull boundary (two vertices).
+  simplex_weights locate(const Eigen::Vector2d& p, int seed) const noexcept {
+    simplex_weights r;
+    if (pts_.empty()) return r;
+    if (!tris_.empty()) {
+      int t = vertex_tri_[size_t(seed)] >= 0 ? vertex_tri_[size_t(seed)] : 0;
+      for (std::size_t step = 0; step <= tris_.size(); ++step) {
+        const int e = exit_edge(t, p);
+        if (e < 0) return inside(t, p);
+        const int nb = neighbours_[size_t(t)][size_t(e)];
+        if (nb < 0) return clamp(p);
+        t = nb;
+      }
+      for (int u = 0; u < int(tris_.size()); ++u)  // a walk never cycles on a Delaunay mesh; be safe anyway
+        if (exit_edge(u, p) < 0) return inside(u, p);
+    }
+    return clamp(p);
+  }
+
+ private:
+  /// The edge (opposite vertex i) through which p leaves triangle t, −1 when p is inside (with a
+  /// tolerance, so rounding on an edge does not bounce the walk).
+  int exit_edge(int t, const Eigen::Vector2d& p) const noexcept {
+    const auto& v = tris_[size_t(t)];
+    const double tol = -1e-12 * area_[size_t(t)];
+    int worst = -1;
+    double most = tol;
+    for (int i = 0; i < 3; ++i) {
+      const double o = orient2d(pts_[size_t(v[size_t((i + 1) % 3)])], pts_[size_t(v[size_t((i + 2) % 3)])], p);
+      if (o < most) most = o, worst = i;
+    }
+    return worst;
+  }
+  simplex_weights inside(int t, const Eigen::Vector2d& p) const noexcept {
+    simplex_weights r;
+    const auto& v = tris_[size_t(t)];
+    double sum = 0;
+    for (int i = 0; i < 3; ++i) {
+      r.v[size_t(i)] = v[size_t(i)];
+      r.w[size_t(i)] = std::max(0.0, orient2d(pts_[size_t(v[size_t((i + 1) % 3)])], pts_[size_t(v[size_t((i + 2) % 3)])], p));
+      sum += r.w[size_t(i)];
+    }
+    if (!(sum > 0)) return clamp(p);
+    for (double& w : r.w) w /= sum;
+    r.used = 3;
+    return r;
+  }
+  /// The nearest point of the boundary (hull edges, or the polyline of a degenerate set): weights on
+  /// its two end points, ties to the lower edge.
+  simplex_weights clamp(const Eigen::Vector2d& p) const noexcept {
+    simplex_weights r;
+    r.v[0] = 0, r.w[0] = 1, r.used = 1;
+    double best = 1e300;
+    for (const auto& e : hull_) {
+      const Eigen::Vector2d a = pts_[size_t(e[0])], d = pts_[size_t(e[1])] - a;
+      const double len2 = d.squaredNorm();
+      const double s = len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+      const double dist = (a + s * d - p).squaredNorm();
+      if (dist < best) {
+        best = dist;
+        r.v = {e[0], e[1], 0};
+        r.w = {1 - s, s, 0};
+        r.used = 2;
+      }
+    }
+    return r;
+  }
+
+  void build_triangles() {
+    const int n = int(pts_.size());
+    // Jittered copies (deterministic hash) and a super-triangle far outside.
+    std::vector<Eigen::Vector2d> q(size_t(n) + 3);
+    Eigen::Vector2d lo = pts_[0], hi = pts_[0];
+    for (const auto& p : pts_) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    const Eigen::Vector2d mid = 0.5 * (lo + hi);
+    const double extent = std::max(1e-3, (hi - lo).norm());
+    for (int i = 0; i < n; ++i) {
+      std::uint64_t h = std::uint64_t(i) * 0x9e3779b97f4a7c15ull + 0x632be59bd9b4e019ull;
+      h ^= h >> 31, h *= 0xbf58476d1ce4e5b9ull, h ^= h >> 29;
+      const double jx = double(h & 0xffff) / 65535.0 - 0.5, jy = double((h >> 16) & 0xffff) / 65535.0 - 0.5;
+      q[size_t(i)] = pts_[size_t(i)] + 2e-9 * extent * Eigen::Vector2d(jx, jy);
+    }
+    q[size_t(n)] = mid + 10 * extent * Eigen::Vector2d(-10, -10);
+    q[size_t(n) + 1] = mid + 10 * extent * Eigen::Vector2d(10, -10);
+    q[size_t(n) + 2] = mid + 10 * extent * Eigen::Vector2d(0, 10);
+    std::vector<std::array<int, 3>> tris{{n, n + 1, n + 2}};
+    std::vector<char> is_dup(size_t(n), 0);
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < i && !is_dup[size_t(i)]; ++j)
+        if (!is_dup[size_t(j)] && pts_[size_t(j)] == pts_[size_t(i)]) is_dup[size_t(i)] = 1;
+      if (is_dup[size_t(i)]) continue;
+      const Eigen::Vector2d& p = q[size_t(i)];
+      std::map<std::pair<int, int>, int> edges;  // cavity boundary: directed edges seen once
+      std::vector<std::array<int, 3>> keep;
+      for (const auto& t : tris) {
+        if (in_circle(q[size_t(t[0])], q[size_t(t[1])], q[size_t(t[2])], p)) {
+          for (int e = 0; e < 3; ++e) {
+            const int a = t[size_t(e)], b = t[size_t((e + 1) % 3)];
+            auto rev = edges.find({b, a});
+            if (rev != edges.end()) edges.erase(rev);
+            else edges[{a, b}] = 1;
+          }
+        } else {
+          keep.push_back(t);
+        }
+      }
+      for (const auto& e : edges) keep.push_back({e.first.first, e.first.second, i});
+      tris.swap(keep);
+    }
+    for (const auto& t : tris)
+      if (t[0] < n && t[1] < n && t[2] < n) {
+        const double a = orient2d(pts_[size_t(t[0])], pts_[size_t(t[1])], pts_[size_t(t[2])]);
+        if (a > 1e-14 * extent * extent) tris_.push_back(t), area_.push_back(a);  // drops slivers of collinear points
+      }
+  }
+  static bool in_circle(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+                        const Eigen::Vector2d& p) noexcept {
+    const Eigen::Vector2d ad = a - p, bd = b - p, cd = c - p;
+    const double det = ad.squaredNorm() * (bd.x() * cd.y() - cd.x() * bd.y()) -
+                       bd.squaredNorm() * (ad.x() * cd.y() - cd.x() * ad.y()) +
+                       cd.squaredNorm() * (ad.x() * bd.y() - bd.x() * ad.y());
+    return det > 0;  // (a, b, c) counter-clockwise
+  }
+  void build_adjacency() {
+    std::map<std::pair<int, int>, std::pair<int, int>> owner;  // directed edge → (triangle, opposite vertex slot)
+    neighbours_.assign(tris_.size(), {-1, -1, -1});
+    vertex_tri_.assign(pts_.size(), -1);
+    for (int t = 0; t < int(tris_.size()); ++t)
+      for (int i = 0; i < 3; ++i) {
+        const auto& v = tris_[size_t(t)];
+        owner[{v[size_t((i + 1) % 3)], v[size_t((i + 2) % 3)]}] = {t, i};
+        if (vertex_tri_[size_t(v[size_t(i)])] < 0) vertex_tri_[size_t(v[size_t(i)])] = t;
+      }
+    for (const auto& [edge, slot] : owner) {
+      const auto twin = owner.find({edge.second, edge.first});
+      if (twin != owner.end()) neighbours_[size_t(slot.first)][size_t(slot.second)] = twin->second.first;
+      else hull_.push_back({edge.first, edge.second});
+    }
+    // Duplicates (and vertices only in dropped slivers) start walks from their twin's triangles.
+    for (int i = 0; i < int(pts_.size()); ++i)
+      if (vertex_tri_[size_t(i)] < 0)
+        for (int j = 0; j < int(pts_.size()); ++j)
+          if (vertex_tri_[size_t(j)] >= 0 && pts_[size_t(j)] == pts_[size_t(i)]) {
+            vertex_tri_[size_t(i)] = vertex_tri_[size_t(j)];
+            break;
+          }
+  }
+  /// No triangles: the points are (nearly) collinear, so order them along their spread and link neighbours.
+  void build_polyline() {
+    const int n = int(pts_.size());
+    if (n < 2) return;
+    Eigen::Vector2d axis(0, 0);  // from point 0 to the point furthest from it: along the line
+    for (const auto& p : pts_)
+      if ((p - pts_[0]).squaredNorm() > axis.squaredNorm()) axis = p - pts_[0];
+    if (!(axis.squaredNorm() > 0)) return;  // all points equal: clamp gives vertex 0
+    std::vector<int> order(static_cast<size_t>(n));
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return pts_[size_t(a)].dot(axis) < pts_[size_t(b)].dot(axis); });
+    for (int i = 0; i + 1 < n; ++i) hull_.push_back({order[size_t(i)], order[size_t(i + 1)]});
+  }
+
+  std::vector<Eigen::Vector2d> pts_;
+  std::vector<std::array<int, 3>> tris_;
+  std::vector<double> area_;
+  std::vector<std::array<int, 3>> neighbours_;  // across the edge opposite vertex slot i, −1 on the hull
+  std::vector<int> vertex_tri_;
+  std::vector<std::array<int, 2>> hull_;
+};
+
+}  // namespace detail
+BTFX_END_NAMESPACE

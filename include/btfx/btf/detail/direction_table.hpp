@@ -1,0 +1,107 @@
+#pragma once
+/// \file
+/// \brief Measured directions with an O(1) lookup grid in parabolic coordinates, for the evaluator's
+/// angular policies (internal).
+
+#include <btfx/core/direction.hpp>
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <utility>
+#include <vector>
+
+BTFX_BEGIN_NAMESPACE
+namespace detail {
+
+/// Parabolic coordinates (x/(1+z), y/(1+z)) of a unit vector with z ≥ 0: the unit disk, conformal.
+inline Eigen::Vector2d to_parabolic(const Eigen::Vector3d& w) noexcept { return {w.x() / (1 + w.z()), w.y() / (1 + w.z())}; }
+/// The inverse of `to_parabolic`; points outside the unit disk are pulled onto its rim (the horizon).
+inline Eigen::Vector3d from_parabolic(Eigen::Vector2d p) noexcept {
+  const double r2 = p.squaredNorm();
+  if (r2 > 1) p /= std::sqrt(r2);
+  const double s = std::min(1.0, r2);
+  return Eigen::Vector3d(2 * p.x(), 2 * p.y(), 1 - s) / (1 + s);
+}
+
+/// Any direction as a unit vector on or above the horizon: z < 0 is clamped to 0, non-finite or zero
+/// vectors become the normal. Deterministic, so a measured direction maps to the same bits every time.
+inline Eigen::Vector3d upper_unit(const Eigen::Vector3d& w_in) noexcept {
+  if (!std::isfinite(w_in.x()) || !std::isfinite(w_in.y()) || !std::isfinite(w_in.z())) return {0, 0, 1};
+  Eigen::Vector3d w(w_in.x(), w_in.y(), std::max(w_in.z(), 0.0));
+  const double len = w.norm();
+  return len > 1e-300 ? Eigen::Vector3d(w * (1 / len)) : Eigen::Vector3d(0, 0, 1);
+}
+
+/// \brief The measured directions and, per cell of a grid over the parabolic disk, every direction that can
+/// be among the N nearest (chord distance) of some point of the cell.
+///
+/// A cell keeps direction i when |c − d_i| ≤ d_N(c) + 2r, with c the cell centre, d_N(c) its N-th nearest
+/// distance and r the cell's radius on the sphere: by the triangle inequality no other direction can be
+/// among the N nearest of a point within r of c. So the search is exact and touches a handful of directions.
+class direction_table {
+ public:
+  static constexpr int grid = 64;
+
+  direction_table() = default;
+  direction_table(const std::vector<direction>& dirs, int n_nearest) {
+    for (const auto& d : dirs) vec_.push_back(upper_unit(d.vector()).cast<float>());
+    const int n = int(vec_.size()), need = std::max(1, std::min(n_nearest, n));
+    offsets_.assign(size_t(grid * grid + 1), 0);
+    std::vector<float> dist(static_cast<size_t>(n)), sorted(dist.size());
+    const double h = 2.0 / grid;
+    for (int cy = 0; cy < grid; ++cy)
+      for (int cx = 0; cx < grid; ++cx) {
+        const Eigen::Vector2d pc(-1 + (cx + 0.5) * h, -1 + (cy + 0.5) * h);
+        const Eigen::Vector3d c = from_parabolic(pc);
+        double r = 0;  // the cell's radius: corners and edge midpoints, with a margin for the curvature
+        for (int i = -1; i <= 1; ++i)
+          for (int j = -1; j <= 1; ++j)
+            r = std::max(r, (from_parabolic(pc + 0.5 * h * Eigen::Vector2d(i, j)) - c).norm());
+        r = 1.25 * r + 1e-6;
+        for (int i = 0; i < n; ++i) dist[size_t(i)] = float((c - vec_[size_t(i)].cast<double>()).norm());
+        sorted = dist;
+        std::nth_element(sorted.begin(), sorted.begin() + (need - 1), sorted.end());
+        const double limit = double(sorted[size_t(need - 1)]) + 2 * r + 1e-6;
+        for (int i = 0; i < n; ++i)
+          if (double(dist[size_t(i)]) <= limit) cells_.push_back(i);
+        offsets_[size_t(cy * grid + cx + 1)] = int(cells_.size());
+      }
+  }
+
+  int size() const noexcept { return int(vec_.size()); }
+  const Eigen::Vector3f& at(int i) const noexcept { return vec_[size_t(i)]; }
+
+  /// The up to N nearest measured directions to the unit vector w (z ≥ 0) by chord distance, nearest
+  /// first, ties to the lower index; returns how many were found (min(N, size())).
+  template <int N>
+  int nearest(const Eigen::Vector3f& w, std::array<int, N>& idx, std::array<float, N>& dist) const noexcept {
+    const float s = 1 / (1 + w.z()), px = w.x() * s, py = w.y() * s;
+    const int cx = std::clamp(int((px + 1) * 0.5f * grid), 0, grid - 1), cy = std::clamp(int((py + 1) * 0.5f * grid), 0, grid - 1);
+    const int cell = cy * grid + cx;
+    int found = 0;
+    for (int k = offsets_[size_t(cell)]; k < offsets_[size_t(cell + 1)]; ++k) {
+      const int i = cells_[size_t(k)];
+      const float d = (w - vec_[size_t(i)]).squaredNorm();
+      if (found == N && !(d < dist[size_t(N - 1)])) continue;  // candidates come in index order: ties keep the lower
+      int pos = std::min(found, N - 1);
+      while (pos > 0 && dist[size_t(pos - 1)] > d) {
+        dist[size_t(pos)] = dist[size_t(pos - 1)], idx[size_t(pos)] = idx[size_t(pos - 1)];
+        --pos;
+      }
+      dist[size_t(pos)] = d, idx[size_t(pos)] = i;
+      found = std::min(found + 1, N);
+    }
+    for (int k = 0; k < found; ++k) dist[size_t(k)] = std::sqrt(dist[size_t(k)]);
+    return found;
+  }
+
+ private:
+  std::vector<Eigen::Vector3f> vec_;
+  std::vector<int> offsets_, cells_;  // cell c lists cells_[offsets_[c] … offsets_[c + 1])
+};
+
+}  // namespace detail
+BTFX_END_NAMESPACE
