@@ -4,3 +4,7 @@ find_package(Catch2 REQUIRED)
 add_executable(btfx_benchmarks main.cpp median_listener.cpp compression.cpp eval.cpp extrapolation.cpp search.cpp simulation.cpp)
 target_compile_definitions(btfx_benchmarks PRIVATE CATCH_CONFIG_ENABLE_BENCHMARKING)
 target_link_libraries(btfx_benchmarks PRIVATE btfx::image_io Catch2::Catch2 btfx_warnings btfx_native)
+
+# Table 2 of the paper on the simulated materials: one program, Markdown + PNG into a directory (table2.cpp).
+add_executable(btfx_table2 table2.cpp)
+target_link_libraries(btfx_table2 PRIVATE btfx::image_io btfx_warnings btfx_native)

@@ -1,6 +1,10 @@
 // Eq. 6 search policies on the paper's workload shape: a 128² sample, a 512² output, constraint vectors
 // of simulated leather for the settings of Table 2. Figures go to docs/performance.md.
-#include <btfx/btfx.hpp>
+#include <btfx/extrap.hpp>
+#include <btfx/features.hpp>
+#include <btfx/sim/dome_simulator.hpp>
+#include <btfx/sim/leather.hpp>
+#include <btfx/sim/surface_map.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -105,17 +109,25 @@ TEST_CASE("search R = 1, w_s = 1, w_c = 10 (126 dimensions), 128² -> 256²", "[
 
 TEST_CASE("search R = 2, w_s = 1, w_c = 10 (350 dimensions), 128² -> 512²", "[search][r2]") {
   const auto w = make(2, 1, 10, 512);
-  btfx::pca_params pp;
-  pp.components = 24;
-  pp.candidates = 16;
-  pp.exact = true;
-  btfx::pca_search certified(pp);
-  const auto exact = search(certified, w);
-  BENCHMARK("pca_search exact (certified), 24 components") { return search(certified, w).index[0]; };
-  pp.exact = false;
-  btfx::pca_search approx(pp);
-  BENCHMARK("pca_search approximate, 24 components, 16 candidates") { return search(approx, w).index[0]; };
-  std::printf("recall pca 24/16: %.4f\n", recall(search(approx, w), exact));
-  btfx::brute_force_search bf;
-  BENCHMARK("brute_force_search exact") { return search(bf, w).index[0]; };
+  btfx::default_search chosen;  // certified pca_search with default_search::pca_components
+  const auto exact = search(chosen, w);
+  BENCHMARK("default_search (certified pca_search, 24 components)") { return search(chosen, w).index[0]; };
+  for (index_t comps : {16, 32}) {
+    btfx::pca_params pp;
+    pp.components = comps;
+    pp.exact = true;
+    btfx::pca_search certified(pp);
+    BENCHMARK("pca_search exact (certified), " + std::to_string(comps) + " components") { return search(certified, w).index[0]; };
+  }
+  for (auto [comps, cands] : {std::pair<index_t, index_t>{16, 8}, {16, 16}, {24, 16}}) {
+    btfx::pca_params pp;
+    pp.components = comps;
+    pp.candidates = cands;
+    btfx::pca_search approx(pp);
+    const std::string name = std::to_string(comps) + " components, " + std::to_string(cands) + " candidates";
+    BENCHMARK("pca_search approximate, " + name) { return search(approx, w).index[0]; };
+    std::printf("recall pca %s: %.5f\n", name.c_str(), recall(search(approx, w), exact));
+  }
+  btfx::brute_force_search bf;  // baseline: blocked GEMM in the full dimension
+  BENCHMARK("baseline: brute_force_search exact") { return search(bf, w).index[0]; };
 }

@@ -1,38 +1,46 @@
 #pragma once
 /// \file
-/// \brief Search policy `default_search`: exact, choosing the KD-tree or the blocked brute force by dimension.
+/// \brief Search policy `default_search`: exact, choosing the KD-tree or the certified PCA screen by dimension.
 
-#include <btfx/extrap/brute_force_search.hpp>
 #include <btfx/extrap/kd_search.hpp>
+#include <btfx/extrap/pca_search.hpp>
 
 BTFX_BEGIN_NAMESPACE
 
-/// \brief Exact Eq. 6 by `kd_search` up to `kd_max_dimensions` dimensions (R = 0: 12 or 14) and by
-/// `brute_force_search` above, where a KD-tree visits most leaves anyway (R = 1: 126, R = 2: 350).
+/// \brief Exact Eq. 6 by `kd_search` up to `kd_max_dimensions` dimensions (R = 0: 12 or 14) and by the
+/// certified `pca_search` above, where a KD-tree visits most leaves anyway (R = 1: 126, R = 2: 350) and the
+/// reduced GEMM screen beats the full brute force (docs/performance.md, "Eq. 6 search").
 class default_search {
  public:
   static constexpr index_t kd_max_dimensions = 24;
+  /// Principal components of the certified screen: the measured optimum at R = 1 and R = 2.
+  static constexpr index_t pca_components = 24;
 
   void build(const constraint_matrix& data) {
     use_kd_ = data.cols() <= kd_max_dimensions;
-    if (use_kd_)
+    if (use_kd_) {
       kd_.build(data);
-    else
-      brute_.build(data);
+    } else {
+      pca_params p;
+      p.components = pca_components;
+      p.exact = true;
+      pca_ = pca_search(p);
+      pca_.build(data);
+    }
   }
   void query(const constraint_matrix& q, const search_params& p, match_result& out) const {
     if (use_kd_)
       kd_.query(q, p, out);
     else
-      brute_.query(q, p, out);
+      pca_.query(q, p, out);
   }
-  /// "kd_search" or "brute_force_search": what the last build chose.
-  const char* chosen() const noexcept { return use_kd_ ? "kd_search" : "brute_force_search"; }
+  /// "kd_search" or "pca_search (certified)": what the last build chose.
+  const char* chosen() const noexcept { return use_kd_ ? "kd_search" : "pca_search (certified)"; }
 
  private:
   bool use_kd_ = true;
   kd_search kd_;
-  brute_force_search brute_;
+  pca_search pca_;
 };
 
 BTFX_END_NAMESPACE

@@ -49,6 +49,30 @@ typename tsvd_btf<Real>::matrix copy_eigen_texture_rows(const typename tsvd_btf<
   return vs;
 }
 
+/// The constraint vectors of both sides (Eq. 1–5 and the neighbourhood of Sec. 3.2.4).
+struct constraint_vectors {
+  constraint_matrix sample;       ///< C^B: one row per sample texel
+  constraint_matrix scans;        ///< C^S: one row per scan (output) texel
+  std::vector<double> alignment;  ///< f_c of Eq. 2, applied to the scans
+};
+
+/// \brief Checks both image sets, aligns the scans' histograms to the sample's (Eq. 1–2) and computes
+/// C^B and C^S with `Features` (Eq. 3–5, radius `p.radius`). Shared by every extrapolator.
+template <class Features>
+constraint_vectors compute_constraint_vectors(const image_set& sample_topviews, image_set scans, const feature_params& p) {
+  validate_image_set(scans, "scan");
+  validate_image_set(sample_topviews, "sample topview");
+  if (scans[0].channels() != sample_topviews[0].channels())
+    detail::fail(errc::invalid_input, "the scans have ", scans[0].channels(), " channels, the sample BTF ",
+                 sample_topviews[0].channels());
+  constraint_vectors c;
+  c.alignment = histogram_alignment_factors(sample_topviews, scans);
+  apply_histogram_alignment(scans, c.alignment);
+  c.sample = Features::compute(sample_topviews, p);
+  c.scans = Features::compute(scans, p);
+  return c;
+}
+
 /// \brief For every texel j of the scans, copies row i(j) = argmin_i ‖C^B(i) − C^S(j)‖ of the sample's VΣ
 /// (Eq. 6), where C are the constraint vectors of `Features` over the sample's topview images and the
 /// histogram-aligned scans.
@@ -75,20 +99,13 @@ class pixel_extrapolator {
       r.stage_seconds.emplace_back(name, std::chrono::duration<double>(t1 - t0).count());
       t0 = t1;
     };
-    validate_image_set(scans, "scan");
-    validate_image_set(sample_topviews, "sample topview");
-    if (scans[0].channels() != sample_topviews[0].channels())
-      detail::fail(errc::invalid_input, "the scans have ", scans[0].channels(), " channels, the sample BTF ",
-                   sample_topviews[0].channels());
-    r.alignment = histogram_alignment_factors(sample_topviews, scans);
-    apply_histogram_alignment(scans, r.alignment);
-    const constraint_matrix cb = Features::compute(sample_topviews, p.features);
-    const constraint_matrix cs = Features::compute(scans, p.features);
-    r.dimensions = cb.cols();
+    const constraint_vectors c = compute_constraint_vectors<Features>(sample_topviews, std::move(scans), p.features);
+    r.alignment = c.alignment;
+    r.dimensions = c.sample.cols();
     stage("features");
-    search_.build(cb);
+    search_.build(c.sample);
     stage("index");
-    search_.query(cs, p.search, r.matches);
+    search_.query(c.scans, p.search, r.matches);
     stage("search");
     return r;
   }
