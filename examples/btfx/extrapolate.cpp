@@ -1,5 +1,8 @@
 // btfx extrapolate: Sec. 3.2.2–3.3, from a sample .btf and four scans to the large sample's .btf.
 #include "bonn_files.hpp"
+#include "calibration_file.hpp"
+
+#include <btfx/render/feature_figures.hpp>
 
 #include <chrono>
 #include <cstdio>
@@ -9,8 +12,8 @@ namespace cli {
 int extrapolate(const std::vector<std::string>& argv) {
   const auto start = std::chrono::steady_clock::now();
   const args a(argv, {"sample", "radius", "ws", "wc", "out", "report", "threads", "search", "seed", "format", "precision",
-                      "eps", "pca-components", "pca-candidates"},
-               {}, {"scans"});
+                      "eps", "pca-components", "pca-candidates", "calibration", "scan-dpi", "texel-dpi", "debug-dir", "method"},
+               {"register"}, {"scans"});
   const std::string sample_path = a.required("sample"), out = a.required("out");
   if (!a.has("scans")) btfx::detail::fail(btfx::errc::invalid_argument, "missing --scans A B C D (0°, 90°, 180°, 270°)");
   btfx::extrapolation_params p;
@@ -26,6 +29,49 @@ int extrapolate(const std::vector<std::string>& argv) {
   for (size_t o = 0; o < 4; ++o) scans[o] = btfx::read_image(a.list("scans")[o]);
   const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
+  // Raw scans (Sec. 3.2.1): linearise with the chart's correction, register and resample to the texel pitch.
+  const auto t_prepare = std::chrono::steady_clock::now();
+  const std::string debug = a.get("debug-dir", "");
+  if (!debug.empty()) make_folder(debug);
+  if (a.has("calibration")) {
+    const btfx::colour_correction k = read_calibration(a.get("calibration", ""));
+    for (size_t o = 0; o < 4; ++o) k.apply(scans[o], "scan " + a.list("scans")[o]);
+  }
+  const btfx::btf_metadata& meta = sample.kind == "fmf" ? sample.tsvd.metadata() : sample.dfmf.metadata();
+  const double texel_dpi = a.has("texel-dpi") ? a.real("texel-dpi", 300)
+                           : meta.ppmm > 0 && std::isfinite(meta.ppmm) ? double(meta.ppmm) * 25.4 : 300.0;
+  if (!(texel_dpi > 0)) btfx::detail::fail(btfx::errc::invalid_argument, "--texel-dpi must be positive, got ", texel_dpi);
+  btfx::registration_result reg;
+  const bool registered = a.has("register");
+  if (registered || a.has("scan-dpi")) {
+    if (!a.has("scan-dpi")) btfx::detail::fail(btfx::errc::invalid_argument, "--register needs --scan-dpi N (the scans' resolution)");
+    const double scan_dpi = a.real("scan-dpi", 0);
+    if (registered) {
+      reg = btfx::register_scans(scans, scan_dpi, texel_dpi);
+      scans = reg.images;
+    } else {
+      for (auto& s : scans) s = btfx::resample(s, scan_dpi, texel_dpi);
+    }
+  }
+  const double prepare_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_prepare).count();
+  if (!debug.empty()) {
+    for (size_t o = 0; o < 4; ++o)
+      write_preview(scans[o], debug + "/aligned_" + std::to_string(o * 90) + ".png");
+    const btfx::topview_selection tv =
+        btfx::find_topview(sample.kind == "fmf" ? sample.tsvd.sampling() : sample.dfmf.sampling(), p.topview_theta_deg);
+    const btfx::image_set topviews = sample.kind == "fmf" ? btfx::topview_images(sample.tsvd, tv) : btfx::topview_images(sample.dfmf, tv);
+    btfx::image_set aligned = scans;
+    btfx::apply_histogram_alignment(aligned, btfx::histogram_alignment_factors(topviews, scans));
+    for (index_t c = 0; c < std::min<index_t>(3, scans[0].channels()); ++c) {
+      btfx::histogram_figure_params hp;
+      hp.channel = c;
+      btfx::write_png_srgb8(btfx::histogram_figure(topviews, scans, aligned, hp),
+                            debug + "/histograms_" + std::string(1, "rgb"[c]) + ".png");
+    }
+    btfx::write_png_srgb8(btfx::descriptor_figure(aligned), debug + "/descriptors_scans.png");
+    btfx::write_png_srgb8(btfx::descriptor_figure(topviews), debug + "/descriptors_sample.png");
+  }
+
   // The search policy is a compile-time choice; the CLI instantiates the ones it offers. A TSVD sample runs
   // the whole pipeline; a DFMF sample is matched on its decoded topview images and every channel copies
   // the same texel's eigen-texture rows (Sec. 3.3).
@@ -35,18 +81,20 @@ int extrapolate(const std::vector<std::string>& argv) {
   btfx::pca_params pca;
   pca.components = a.integer("pca-components", 16, 1, 4096);
   pca.candidates = a.integer("pca-candidates", 16, 1, 4096);
+  const std::string method = a.get("method", "pixel");
+  if (method != "pixel" && method != "texture-optimisation")
+    btfx::detail::fail(btfx::errc::invalid_argument, "--method must be pixel or texture-optimisation, got '", method, "'");
   btfx::match_report r;
   btfx::topview_selection topview;
   any_btf result;
   result.kind = sample.kind;
+  auto take = [&](auto e) {
+    topview = e.topview;
+    result.tsvd = std::move(e.btf);
+    r = std::move(static_cast<btfx::match_report&>(e));
+  };
   auto extrapolate_with = [&](auto extrapolator) {
-    if (sample.kind == "fmf") {
-      auto e = extrapolator.run(sample.tsvd, std::move(scans), p);
-      topview = e.topview;
-      result.tsvd = std::move(e.btf);
-      r = std::move(static_cast<btfx::match_report&>(e));
-      return;
-    }
+    if (sample.kind == "fmf") return take(extrapolator.run(sample.tsvd, std::move(scans), p));
     const auto t0 = std::chrono::steady_clock::now();
     topview = btfx::find_topview(sample.dfmf.sampling(), p.topview_theta_deg);
     const btfx::image_set topviews = btfx::topview_images(sample.dfmf, topview);
@@ -62,7 +110,12 @@ int extrapolate(const std::vector<std::string>& argv) {
     r.stage_seconds.emplace_back("copy", std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count());
   };
   using default_features = btfx::features<btfx::surface_descriptor, btfx::colour>;
-  if (search == "default") {
+  if (method == "texture-optimisation") {
+    // Sec. 4.1's texture optimisation optimises eigen-texture rows, so it needs the TSVD sample itself.
+    if (sample.kind != "fmf")
+      btfx::detail::fail(btfx::errc::invalid_argument, "--method texture-optimisation needs an FMF (TSVD) sample: btfx convert --format fmf first");
+    take(btfx::texture_optimisation_extrapolator<default_features>().run(sample.tsvd, std::move(scans), p));
+  } else if (search == "default") {
     extrapolate_with(btfx::pixel_extrapolator<default_features, btfx::default_search>());
   } else if (search == "kd") {
     extrapolate_with(btfx::pixel_extrapolator<default_features, btfx::kd_search>());
@@ -97,6 +150,7 @@ int extrapolate(const std::vector<std::string>& argv) {
         .value("radius", (long long)p.features.radius)
         .value("w_s", p.features.w_s)
         .value("w_c", p.features.w_c)
+        .value("method", method)
         .value("search", search)
         .value("threads", btfx::resolve_threads(p.search.threads))
         .end();
@@ -107,15 +161,34 @@ int extrapolate(const std::vector<std::string>& argv) {
         .values("lights", std::vector<long long>(topview.lights.begin(), topview.lights.end()))
         .end();
     j.values("histogram_alignment", r.alignment);
+    if (a.has("calibration")) j.value("calibration", a.get("calibration", ""));
+    if (registered) {
+      j.begin_object("registration").value("scan_dpi", a.real("scan-dpi", 0)).value("texel_dpi", texel_dpi);
+      j.value("crop_x_texels", (long long)reg.crop_x).value("crop_y_texels", (long long)reg.crop_y);
+      j.begin_array("scans");
+      for (size_t o = 0; o < 4; ++o)
+        j.begin_object()
+            .value("orientation_deg", (long long)(o * 90))
+            .value("rotation_deg", reg.transforms[o].rotation_deg)
+            .value("dx_px", reg.transforms[o].dx)
+            .value("dy_px", reg.transforms[o].dy)
+            .value("feature_correlation", reg.correlation[o])
+            .end();
+      j.end().end();
+    }
     double sum = 0, worst = 0;
     for (double d : r.matches.distance) sum += d, worst = std::max(worst, d);
     j.begin_object("match_distance").value("mean", sum / double(r.matches.distance.size())).value("max", worst).end();
-    j.begin_object("seconds").value("read", read_s);
+    j.begin_object("seconds").value("read", read_s).value("prepare_scans", prepare_s);
     for (const auto& [name, s] : r.stage_seconds) j.value(name, s);
     j.value("write", write_s).value("total", total).end();
     j.end();
     write_text(a.get("report", ""), j.str());
   }
+  if (registered)
+    for (size_t o = 1; o < 4; ++o)
+      std::printf("registered scan %zu deg: rotation %.3f deg, shift (%.2f, %.2f) px, feature correlation %.3f\n", o * 90,
+                  reg.transforms[o].rotation_deg, reg.transforms[o].dx, reg.transforms[o].dy, reg.correlation[o]);
   std::printf("extrapolated %lldx%lld texels from a %lldx%lld sample (R = %lld, w_s = %g, w_c = %g, %lld dimensions) in %.3f s -> %s\n",
               (long long)out_w, (long long)out_h, (long long)in_w, (long long)in_h,
               (long long)p.features.radius, p.features.w_s, p.features.w_c, (long long)r.dimensions, total, out.c_str());
@@ -123,7 +196,7 @@ int extrapolate(const std::vector<std::string>& argv) {
 }
 
 namespace {
-const command_registrar extrapolate_registrar{{"extrapolate", "--sample S.btf --scans A B C D [--radius R] [--ws W] [--wc W] [--search default|kd|brute|pca|pca-exact|naive|random] [--eps E] [--pca-components P] [--pca-candidates C] --out OUT.btf [--format fmf|dfmf] [--precision f16|f32|f64] [--report R.json]", &extrapolate}};
+const command_registrar extrapolate_registrar{{"extrapolate", "--sample S.btf --scans A B C D [--radius R] [--ws W] [--wc W] [--method pixel|texture-optimisation] [--search default|kd|brute|pca|pca-exact|naive|random] [--eps E] [--pca-components P] [--pca-candidates C] --out OUT.btf [--format fmf|dfmf] [--precision f16|f32|f64] [--report R.json] [--calibration calib.json] [--register] [--scan-dpi N] [--texel-dpi N] [--debug-dir DIR]", &extrapolate}};
 }  // namespace
 
 }  // namespace cli

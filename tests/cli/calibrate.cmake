@@ -1,0 +1,71 @@
+# btfx calibrate on a simulated ColorChecker scan (sim:colour_checker), then the calibration, registration and
+# resampling of raw scans from the simulated flatbed (sim:leather) in btfx extrapolate, with its debug pictures.
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK})
+include(${CMAKE_CURRENT_LIST_DIR}/common.cmake)
+
+btfx(scan --device sim:colour_checker --dpi 300 --out ${WORK}/chart.png)
+btfx(calibrate --scan ${WORK}/chart.png --out ${WORK}/calib.json)
+file(READ ${WORK}/calib.json json)
+# The simulated scanner's response is Table 1b: m and γ within 1 %, o within ±0.002.
+set(o_true 0.01 0.01 0.00)
+set(m_true 1.18 1.14 1.10)
+set(g_true 1.71 1.83 1.89)
+foreach(c 0 1 2)
+  string(JSON o GET "${json}" offset ${c})
+  string(JSON m GET "${json}" multiplier ${c})
+  string(JSON g GET "${json}" gamma ${c})
+  list(GET o_true ${c} ot)
+  list(GET m_true ${c} mt)
+  list(GET g_true ${c} gt)
+  # CMake has no floating-point arithmetic: awk compares (tolerance in millionths, relative for m and γ).
+  foreach(pair "o;${o};${ot};2000;0" "m;${m};${mt};10000;1" "g;${g};${gt};10000;1")
+    list(GET pair 0 name)
+    list(GET pair 1 got)
+    list(GET pair 2 want)
+    list(GET pair 3 tol)
+    list(GET pair 4 rel)
+    execute_process(COMMAND awk "BEGIN { d = (${got}) - (${want}); if (${rel}) d = d / (${want}); if (d < 0) d = -d; exit (d * 1e6 <= ${tol}) ? 0 : 1 }"
+                    RESULT_VARIABLE bad)
+    if(bad)
+      message(FATAL_ERROR "channel ${c}: ${name} = ${got}, expected ${want} (tolerance ${tol} millionths)\n${json}")
+    endif()
+  endforeach()
+endforeach()
+
+# A flat "chart" and an unreadable calib.json are one-line errors.
+btfx(scan --device sim:leather:ideal --dpi 50 --area 0,0,2,2 --out ${WORK}/tiny.png)
+expect_failure("too small|no chart found" calibrate --scan ${WORK}/tiny.png --out ${WORK}/bad.json)
+if(EXISTS ${WORK}/bad.json)
+  message(FATAL_ERROR "a failed calibration left calib.json behind")
+endif()
+
+# Raw scans at 600 dpi of the simulated material, every scanner effect on, into extrapolate.
+btfx(simulate --size 128 --sample-size 32 --k 8 --out ${WORK}/sim)
+btfx(scan-set --device sim:leather --dpi 600 --out ${WORK}/raw)
+set(raw ${WORK}/raw/scan_000.png ${WORK}/raw/scan_090.png ${WORK}/raw/scan_180.png ${WORK}/raw/scan_270.png)
+btfx(extrapolate --sample ${WORK}/sim/sample.btf --scans ${raw} --calibration ${WORK}/calib.json --register --scan-dpi 600
+     --debug-dir ${WORK}/debug --out ${WORK}/out.btf --report ${WORK}/report.json)
+if(NOT out MATCHES "registered scan 90 deg: rotation")
+  message(FATAL_ERROR "extrapolate did not report the registration:\n${out}")
+endif()
+foreach(f aligned_0.png aligned_90.png aligned_180.png aligned_270.png histograms_r.png histograms_g.png histograms_b.png
+          descriptors_scans.png descriptors_sample.png)
+  if(NOT EXISTS ${WORK}/debug/${f})
+    message(FATAL_ERROR "--debug-dir did not write ${f}")
+  endif()
+endforeach()
+file(READ ${WORK}/report.json report)
+string(JSON corr GET "${report}" registration scans 2 feature_correlation)
+string(JSON width GET "${report}" width)
+if(width LESS 110 OR width GREATER 128)
+  message(FATAL_ERROR "registered output is ${width} texels wide, expected the 128-texel sample less a small crop:\n${report}")
+endif()
+message(STATUS "registration feature correlation of scan 180: ${corr}, output width ${width}")
+
+expect_failure("--register needs --scan-dpi" extrapolate --sample ${WORK}/sim/sample.btf --scans ${raw} --register --out ${WORK}/x.btf)
+file(WRITE ${WORK}/broken.json "{\"offset\": [0, 0], \"multiplier\": [1, 1, 1], \"gamma\": [1, 1, 1]}")
+expect_failure("offset.*3 numbers" extrapolate --sample ${WORK}/sim/sample.btf --scans ${raw} --calibration ${WORK}/broken.json --out ${WORK}/x.btf)
+if(EXISTS ${WORK}/x.btf)
+  message(FATAL_ERROR "a failed extrapolation left its output behind")
+endif()

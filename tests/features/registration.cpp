@@ -1,0 +1,139 @@
+// Registration of four differently lit, misplaced scans of relief (Sec. 3.2.1), and dpi → texel resampling.
+#include <btfx/device/four_orientation_scan.hpp>
+#include <btfx/features/registration.hpp>
+#include <btfx/sim/cobblestones.hpp>
+#include <btfx/sim/leather.hpp>
+
+#include <catch2/catch.hpp>
+
+#include "../test_support.hpp"
+
+#include <limits>
+
+using btfx::index_t;
+
+namespace {
+constexpr double deg = 3.14159265358979323846 / 180;
+
+Eigen::Vector2d rotate(double a_deg, const Eigen::Vector2d& v) {
+  const double c = std::cos(a_deg * deg), s = std::sin(a_deg * deg);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
+}
+
+// Where reference pixel q of scan 0 lies in scan o, from the scanner's placements: in the sample frame
+// (mm about the centre, y up) a scan pixel p shows the sample point u = R(−δ) p − d, so p_o = R(δ_o)(R(−δ_0) p_0 − d_0 + d_o).
+Eigen::Vector2d expected(const btfx::sample_placement& p0, const btfx::sample_placement& po, const Eigen::Vector2d& q,
+                         const Eigen::Vector2d& centre, double pitch_mm) {
+  const Eigen::Vector2d p(( q.x() - centre.x()) * pitch_mm, -(q.y() - centre.y()) * pitch_mm);
+  const Eigen::Vector2d d0(p0.dx_mm, p0.dy_mm), d1(po.dx_mm, po.dy_mm);
+  const Eigen::Vector2d u = rotate(-p0.rotation_deg, p) - d0;
+  const Eigen::Vector2d pk = rotate(po.rotation_deg, u + d1);
+  return {centre.x() + pk.x() / pitch_mm, centre.y() - pk.y() / pitch_mm};
+}
+
+template <class Scene>
+void check_registration(const Scene& scene, std::uint64_t seed) {
+  btfx::simulated_scanner_params sp;
+  sp.size = 48;
+  sp.seed = seed;
+  btfx::simulated_scanner<Scene, btfx::misplacement, btfx::illumination_falloff, btfx::sensor_noise> scanner(scene, sp);
+  btfx::scan_request req;
+  req.dpi = 1200;
+  std::array<btfx::sample_placement, 4> placed;
+  btfx::image_set raw;
+  for (size_t o = 0; o < 4; ++o) {
+    scanner.place(btfx::scan_orientations_deg[o]);
+    placed[o] = scanner.placement();
+    raw[o] = scanner.acquire(req);
+  }
+  const auto r = btfx::register_scans(raw, 1200, 300);
+  const double pitch = 25.4 / 1200;
+  const Eigen::Vector2d c(0.5 * double(raw[0].width() - 1), 0.5 * double(raw[0].height() - 1));
+  for (size_t o = 1; o < 4; ++o) {
+    double worst = 0;
+    for (double fx : {0.2, 0.5, 0.8})
+      for (double fy : {0.2, 0.5, 0.8}) {
+        const Eigen::Vector2d q(fx * double(raw[0].width()), fy * double(raw[0].height()));
+        worst = std::max(worst, (r.transforms[o].apply(q, c) - expected(placed[0], placed[o], q, c, pitch)).norm());
+      }
+    INFO(Scene::name() << " scan " << o * 90 << "°: rotation " << r.transforms[o].rotation_deg << "°, shift (" << r.transforms[o].dx
+                       << ", " << r.transforms[o].dy << ") px, NCC " << r.correlation[o] << ", worst error " << worst << " px");
+    // Measured: 0.05 px on ideal scans; 0.2–1.0 px with misplacement and noise (docs/calibration.md): within a
+    // quarter of a texel at 300 dpi, the grid the features are matched on.
+    CHECK(worst <= 0.3 * r.factor);
+    CHECK(r.correlation[o] > 0.5);
+  }
+  // Cropped to the common area, at the texel pitch.
+  CHECK(r.factor == 4);
+  CHECK(r.images[0].width() <= 48);
+  CHECK(r.images[0].width() >= 36);
+  CHECK(r.images[0].width() + r.crop_x <= 48);
+  for (const auto& im : r.images) CHECK(im.all_finite());
+}
+}  // namespace
+
+TEST_CASE("registration recovers the misplacement of relief scans lit from four sides within 0.3 texel", "[features][registration]") {
+  SECTION("leather") { check_registration(btfx::sim::leather{}, 7u); }
+  SECTION("cobblestones") { check_registration(btfx::sim::cobblestones{}, 3u); }
+}
+
+TEST_CASE("registration refuses scans that do not show the same area", "[features][registration][hard]") {
+  btfx::simulated_scanner_params sp;
+  sp.size = 48;
+  btfx::simulated_scanner<btfx::sim::leather> a(btfx::sim::leather{}, sp);
+  btfx::scan_request req;
+  req.dpi = 1200;
+  btfx::image_set raw;
+  for (size_t o = 0; o < 4; ++o) {
+    a.place(btfx::scan_orientations_deg[o]);
+    raw[o] = a.acquire(req);
+  }
+  SECTION("another material in one of the scans") {
+    btfx::simulated_scanner<btfx::sim::cobblestones> b(btfx::sim::cobblestones{}, sp);
+    b.place(90);
+    raw[1] = b.acquire(req);
+    CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300), Catch::Contains("do not overlap"));
+  }
+  SECTION("scans of different sizes") {
+    raw[2] = btfx::image<float>(raw[0].width() - 4, raw[0].height(), 3, 0.5f);
+    CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300), Catch::Contains("one grid"));
+  }
+  SECTION("a flat scan has nothing to register on") {
+    raw[3] = btfx::image<float>(raw[0].width(), raw[0].height(), 3, 0.5f);
+    CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300), Catch::Contains("do not overlap"));
+  }
+  SECTION("NaN pixels are named") {
+    {
+      btfx_test::fp_traps_off guard;
+      raw[1](3, 4, 2) = std::numeric_limits<float>::quiet_NaN();
+    }
+    CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300), Catch::Contains("scan 90°: pixel (3, 4) channel 2 is not finite"));
+  }
+  SECTION("texels finer than the scan") { CHECK_THROWS_WITH(btfx::register_scans(raw, 300, 1200), Catch::Contains("at least as fine")); }
+  SECTION("without misplacement the transforms are the identity") {
+    const auto r = btfx::register_scans(raw, 1200, 300);
+    for (size_t o = 1; o < 4; ++o) {
+      CHECK(std::abs(r.transforms[o].dx) < 0.1);
+      CHECK(std::abs(r.transforms[o].dy) < 0.1);
+      CHECK(std::abs(r.transforms[o].rotation_deg) < 0.03);
+    }
+    CHECK(r.images[0].width() >= 46);  // a texel at most lost to the 0.05 px residual
+  }
+}
+
+TEST_CASE("resampling to the texel pitch low-passes and keeps constants", "[features][registration]") {
+  // A constant stays constant; a pattern at the input's Nyquist frequency is removed, a slow ramp kept.
+  btfx::image<float> img(64, 32, 1);
+  for (index_t y = 0; y < 32; ++y)
+    for (index_t x = 0; x < 64; ++x) img(x, y, 0) = float(0.5 + 0.25 * ((x + y) % 2 ? 1 : -1) + 0.002 * double(x));
+  const auto r = btfx::resample(img, 1200, 300);
+  REQUIRE(r.width() == 16);
+  REQUIRE(r.height() == 8);
+  for (index_t y = 1; y < 7; ++y)
+    for (index_t x = 1; x < 15; ++x) CHECK(r(x, y, 0) == Approx(0.5 + 0.002 * ((double(x) + 0.5) * 4 - 0.5)).margin(2e-3));
+  const btfx::image<float> flat(10, 10, 3, 0.3f);
+  const auto f = btfx::resample(flat, 600, 200);
+  CHECK(f.width() == 3);
+  CHECK((f.planes().array() - 0.3f).abs().maxCoeff() < 1e-6f);
+  CHECK_THROWS_AS(btfx::resample(flat, 0, 300), btfx::error);
+}
