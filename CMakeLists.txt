@@ -109,3 +109,6 @@ endif()
 if(BTFX_BUILD_BENCHMARKS AND BTFX_HAVE_IMAGE_IO)
   add_subdirectory(benchmarks)
 endif()
+if(BTFX_TOP_LEVEL)
+  add_subdirectory(docs)  # the `docs` target (Doxygen), only when doxygen is installed
+endif()

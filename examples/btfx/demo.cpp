@@ -1,5 +1,5 @@
 // btfx demo: simulate -> extrapolate -> error -> pictures, on the built-in default material.
-#include "cli.hpp"
+#include "pictures.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -40,12 +40,26 @@ int demo(const std::vector<std::string>& argv) {
     std::snprintf(name, sizeof name, "/render_light45_%03d.png", int(phi));
     write_preview(pair, dir + name);
   }
+  comparison_input in;
   for (size_t o = 0; o < 4; ++o) {
     char name[64];
-    std::snprintf(name, sizeof name, "/preview_scan_%03d.png", int(btfx::scan_orientations_deg[o]));
-    write_preview(g.scans[o], dir + name);
+    std::snprintf(name, sizeof name, "preview_scan_%03d.png", int(btfx::scan_orientations_deg[o]));
+    write_preview(g.scans[o], dir + "/" + name);
+    in.extra_images.emplace_back(name, "constraint image I^S lit from φ = " + std::to_string(int(btfx::scan_orientations_deg[o])) +
+                                           "° (the scan, linear, auto-exposed)");
   }
   write_preview(btfx::texture_view(g.sample, btfx::direction::from_degrees(45, 0), view), dir + "/preview_sample.png");
+  in.extra_images.emplace_back("preview_sample.png", "the measured cut-out (sample.btf) under a light from (45°, 0°)");
+  // The comparison page: renderings on a plane, sphere and roll, the per-texel error and the match distances.
+  btfx::image<float> distance(r.btf.width(), r.btf.height(), 1);
+  for (index_t t = 0; t < distance.texels(); ++t) distance.planes()(t, 0) = float(r.matches.distance[size_t(t)]);
+  in.match_distance = std::move(distance);
+  in.reference = &g.reference, in.test = &r.btf;
+  in.reference_name = "reference", in.test_name = "extrapolated";
+  char baseline[64];
+  std::snprintf(baseline, sizeof baseline, "%.3f %%", e_random.percent);
+  in.extra_numbers.emplace_back("random assignment e (baseline)", baseline);
+  const comparison_summary cs = write_comparison(dir, in);
   const auto t3 = std::chrono::steady_clock::now();
 
   btfx::json_writer j;
@@ -57,7 +71,9 @@ int demo(const std::vector<std::string>& argv) {
       .value("sampling", g.reference.sampling().name)
       .value("relative_error_percent", e.percent)
       .value("random_assignment_error_percent", e_random.percent)
-      .value("error_path", e.path);
+      .value("error_path", e.path)
+      .value("perceptual_ssim", cs.perceptual.mean_ssim)
+      .value("perceptual_ssim_min", cs.perceptual.min_ssim);
   j.begin_object("seconds")
       .value("simulate", std::chrono::duration<double>(t1 - t0).count())
       .value("extrapolate", std::chrono::duration<double>(t2 - t1).count())
@@ -66,7 +82,8 @@ int demo(const std::vector<std::string>& argv) {
   j.end();
   write_text(dir + "/report.json", j.str());
   std::printf("relative_error_percent: %.3f (random assignment: %.3f)\n", e.percent, e_random.percent);
-  std::printf("btfx demo: wrote %s/ (report.json, render_*.png: reference | extrapolated, preview_*.png, *.btf) in %.1f s\n",
+  std::printf("perceptual_ssim: %.4f (worst view %.4f)\n", cs.perceptual.mean_ssim, cs.perceptual.min_ssim);
+  std::printf("btfx demo: wrote %s/ (index.html, report.json, view_*.png, sphere.png, cylinder.png: reference | extrapolated, error_map.png, match_distance.png, preview_*.png, *.btf) in %.1f s\n",
               dir.c_str(), std::chrono::duration<double>(t3 - t0).count());
   return 0;
 }

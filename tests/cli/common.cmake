@@ -35,3 +35,12 @@ function(expect_failure pattern)
   endif()
   message(STATUS "ok (${rc}): ${err}")
 endfunction()
+
+# The number on the "NAME: X" line of the last btfx() output (${out}) into VAR.
+function(btfx_value name var)
+  string(REGEX MATCH "${name}: ([-0-9.eE+]+)" m "${out}")
+  if(NOT m)
+    message(FATAL_ERROR "no '${name}:' line in:\n${out}")
+  endif()
+  set(${var} ${CMAKE_MATCH_1} PARENT_SCOPE)
+endfunction()

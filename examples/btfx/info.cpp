@@ -1,42 +1,9 @@
-// btfx error, render and info: looking at .btf files.
+// btfx info: every header field of a Bonn .btf file.
 #include "bonn_files.hpp"
 
 #include <cstdio>
 
 namespace cli {
-
-int error(const std::vector<std::string>& argv) {
-  const args a(argv, {});
-  if (a.positional().size() != 2) btfx::detail::fail(btfx::errc::invalid_argument, "usage: btfx error REF.btf TEST.btf");
-  const any_btf ref = read_any_btf(a.positional()[0]);
-  const any_btf test = read_any_btf(a.positional()[1]);
-  // Linear pairs are compared in the compressed domain; a log-encoded FMF, a DFMF colour model other than
-  // RGB, or an FMF/DFMF pair is decoded texel block by texel block (path decoded-stream).
-  btfx::relative_error_result e;
-  if (ref.kind == "fmf" && test.kind == "fmf") e = btfx::relative_error_any(ref.tsvd, test.tsvd);
-  else if (ref.kind == "dfmf" && test.kind == "dfmf") e = btfx::relative_error(ref.dfmf, test.dfmf);
-  else if (ref.kind == "fmf") e = btfx::relative_error(ref.tsvd, test.dfmf);
-  else e = btfx::relative_error(ref.dfmf, test.tsvd);
-  std::printf("relative_error_percent: %.6f\n", e.percent);
-  std::printf("error_path: %s\n", e.path.c_str());
-  return 0;
-}
-
-int render(const std::vector<std::string>& argv) {
-  const args a(argv, {"light", "view", "out", "exposure", "threads"});
-  if (a.positional().size() != 1)
-    btfx::detail::fail(btfx::errc::invalid_argument, "usage: btfx render IN.btf --light THETA,PHI --view THETA,PHI --out IMG.png");
-  const auto light = args::parse_direction(a.get("light", "23.5,0"), "--light");
-  const auto view = args::parse_direction(a.get("view", "0,0"), "--view");
-  const std::string out = a.required("out");
-  const any_btf in = read_any_btf(a.positional()[0]);
-  const auto btf = in.kind == "dfmf" ? btfx::to_tsvd(in.dfmf) : in.tsvd;  // exact for RGB DFMF
-  const auto img = btfx::texture_view(btf, light, view, unsigned(a.integer("threads", 0, 0, 1024)));
-  btfx::write_png_srgb8(img, out, a.real("exposure", 1.0));
-  std::printf("rendered %s (%lldx%lld, nearest measured light and view) -> %s\n", a.positional()[0].c_str(),
-              (long long)img.width(), (long long)img.height(), out.c_str());
-  return 0;
-}
 
 namespace {
 void print_common(const std::string& path, const std::string& signature, std::uint32_t meta_size,
@@ -98,8 +65,6 @@ int info(const std::vector<std::string>& argv) {
 }
 
 namespace {
-const command_registrar error_registrar{{"error", "REF.btf TEST.btf", &error}};
-const command_registrar render_registrar{{"render", "IN.btf --light THETA,PHI --view THETA,PHI --out IMG.png [--exposure E]", &render}};
 const command_registrar info_registrar{{"info", "IN.btf", &info}};
 }  // namespace
 

@@ -1,0 +1,42 @@
+// Pictures shared by btfx render, compare, error and demo: tone-mapped PNGs and the comparison page.
+#pragma once
+
+#include "bonn_files.hpp"
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace cli {
+
+/// The TSVD form of a .btf as read (a DFMF file is converted: exact for RGB, a re-compression otherwise).
+btfx::tsvd_btf<float> as_tsvd(const any_btf& b);
+
+/// Tone-maps a linear rendering and writes it as an 8-bit sRGB PNG.
+void write_rendering(const btfx::image<float>& linear, const std::string& path, const btfx::tone_mapping_params& tone);
+
+/// What `write_comparison` shows.
+struct comparison_input {
+  const btfx::tsvd_btf<float>* reference = nullptr;
+  const btfx::tsvd_btf<float>* test = nullptr;
+  std::string reference_name, test_name;
+  std::optional<btfx::image<float>> match_distance;  ///< per texel of the test, when known
+  std::string match_note;                            ///< why it is missing, for the page
+  std::vector<std::pair<std::string, std::string>> extra_images;  ///< (file in the folder, caption), shown first
+  std::vector<std::pair<std::string, std::string>> extra_numbers;  ///< (name, value) rows of the summary table
+  unsigned threads = 0;
+};
+
+/// The numbers of a comparison.
+struct comparison_summary {
+  double relative_error_percent = 0;
+  btfx::perceptual_result perceptual;
+  double texel_error_median_percent = 0, texel_error_p99_percent = 0;
+};
+
+/// Writes into `dir`: view_<i>.png (reference | test under the standard conditions), sphere.png and cylinder.png
+/// (reference | test under two lights), error_map.png, match_distance.png (when given) and index.html.
+comparison_summary write_comparison(const std::string& dir, const comparison_input& in);
+
+}  // namespace cli
