@@ -9,3 +9,4 @@
 #include <btfx/extrap/pixel_extrapolator.hpp>
 #include <btfx/extrap/random_search.hpp>
 #include <btfx/extrap/search.hpp>
+#include <btfx/extrap/texture_optimisation.hpp>
