@@ -48,6 +48,7 @@ int demo(const std::vector<std::string>& argv) {
     in.extra_images.emplace_back(name, "constraint image I^S lit from φ = " + std::to_string(int(btfx::scan_orientations_deg[o])) +
                                            "° (the scan, linear, auto-exposed)");
   }
+  for (auto& f : write_feature_figures(dir, btfx::topview_images(g.sample, r.topview), g.scans)) in.extra_images.push_back(std::move(f));
   write_preview(btfx::texture_view(g.sample, btfx::direction::from_degrees(45, 0), view), dir + "/preview_sample.png");
   in.extra_images.emplace_back("preview_sample.png", "the measured cut-out (sample.btf) under a light from (45°, 0°)");
   // The comparison page: renderings on a plane, sphere and roll, the per-texel error and the match distances.

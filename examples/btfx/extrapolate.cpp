@@ -1,8 +1,7 @@
 // btfx extrapolate: Sec. 3.2.2–3.3, from a sample .btf and four scans to the large sample's .btf.
 #include "bonn_files.hpp"
 #include "calibration_file.hpp"
-
-#include <btfx/render/feature_figures.hpp>
+#include "pictures.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -60,16 +59,7 @@ int extrapolate(const std::vector<std::string>& argv) {
     const btfx::topview_selection tv =
         btfx::find_topview(sample.kind == "fmf" ? sample.tsvd.sampling() : sample.dfmf.sampling(), p.topview_theta_deg);
     const btfx::image_set topviews = sample.kind == "fmf" ? btfx::topview_images(sample.tsvd, tv) : btfx::topview_images(sample.dfmf, tv);
-    btfx::image_set aligned = scans;
-    btfx::apply_histogram_alignment(aligned, btfx::histogram_alignment_factors(topviews, scans));
-    for (index_t c = 0; c < std::min<index_t>(3, scans[0].channels()); ++c) {
-      btfx::histogram_figure_params hp;
-      hp.channel = c;
-      btfx::write_png_srgb8(btfx::histogram_figure(topviews, scans, aligned, hp),
-                            debug + "/histograms_" + std::string(1, "rgb"[c]) + ".png");
-    }
-    btfx::write_png_srgb8(btfx::descriptor_figure(aligned), debug + "/descriptors_scans.png");
-    btfx::write_png_srgb8(btfx::descriptor_figure(topviews), debug + "/descriptors_sample.png");
+    write_feature_figures(debug, topviews, scans);
   }
 
   // The search policy is a compile-time choice; the CLI instantiates the ones it offers. A TSVD sample runs

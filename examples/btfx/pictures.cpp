@@ -40,6 +40,26 @@ double quantile(const btfx::image<float>& v, double q) {
 }
 }  // namespace
 
+std::vector<std::pair<std::string, std::string>> write_feature_figures(const std::string& dir, const btfx::image_set& topviews,
+                                                                       const btfx::image_set& scans) {
+  std::vector<std::pair<std::string, std::string>> written;
+  btfx::image_set aligned = scans;
+  btfx::apply_histogram_alignment(aligned, btfx::histogram_alignment_factors(topviews, scans));
+  for (index_t c = 0; c < std::min<index_t>(3, scans[0].channels()); ++c) {
+    btfx::histogram_figure_params hp;
+    hp.channel = c;
+    const std::string name = "histograms_" + std::string(1, "rgb"[c]) + ".png";
+    btfx::write_png_srgb8(btfx::histogram_figure(topviews, scans, aligned, hp), dir + "/" + name);
+    written.emplace_back(name, std::string("Fig. 2, channel ") + "RGB"[c] +
+                                   ": histograms of the BTF's topview images | the scans before | after alignment (Eq. 1–2)");
+  }
+  btfx::write_png_srgb8(btfx::descriptor_figure(aligned), dir + "/descriptors_scans.png");
+  written.emplace_back("descriptors_scans.png", "Fig. 3, scans: I₀ | n₁ | n₂ (Eq. 3–4)");
+  btfx::write_png_srgb8(btfx::descriptor_figure(topviews), dir + "/descriptors_sample.png");
+  written.emplace_back("descriptors_sample.png", "Fig. 3, sample topview images: I₀ | n₁ | n₂ (Eq. 3–4)");
+  return written;
+}
+
 comparison_summary write_comparison(const std::string& dir, const comparison_input& in) {
   const auto& ref = *in.reference;
   const auto& test = *in.test;

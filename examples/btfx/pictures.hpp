@@ -16,6 +16,11 @@ btfx::tsvd_btf<float> as_tsvd(const any_btf& b);
 /// Tone-maps a linear rendering and writes it as an 8-bit sRGB PNG.
 void write_rendering(const btfx::image<float>& linear, const std::string& path, const btfx::tone_mapping_params& tone);
 
+/// Writes Fig. 2 (histograms_{r,g,b}.png: BTF topview images | scans before | after histogram alignment) and
+/// Fig. 3 (descriptors_{scans,sample}.png: I₀ | n₁ | n₂) into `dir`; returns (file, caption) of each.
+std::vector<std::pair<std::string, std::string>> write_feature_figures(const std::string& dir, const btfx::image_set& topviews,
+                                                                       const btfx::image_set& scans);
+
 /// What `write_comparison` shows.
 struct comparison_input {
   const btfx::tsvd_btf<float>* reference = nullptr;
