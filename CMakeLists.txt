@@ -15,6 +15,10 @@ option(BTFX_BUILD_EXAMPLES "Build the examples and the btfx program" ${BTFX_TOP_
 option(BTFX_BUILD_BENCHMARKS "Build the Catch2 benchmarks" ${BTFX_TOP_LEVEL})
 option(BTFX_NATIVE "Build examples and benchmarks for the local CPU (-march=native)" OFF)
 option(BTFX_WERROR "Treat warnings in btfx's own targets as errors (CI)" OFF)
+# Our tests, the btfx program and the benchmarks compile in batches of sources (CMake unity build): most of a
+# TU's time is instantiating the same library templates, so batching halves the build. Turn it off for quick
+# edit-compile cycles on one file. It never affects the library targets a consumer links.
+option(BTFX_UNITY_BUILD "Build btfx's own multi-file programs as unity batches" ON)
 
 if(BTFX_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -71,6 +75,12 @@ if(BTFX_WERROR)
   # GCC 12 reports a false -Wrestrict inside libstdc++'s std::string in C++20 mode (GCC bug 105651).
   target_compile_options(btfx_warnings INTERFACE -Werror $<$<CXX_COMPILER_ID:GNU>:-Wno-error=restrict>)
 endif()
+# Usage: btfx_unity(target): a unity batch of sources, where the batch size keeps both cores busy.
+function(btfx_unity target)
+  if(BTFX_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
+endfunction()
 add_library(btfx_native INTERFACE)
 if(BTFX_NATIVE)
   # GCC 12's AVX-512 intrinsics headers trip -Wmaybe-uninitialized under -march=native.

@@ -3,6 +3,8 @@
 find_package(Catch2 REQUIRED)
 add_executable(btfx_benchmarks main.cpp median_listener.cpp compression.cpp eval.cpp extrapolation.cpp search.cpp simulation.cpp)
 target_compile_definitions(btfx_benchmarks PRIVATE CATCH_CONFIG_ENABLE_BENCHMARKING)
+set_source_files_properties(main.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)  # Catch2's implementation
+btfx_unity(btfx_benchmarks)
 target_link_libraries(btfx_benchmarks PRIVATE btfx::image_io Catch2::Catch2 btfx_warnings btfx_native)
 
 # Table 2 of the paper on the simulated materials: one program, Markdown + PNG into a directory (table2.cpp).

@@ -15,8 +15,14 @@ if(BTFX_TEST_FILTER)
   list(FILTER BTFX_CORE_TESTS INCLUDE REGEX "${BTFX_TEST_FILTER}")
 endif()
 
-add_executable(btfx_tests test_main.cpp ${BTFX_CORE_TESTS})
-target_link_libraries(btfx_tests PRIVATE btfx::image_io Catch2::Catch2 btfx_warnings)
+# Catch2's implementation (test_main.cpp) is compiled once for both test programs and kept out of unity
+# batches: it must be the first to include catch.hpp in its TU.
+add_library(btfx_test_main OBJECT test_main.cpp)
+target_link_libraries(btfx_test_main PRIVATE btfx::image_io Catch2::Catch2 btfx_warnings)
+target_compile_definitions(btfx_test_main PRIVATE BTFX_TEST_DATA_DIR="${CMAKE_CURRENT_BINARY_DIR}/data")
+add_executable(btfx_tests ${BTFX_CORE_TESTS})
+target_link_libraries(btfx_tests PRIVATE btfx_test_main btfx::image_io Catch2::Catch2 btfx_warnings)
+btfx_unity(btfx_tests)
 target_compile_definitions(btfx_tests PRIVATE BTFX_TEST_DATA_DIR="${CMAKE_CURRENT_BINARY_DIR}/data")
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/data)
 catch_discover_tests(btfx_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/data)
@@ -25,8 +31,9 @@ catch_discover_tests(btfx_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/da
 # SANE_CONFIG_DIR and a saned on 127.0.0.1 (in a private network namespace when possible) that it stops by PID.
 if(TARGET btfx::sane)
   file(GLOB BTFX_SANE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/device/sane/*.cpp)
-  add_executable(btfx_sane_tests test_main.cpp ${BTFX_SANE_TESTS})
-  target_link_libraries(btfx_sane_tests PRIVATE btfx::sane Catch2::Catch2 btfx_warnings)
+  add_executable(btfx_sane_tests ${BTFX_SANE_TESTS})
+  target_link_libraries(btfx_sane_tests PRIVATE btfx_test_main btfx::sane Catch2::Catch2 btfx_warnings)
+  btfx_unity(btfx_sane_tests)
   target_compile_definitions(btfx_sane_tests PRIVATE BTFX_TEST_DATA_DIR="${CMAKE_CURRENT_BINARY_DIR}/data")
   # One ctest entry per test file, each with its own stack, so they run in parallel.
   foreach(_tag frame options scan errors)

@@ -1,5 +1,5 @@
 // Must not compile: the column source lacks read_columns(); the static_assert names the members to write.
-#include <btfx/btfx.hpp>
+#include <btfx/btf/randomized_svd.hpp>
 
 struct no_columns {
   btfx::index_t rows() const { return 1; }

@@ -1,5 +1,6 @@
 // Must not compile: the feature extractor lacks dimensions(); the static_assert names the members to write.
-#include <btfx/btfx.hpp>
+#include <btfx/features/colour.hpp>
+#include <btfx/features/features.hpp>
 
 struct no_dimensions {
   static const char* name() { return "broken"; }

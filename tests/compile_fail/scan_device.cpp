@@ -1,5 +1,5 @@
 // Must not compile: the device lacks name(); the static_assert names the missing member.
-#include <btfx/btfx.hpp>
+#include <btfx/device/four_orientation_scan.hpp>
 
 struct anonymous_scanner {
   btfx::image<float> acquire(const btfx::scan_request&) { return btfx::image<float>(1, 1, 3); }

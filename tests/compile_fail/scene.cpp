@@ -1,5 +1,5 @@
 // Must not compile: the scene lacks name(); the static_assert names the members to write.
-#include <btfx/btfx.hpp>
+#include <btfx/sim/surface_map.hpp>
 
 struct nameless {
   btfx::sim::surface_point at(double, double) const { return {}; }

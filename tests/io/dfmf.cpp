@@ -82,7 +82,7 @@ btfx::dfmf_btf<float> dtiny_btf() {
   return btfx::dfmf_btf<float>(std::move(planes), ct, tiny_metadata());
 }
 
-void expect_error(const bytes& b, btfx::errc code, std::initializer_list<const char*> parts) {
+void expect_dfmf_error(const bytes& b, btfx::errc code, std::initializer_list<const char*> parts) {
   expect_layout_error([&] { (void)btfx::decode_dfmf<float>(b.data(), b.size(), {}, "sample.btf"); }, code, parts);
 }
 
@@ -231,59 +231,59 @@ TEST_CASE("DFMF strict reading: each layout problem names its field and byte off
   SECTION("signatures: FMF and DFMF readers refuse each other's files") {
     dtiny_spec s;
     s.signature = "!FMF12FCER";
-    expect_error(build_dtiny(s), errc::format, {"'signature' at byte 0", "!FMF12FCER", "!DFMF08FCR"});
+    expect_dfmf_error(build_dtiny(s), errc::format, {"'signature' at byte 0", "!FMF12FCER", "!DFMF08FCR"});
     CHECK_THROWS_WITH(btfx::decode_fmf<float>(good.data(), good.size()), Contains("'!DFMF08FCR'"));
     bytes b = good;
     b[5] = '9';
-    expect_error(b, errc::format, {"'signature' at byte 0", "!DFMF98FCR"});
+    expect_dfmf_error(b, errc::format, {"'signature' at byte 0", "!DFMF98FCR"});
   }
   SECTION("meta size") {
     bytes b = good;
     set_u32(b, tiny::sig_len, tiny::meta_size + 4);
-    expect_error(b, errc::format, {"'meta size' at byte 10", "295"});
+    expect_dfmf_error(b, errc::format, {"'meta size' at byte 10", "295"});
   }
   SECTION("colour models outside the sheet") {
     for (std::int32_t m : {5, 8, 13, -1}) {
       dtiny_spec s;
       s.model = m;
       const std::string where = "'colour model' at byte " + std::to_string(dtiny::model_at);
-      expect_error(build_dtiny(s), errc::format, {where.c_str(), std::to_string(m).c_str()});
+      expect_dfmf_error(build_dtiny(s), errc::format, {where.c_str(), std::to_string(m).c_str()});
     }
   }
   SECTION("scalar sizes") {
     dtiny_spec s;
     s.scalar_size[0] = 3;
     const std::string at0 = "'scalar size' at byte " + std::to_string(dtiny::channel0_at);
-    expect_error(build_dtiny(s), errc::format, {at0.c_str(), "channel 0"});
+    expect_dfmf_error(build_dtiny(s), errc::format, {at0.c_str(), "channel 0"});
     dtiny_spec t;
     t.scalar_size[1] = 8;  // its data still is f32: the mixed size is caught first
     const std::string at1 = "'scalar size' at byte " + std::to_string(dtiny::channel0_at + dtiny::channel_bytes(0));
-    expect_error(build_dtiny(t), errc::format, {at1.c_str(), "channel 1", "one scalar size"});
+    expect_dfmf_error(build_dtiny(t), errc::format, {at1.c_str(), "channel 1", "one scalar size"});
   }
   SECTION("K = 0, rows, cols") {
     dtiny_spec s;
     s.k0 = 0;
-    expect_error(build_dtiny(s), errc::format, {"'component count'", "channel 0", "K = 0"});
+    expect_dfmf_error(build_dtiny(s), errc::format, {"'component count'", "channel 0", "K = 0"});
     dtiny_spec r;
     r.rows = 5;
-    expect_error(build_dtiny(r), errc::format, {"'rows'", "channel 1", "lights·views"});
+    expect_dfmf_error(build_dtiny(r), errc::format, {"'rows'", "channel 1", "lights·views"});
     dtiny_spec c;
     c.cols = 7;
-    expect_error(build_dtiny(c), errc::format, {"'cols'", "channel 1", "width·height"});
+    expect_dfmf_error(build_dtiny(c), errc::format, {"'cols'", "channel 1", "width·height"});
   }
   SECTION("trailing bytes, and a K that claims more than the file holds") {
     bytes b = good;
     b.push_back(0);
     const std::string where = "'SxV' at byte " + std::to_string(good.size());
-    expect_error(b, errc::format, {where.c_str(), "1 trailing bytes", "channel 2"});
+    expect_dfmf_error(b, errc::format, {where.c_str(), "1 trailing bytes", "channel 2"});
     dtiny_spec s;
     s.k0 = 0xffffffffu;  // 4 G components in a 1 kB file: rejected before any allocation
-    expect_error(build_dtiny(s), errc::format, {"'S'", "channel 0", "truncated"});
+    expect_dfmf_error(build_dtiny(s), errc::format, {"'S'", "channel 0", "truncated"});
   }
   SECTION("non-finite factor values") {
     bytes b = good;
     set_u32(b, dtiny::channel0_at + 13 + 2 * 4, 0x7fc00000u);  // NaN at channel 0's U(0, 0)
-    expect_error(b, errc::invalid_input, {"'U'", "not finite"});
+    expect_dfmf_error(b, errc::invalid_input, {"'U'", "not finite"});
   }
 }
 

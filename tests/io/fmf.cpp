@@ -74,7 +74,7 @@ btfx::tsvd_btf<float> tiny_btf() {
   return btf(u, sigma, vs, tiny_sampling(), tiny::width, tiny::height, 3, m);
 }
 
-void expect_error(const bytes& b, btfx::errc code, std::initializer_list<const char*> parts) {
+void expect_fmf_error(const bytes& b, btfx::errc code, std::initializer_list<const char*> parts) {
   expect_layout_error([&] { (void)btfx::decode_fmf<float>(b.data(), b.size(), {}, "sample.btf"); }, code, parts);
 }
 
@@ -379,25 +379,25 @@ TEST_CASE("strict reading: each layout problem names its field and byte offset",
   SECTION("unknown signatures") {
     bytes b = good;
     b[5] = '3';  // !FMF13FCER
-    expect_error(b, errc::format, {"'signature' at byte 0", "!FMF13FCER"});
+    expect_fmf_error(b, errc::format, {"'signature' at byte 0", "!FMF13FCER"});
     bytes d = good;
     std::memcpy(d.data(), "!DFMF08FCR", 10);
-    expect_error(d, errc::format, {"signature", "DFMF"});
-    expect_error(bytes{}, errc::format, {"signature", "too short"});
+    expect_fmf_error(d, errc::format, {"signature", "DFMF"});
+    expect_fmf_error(bytes{}, errc::format, {"signature", "too short"});
   }
   SECTION("meta size off by one either way") {
     for (std::uint32_t wrong : {tiny::meta_size + 1, tiny::meta_size - 1}) {
       bytes b = good;
       set_u32(b, tiny::sig_len, wrong);
-      expect_error(b, errc::format, {"'meta size' at byte 10", "295"});
+      expect_fmf_error(b, errc::format, {"'meta size' at byte 10", "295"});
     }
   }
   SECTION("unknown versions") {
     bytes b = good;
     set_u32(b, 14, 5);
-    expect_error(b, errc::format, {"'version' at byte 14"});
+    expect_fmf_error(b, errc::format, {"'version' at byte 14"});
     set_u32(b, 14, 0);
-    expect_error(b, errc::format, {"'version'"});
+    expect_fmf_error(b, errc::format, {"'version'"});
   }
   SECTION("one light list for all views") {
     bytes b = good;
@@ -405,68 +405,68 @@ TEST_CASE("strict reading: each layout problem names its field and byte offset",
     const std::size_t at = tiny::views_at + 4 + 28 + 12 + 4;
     set_u32(b, at, 0x3f800000u);  // 1.0f instead of 0
     const std::string where = "'light list' at byte " + std::to_string(at - 4);  // the light's first byte
-    expect_error(b, errc::format, {where.c_str(), "light 0 of view 1"});
+    expect_fmf_error(b, errc::format, {where.c_str(), "light 0 of view 1"});
   }
   SECTION("nV != nL") {
     tiny_spec s;
     s.lights = 1;
-    expect_error(build_tiny(s), errc::format, {"'light count'", "btf.hh"});
+    expect_fmf_error(build_tiny(s), errc::format, {"'light count'", "btf.hh"});
   }
   SECTION("FMF12 header version 3") {
     tiny_spec s;
     s.header_version = 3;
-    expect_error(build_tiny(s), errc::format, {"'header version'"});
+    expect_fmf_error(build_tiny(s), errc::format, {"'header version'"});
   }
   SECTION("K == 0") {
     tiny_spec s;
     s.k0 = 0;
-    expect_error(build_tiny(s), errc::format, {"'component count'", "K = 0"});
+    expect_fmf_error(build_tiny(s), errc::format, {"'component count'", "K = 0"});
     s.k0 = 2;
     s.k1 = 0;
-    expect_error(build_tiny(s), errc::format, {"'component count (repeated)'"});
+    expect_fmf_error(build_tiny(s), errc::format, {"'component count (repeated)'"});
   }
   SECTION("scalar size not 2/4/8") {
     for (int ss : {0, 1, 3, 16}) {
       tiny_spec s;
       s.scalar_size = std::uint8_t(ss);
-      expect_error(build_tiny(s), errc::format, {"'scalar size'"});
+      expect_fmf_error(build_tiny(s), errc::format, {"'scalar size'"});
     }
   }
   SECTION("rows != nC·nL·nV, cols != w·h") {
     tiny_spec s;
     s.rows = 13;
-    expect_error(build_tiny(s), errc::format, {"'rows'", "channels·lights·views"});
+    expect_fmf_error(build_tiny(s), errc::format, {"'rows'", "channels·lights·views"});
     tiny_spec t;
     t.cols = 5;
-    expect_error(build_tiny(t), errc::format, {"'cols'", "width·height"});
+    expect_fmf_error(build_tiny(t), errc::format, {"'cols'", "width·height"});
   }
   SECTION("trailing bytes and truncation") {
     bytes b = good;
     b.push_back(0);
-    expect_error(b, errc::format, {"'SxV' at byte 599", "1 trailing bytes"});
+    expect_fmf_error(b, errc::format, {"'SxV' at byte 599", "1 trailing bytes"});
     bytes c = good;
     c.pop_back();
-    expect_error(c, errc::format, {"'SxV'", "truncated"});
+    expect_fmf_error(c, errc::format, {"'SxV'", "truncated"});
     bytes d(good.begin(), good.end() - long(tiny_sxv_bytes + 5));
-    expect_error(d, errc::format, {"'U'", "truncated"});
+    expect_fmf_error(d, errc::format, {"'U'", "truncated"});
   }
   SECTION("smaller K of the two is the row stride") {
     tiny_spec s;
     s.k1 = 1;  // the data still holds two components per row: the length check catches it
-    expect_error(build_tiny(s), errc::format, {"trailing"});
+    expect_fmf_error(build_tiny(s), errc::format, {"trailing"});
   }
   SECTION("non-finite values in U or SxV") {
     const std::size_t u_at = good.size() - tiny_sxv_bytes - tiny_u_bytes;
     bytes b = good;
     set_u32(b, u_at + 5 * 4, 0x7fc00000u);  // NaN at U(2, 1)
     const std::string where = "'U' at byte " + std::to_string(u_at + 20);
-    expect_error(b, errc::invalid_input, {where.c_str(), "row 2, component 1", "not finite"});
+    expect_fmf_error(b, errc::invalid_input, {where.c_str(), "row 2, component 1", "not finite"});
     bytes c = good;
     set_u32(c, good.size() - 4, 0xff800000u);  // -inf at SxV(5, 1)
-    expect_error(c, errc::invalid_input, {"'SxV'", "row 5, component 1"});
+    expect_fmf_error(c, errc::invalid_input, {"'SxV'", "row 5, component 1"});
     bytes d = good;
     set_u32(d, tiny::views_at + 4, 0x7f800000u);  // inf view θ
-    expect_error(d, errc::invalid_input, {"'view theta'"});
+    expect_fmf_error(d, errc::invalid_input, {"'view theta'"});
   }
 }
 
@@ -489,19 +489,19 @@ TEST_CASE("strict reading: huge counts in small files never allocate", "[io][fmf
     set_u32(b, p.at, 0xffffffffu);
     if (p.at == hm_at) set_u32(b, p.at + 4, 0xffffffffu);
     CAPTURE(p.field);
-    expect_error(b, errc::format, {p.field});
+    expect_fmf_error(b, errc::format, {p.field});
   }
   // A 4-billion-component claim fails the length check, not an allocation.
   bytes k = good;
   const std::size_t k_at = good.size() - tiny_sxv_bytes - tiny_u_bytes - 8 - 17;
   set_u32(k, k_at, 0xffffffffu);
   set_u32(k, k_at + 5, 0xffffffffu);
-  expect_error(k, errc::format, {"'S'", "truncated"});
+  expect_fmf_error(k, errc::format, {"'S'", "truncated"});
   // Width and height of 2^32-1 each do not overflow cols = w·h.
   bytes wh = good;
   set_u32(wh, tiny::views_at + 60, 0xffffffffu);
   set_u32(wh, tiny::views_at + 64, 0xffffffffu);
-  expect_error(wh, errc::format, {"'cols'"});
+  expect_fmf_error(wh, errc::format, {"'cols'"});
 
   // 100-byte files: a valid signature followed by garbage.
   bytes ff(100, 0xff);

@@ -132,5 +132,23 @@ TEST_CASE("image folders: JPEG pixels, sizes and malformed lists", "[io][image_f
   }
   const auto f = btfx::read_sampling_list(dir + "/sizes.txt");
   CHECK_THROWS_WITH(btfx::image_folder_source(f, btfx_test::data_path("")), Contains("one size"));
+  // A header that claims 30000×30000 (2^29.7 pixels) is refused before stb allocates 2.7 GB for it.
+  {
+    std::vector<unsigned char> bytes;
+    auto sink = [](void* ctx, void* data, int n) {
+      auto* out = static_cast<std::vector<unsigned char>*>(ctx);
+      out->insert(out->end(), static_cast<unsigned char*>(data), static_cast<unsigned char*>(data) + n);
+    };
+    REQUIRE(stbi_write_jpg_to_func(sink, &bytes, 16, 16, 3, px.data(), 95));
+    std::size_t sof = 2;
+    while (sof + 9 < bytes.size() && !(bytes[sof] == 0xff && bytes[sof + 1] == 0xc0)) ++sof;
+    REQUIRE(sof + 9 < bytes.size());
+    for (std::size_t at : {sof + 5, sof + 7}) {  // height, then width, big-endian
+      bytes[at] = 30000 >> 8;
+      bytes[at + 1] = 30000 & 0xff;
+    }
+    CHECK_THROWS_WITH(btfx::detail::decode_jpeg(bytes, "huge.jpg"),
+                      Contains("huge.jpg") && Contains("30000x30000") && Contains("2^28 pixels"));
+  }
   std::filesystem::remove_all(dir);
 }

@@ -49,7 +49,8 @@ class json_writer {
 
   static std::string quoted(const std::string& s) {
     std::string r = "\"";
-    for (unsigned char ch : s) {
+    for (const char c : s) {
+      const auto ch = static_cast<unsigned char>(c);
       switch (ch) {
         case '"': r += "\\\""; break;
         case '\\': r += "\\\\"; break;
