@@ -5,10 +5,12 @@
 // Sizes (issue 3): exact on 4096 × 2048, randomized on 16384 × 8192. BTFX_BENCH_SCALE=s divides both
 // dimensions by s (the shared machine measures s = 4). "[.streaming]" compresses a Dome-I-sized procedural
 // source (68 403 × 262 144, 72 GB as float) block by block; BTFX_STREAMING_COLS reduces its column count.
-#include <btfx/btfx.hpp>
+#include <btfx/btf.hpp>
+#include <btfx/core/random.hpp>
 
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -89,10 +91,11 @@ void report(const char* what, const known_matrix& m, const btfx::svd_factors& f,
 
 TEST_CASE("compression: exact vs randomized vs a plain GEMM + QR baseline, known spectrum", "[compression]") {
   const index_t scale = std::max<index_t>(1, env_index("BTFX_BENCH_SCALE", 1));
-  const index_t k = 100, p = 10;
+  const index_t k = 100;
   btfx::compression_params cp;
   cp.components = k;
-  cp.oversampling = p;
+  cp.oversampling = env_index("BTFX_OVERSAMPLING", btfx::auto_oversampling);  // default: the library's
+  const index_t p = btfx::oversampling_for(cp, k);
   {
     const known_matrix m(4096 / scale, 2048 / scale, std::min<index_t>(1024, 2048 / scale), 1);
     std::printf("exact: %td x %td, rank %td, k = %td\n", m.s.rows(), m.s.cols(), m.sigma.size(), k);
@@ -111,8 +114,24 @@ TEST_CASE("compression: exact vs randomized vs a plain GEMM + QR baseline, known
     if (q == 2) {
       report("baseline plain GEMM + HouseholderQR q = 2", m, plain_randomized(m.s, k, p, 2, cp.seed), k);
       BENCHMARK("baseline plain GEMM + HouseholderQR q = 2, 16384/s x 8192/s") { return plain_randomized(m.s, k, p, 2, cp.seed); };
+      const auto streamed = btfx::as_streamed(src);
+      static_assert(btfx::has_column_view_v<decltype(src)> && !btfx::has_column_view_v<decltype(streamed)>);
+      BENCHMARK("randomized_svd q = 2 through read_columns (block copies), 16384/s x 8192/s") {
+        return btfx::randomized_svd::compress(streamed, cp);
+      };
     }
   }
+  // The oversampling choice: error above optimal and one run's wall time for p × q (not a BENCHMARK: one
+  // sample each, for the table in docs/performance.md).
+  for (index_t po : {10, 20, 30, 50, 75, 100})
+    for (int q : {1, 2, 3}) {
+      cp.oversampling = po, cp.power_iterations = q;
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto f = btfx::randomized_svd::compress(src, cp);
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const std::string name = "sweep p = " + std::to_string(po) + ", q = " + std::to_string(q) + " (" + std::to_string(s) + " s)";
+      report(name.c_str(), m, f, k);
+    }
 }
 
 namespace {
@@ -128,19 +147,24 @@ class procedural_source {
   index_t rows() const { return a_.rows(); }
   index_t cols() const { return cols_; }
   void read_columns(index_t first, index_t count, Eigen::Ref<Eigen::MatrixXd> out) const {
+    const auto t0 = std::chrono::steady_clock::now();
     Eigen::MatrixXd b(a_.cols(), count);
     const double n = double(cols_), norm0 = std::sqrt(1 / n), norm = std::sqrt(2 / n);
     for (index_t j = 0; j < count; ++j)
       for (index_t i = 0; i < a_.cols(); ++i)
         b(i, j) = (i == 0 ? norm0 : norm) * std::cos(btfx::pi * double(i) * (double(first + j) + 0.5) / n);
     out.noalias() = a_ * b;
+    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   const Eigen::VectorXd& sigma() const { return sigma_; }
+  /// Wall time spent making blocks (the stand-in for reading them from disk), so far.
+  double seconds() const { return seconds_; }
 
  private:
   Eigen::MatrixXd a_;
   Eigen::VectorXd sigma_;
   index_t cols_;
+  mutable double seconds_ = 0;
 };
 }  // namespace
 
@@ -154,12 +178,13 @@ TEST_CASE("streaming compression of a Dome-I-sized procedural source (68 403 x 2
   cp.progress = [](int pass, int passes) { std::printf("pass %d / %d\n", pass, passes), std::fflush(stdout); };
   std::printf("streaming: %td x %td (%.1f GB as float), working memory about %.2f GB\n", src.rows(), src.cols(),
               4e-9 * double(src.rows()) * double(src.cols()),
-              8e-9 * double((src.rows() + src.cols()) * 3 * (k + cp.oversampling) + src.rows() * cp.block_columns));
-  btfx::svd_factors f;
-  BENCHMARK("streaming randomized_svd q = 2, k = 100, procedural Dome-I source") {
-    f = btfx::randomized_svd::compress(src, cp);
-    return f.sigma(0);
-  };
+              8e-9 * double((src.rows() + src.cols()) * 3 * (k + btfx::oversampling_for(cp, k)) + src.rows() * cp.block_columns));
+  // One timed run, not a BENCHMARK: at full size a run takes tens of minutes and Catch2 would repeat it.
+  const auto t0 = std::chrono::steady_clock::now();
+  const btfx::svd_factors f = btfx::randomized_svd::compress(src, cp);
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("streaming: %.1f s wall, of which %.1f s making the source's blocks, %.1f s compressing\n", total,
+              src.seconds(), total - src.seconds());
   // The factors' error from the known spectrum: ‖S‖² − ‖UᵀS‖² with S's spectrum exact (U orthonormal).
   const double s2 = src.sigma().squaredNorm(), tail = src.sigma().tail(src.sigma().size() - k).squaredNorm();
   const double captured = f.sigma.squaredNorm();  // = ‖UᵀS V‖² ≤ ‖S‖²

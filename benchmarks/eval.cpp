@@ -1,6 +1,6 @@
 // Renderer-facing evaluation at k = 100, one thread: coherent access (a plane rendered row by row under one
 // light and view) and random access (random texels and directions). Throughput = samples / median time.
-#include <btfx/btfx.hpp>
+#include <btfx/btf.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -74,6 +74,7 @@ TEST_CASE("eval throughput, k = 100, Dome I sampling, 256² texels, one thread",
   BENCHMARK("coherent 65536 samples: barycentric, bilinear, half storage") { return render_plane(bb_half, 256); };
   BENCHMARK("fixed directions 65536 samples: nearest direction, nearest texel") { return render_plane_fixed(nn, 256, wi, wo); };
   BENCHMARK("fixed directions 65536 samples: barycentric, bilinear") { return render_plane_fixed(bb, 256, wi, wo); };
+  BENCHMARK("fixed directions 65536 samples: barycentric, bilinear, half storage") { return render_plane_fixed(bb_half, 256, wi, wo); };
 
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u01(0, 1);
@@ -94,6 +95,10 @@ TEST_CASE("eval throughput, k = 100, Dome I sampling, 256² texels, one thread",
   };
   BENCHMARK("random 65536 samples: barycentric, bilinear") {
     bb.eval_batch(samples.data(), samples.size(), out.data());
+    return out[0](0);
+  };
+  BENCHMARK("random 65536 samples: barycentric, bilinear, half storage") {
+    bb_half.eval_batch(samples.data(), samples.size(), out.data());
     return out[0](0);
   };
 }

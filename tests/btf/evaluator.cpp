@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -289,4 +290,18 @@ TEST_CASE("half storage evaluates like its float copy", "[btf][eval][half]") {
   CHECK(rounding > 0.f);     // f16 did round …
   CHECK(rounding < 7e-3f);   // … by about 2^-11 of each of the 7 products
   CHECK(sizeof(btfx::half) == 2);
+  // The half evaluator keeps its own widened U: a copy that outlives the original still evaluates it, and
+  // hoisted directions (pointing into that U) give the per-sample result bit for bit.
+  using half_nearest = btfx::btf_evaluator<float, btfx::nearest_direction, btfx::nearest_texel, btfx::half>;
+  auto original = std::make_unique<half_nearest>(h);
+  const half_nearest copy = *original;
+  original.reset();
+  const btfx::btf_evaluator<float, btfx::nearest_direction, btfx::nearest_texel> nf(back);
+  const Eigen::Vector3d wi = btfx::direction::from_degrees(35, 80).vector(), wo = btfx::direction::from_degrees(10, 190).vector();
+  const auto d = copy.directions(wi, wo);
+  for (int i = 0; i < 20; ++i) {
+    const double u = 0.05 * i, v = 0.9 - 0.04 * i;
+    CHECK((copy.eval(u, v, wi, wo) - nf.eval(u, v, wi, wo)).abs().maxCoeff() < 1e-5f);
+    CHECK((copy.eval(d, u, v) == copy.eval(u, v, wi, wo)).all());
+  }
 }

@@ -6,6 +6,7 @@
 
 #include <limits>
 #include <random>
+#include <string>
 
 #include "../test_support.hpp"
 
@@ -16,16 +17,20 @@ Eigen::MatrixXd rank_r(index_t rows, index_t cols, index_t r, unsigned seed) {
   std::srand(seed);
   return Eigen::MatrixXd::Random(rows, r) * Eigen::MatrixXd::Random(r, cols);
 }
+Eigen::MatrixXd reconstruction(const btfx::svd_factors& f) { return f.u * f.sigma.asDiagonal() * f.v.transpose(); }
+double reconstruction_error(const Eigen::MatrixXd& s, const btfx::svd_factors& f) { return (s - reconstruction(f)).norm(); }
+/// Compresses in memory (the zero-copy view) and streamed in blocks of 7 columns; both must agree.
 template <class Policy>
 btfx::svd_factors compress(const Eigen::MatrixXd& s, index_t k) {
   btfx::compression_params p;
   p.components = k;
   p.oversampling = 4;
   p.block_columns = 7;
-  return Policy::compress(btfx::make_matrix_source(s), p);
-}
-double reconstruction_error(const Eigen::MatrixXd& s, const btfx::svd_factors& f) {
-  return (s - f.u * f.sigma.asDiagonal() * f.v.transpose()).norm();
+  const auto src = btfx::make_matrix_source(s);
+  const btfx::svd_factors f = Policy::compress(src, p), g = Policy::compress(btfx::as_streamed(src), p);
+  CHECK(f.sigma.size() == g.sigma.size());
+  CHECK((reconstruction(f) - reconstruction(g)).norm() <= 1e-10 * s.norm());
+  return f;
 }
 bool orthonormal(const Eigen::MatrixXd& q) {
   return (q.transpose() * q - Eigen::MatrixXd::Identity(q.cols(), q.cols())).norm() < 1e-10;
@@ -42,6 +47,32 @@ TEMPLATE_TEST_CASE("rank-deficient input and k above the rank: exact reconstruct
   CHECK(orthonormal(f.u));
   CHECK(orthonormal(f.v));
   for (index_t i = 1; i < f.sigma.size(); ++i) CHECK(f.sigma(i) <= f.sigma(i - 1));
+}
+
+TEST_CASE("randomized_svd refuses NaN or Inf in the measurement matrix, naming the entry, in memory and streamed",
+          "[btf][hard]") {
+  Eigen::MatrixXd s = rank_r(12, 30, 3, 5);
+  btfx::compression_params p;
+  p.components = 2;
+  p.block_columns = 7;
+  for (const double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    {
+      btfx_test::fp_traps_off guard;
+      s(4, 17) = bad;
+    }
+    const auto src = btfx::make_matrix_source(s);
+    for (int streamed = 0; streamed < 2; ++streamed) {
+      INFO("streamed " << streamed);
+      try {
+        if (streamed) (void)btfx::randomized_svd::compress(btfx::as_streamed(src), p);
+        else (void)btfx::randomized_svd::compress(src, p);
+        FAIL("no error");
+      } catch (const btfx::error& e) {
+        CHECK(e.code() == btfx::errc::invalid_input);
+        CHECK_THAT(std::string(e.what()), Catch::Contains("row 4, texel column 17"));
+      }
+    }
+  }
 }
 
 TEMPLATE_TEST_CASE("k larger than the matrix is clamped to min(rows, cols)", "[btf][hard]", btfx::exact_svd, btfx::randomized_svd) {

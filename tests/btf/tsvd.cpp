@@ -43,22 +43,62 @@ TEST_CASE("exact TSVD error equals the tail of the spectrum (Eckart-Young)", "[b
   }
 }
 
-TEST_CASE("randomized TSVD is near-optimal and independent of the block size", "[btf][tsvd]") {
+TEST_CASE("randomized TSVD is near-optimal; in-memory and streamed agree for any block size", "[btf][tsvd]") {
   Eigen::VectorXd sigma(40);
   for (index_t i = 0; i < 40; ++i) sigma(i) = std::pow(0.8, double(i));
   const Eigen::MatrixXd s = with_spectrum(120, 300, sigma, 3);
   btfx::compression_params p;
   p.components = 10;
   p.power_iterations = 2;
-  p.block_columns = 300;
-  const auto whole = btfx::randomized_svd::compress(btfx::make_matrix_source(s), p);
-  p.block_columns = 37;
-  const auto streamed = btfx::randomized_svd::compress(btfx::make_matrix_source(s), p);
+  const auto src = btfx::make_matrix_source(s);
+  static_assert(btfx::has_column_view_v<decltype(src)>, "a MatrixXd source is read in place");
+  const auto whole = btfx::randomized_svd::compress(src, p);  // one GEMM per pass on s itself
   const double optimal = sigma.tail(30).norm();
   const double err = (s - whole.u * whole.sigma.asDiagonal() * whole.v.transpose()).norm();
   CHECK(err <= 1.01 * optimal);
-  CHECK((whole.u - streamed.u).norm() < 1e-9);
-  CHECK((whole.sigma - streamed.sigma).norm() < 1e-9);
+  CHECK(err >= optimal * (1 - 1e-12));  // Eckart–Young: nothing beats the truncated SVD
+  for (index_t block : {300, 37, 1}) {
+    INFO("block " << block);
+    p.block_columns = block;
+    const auto streamed = btfx::randomized_svd::compress(btfx::as_streamed(src), p);
+    CHECK((whole.u - streamed.u).norm() < 1e-9);
+    CHECK((whole.v - streamed.v).norm() < 1e-9);
+    CHECK((whole.sigma - streamed.sigma).norm() < 1e-9);
+  }
+  // A float matrix has no view (its values need widening) and is streamed; same result to float rounding.
+  const Eigen::MatrixXf sf = s.cast<float>();
+  static_assert(!btfx::has_column_view_v<btfx::matrix_source<Eigen::MatrixXf>>, "float sources are copied");
+  const auto from_float = btfx::randomized_svd::compress(btfx::make_matrix_source(sf), p);
+  CHECK((whole.sigma - from_float.sigma).norm() < 1e-5 * sigma(0));
+}
+
+TEST_CASE("randomized TSVD: automatic oversampling is max(10, k / 2), and it pays on a slow spectrum", "[btf][tsvd]") {
+  btfx::compression_params p;
+  CHECK(p.oversampling == btfx::auto_oversampling);
+  CHECK(btfx::oversampling_for(p, 4) == 10);
+  CHECK(btfx::oversampling_for(p, 20) == 10);
+  CHECK(btfx::oversampling_for(p, 100) == 50);
+  p.oversampling = 3;
+  CHECK(btfx::oversampling_for(p, 100) == 3);
+  p.oversampling = -2;
+  const Eigen::MatrixXd small = Eigen::MatrixXd::Identity(4, 4);
+  CHECK_THROWS_AS(btfx::randomized_svd::compress(btfx::make_matrix_source(small), p), btfx::error);
+
+  // σ_i = (1 + i/8)^-1.2 (the benchmark's BTF-like spectrum), k = 40, q = 1: the automatic choice is p = 20,
+  // and its excess over the optimal error is clearly below p = 10's.
+  Eigen::VectorXd sigma(150);
+  for (index_t i = 0; i < 150; ++i) sigma(i) = std::pow(1 + double(i) / 8, -1.2);
+  const Eigen::MatrixXd s = with_spectrum(400, 300, sigma, 5);
+  const auto src = btfx::make_matrix_source(s);
+  auto error = [&](index_t over) {
+    btfx::compression_params c;
+    c.components = 40, c.power_iterations = 1, c.oversampling = over;
+    const auto f = btfx::randomized_svd::compress(src, c);
+    return (s - f.u * f.sigma.asDiagonal() * f.v.transpose()).norm();
+  };
+  const double optimal = sigma.tail(110).norm(), fixed10 = error(10), automatic = error(btfx::auto_oversampling);
+  CHECK(automatic == error(20));
+  CHECK(automatic - optimal < 0.75 * (fixed10 - optimal));  // measured 0.56
 }
 
 TEST_CASE("tsvd_btf checks its layout and truncates", "[btf][tsvd]") {

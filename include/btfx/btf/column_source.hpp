@@ -34,21 +34,44 @@ template <class S>
 concept column_source = is_column_source_v<S>;
 #endif
 
+/// \brief Optional ColumnSource member of a source held in memory as double:
+/// `Eigen::Ref<const Eigen::MatrixXd> S::columns(index_t first, index_t count) const` — the columns where they
+/// lie, without a copy. Compression then multiplies the whole matrix in one GEMM per pass (as a plain
+/// in-memory implementation would) instead of copying it block by block into a buffer.
+template <class S, class = void>
+struct has_column_view : std::false_type {};
+template <class S>
+struct has_column_view<S, std::void_t<decltype(std::declval<const S&>().columns(index_t(0), index_t(0)))>>
+    : std::is_same<decltype(std::declval<const S&>().columns(index_t(0), index_t(0))), Eigen::Ref<const Eigen::MatrixXd>> {};
+template <class S>
+inline constexpr bool has_column_view_v = has_column_view<S>::value;
+
 #define BTFX_CHECK_COLUMN_SOURCE(S)                                                                      \
   static_assert(::btfx::is_column_source_v<S>,                                                          \
                 "btfx: the type is not a ColumnSource: it needs `index_t rows() const`, `index_t cols() " \
                 "const` and `void read_columns(index_t first, index_t count, Eigen::Ref<Eigen::MatrixXd> "  \
                 "out) const` (docs/concepts.md#columnsource)")
 
-/// \brief A ColumnSource over a matrix held in memory (any Eigen dense expression type).
+/// \brief A ColumnSource over a matrix held in memory (any Eigen dense expression type; kept by reference).
+///
+/// A column-major double matrix (`MatrixXd` or a `Map` of one) also has the zero-copy `columns` view.
 template <class Matrix>
 class matrix_source {
+  static constexpr bool viewable = std::is_same_v<Matrix, Eigen::MatrixXd> ||
+                                   std::is_same_v<Matrix, Eigen::Map<Eigen::MatrixXd>> ||
+                                   std::is_same_v<Matrix, Eigen::Map<const Eigen::MatrixXd>>;
+
  public:
   explicit matrix_source(const Matrix& m) : m_(m) {}
   index_t rows() const noexcept { return m_.rows(); }
   index_t cols() const noexcept { return m_.cols(); }
   void read_columns(index_t first, index_t count, Eigen::Ref<Eigen::MatrixXd> out) const {
     out = m_.middleCols(first, count).template cast<double>();
+  }
+  /// Columns first … first + count − 1 in place (see `has_column_view`).
+  template <class M = Matrix, std::enable_if_t<std::is_same_v<M, Matrix> && viewable, int> = 0>
+  Eigen::Ref<const Eigen::MatrixXd> columns(index_t first, index_t count) const noexcept {
+    return m_.middleCols(first, count);
   }
 
  private:
@@ -57,6 +80,27 @@ class matrix_source {
 template <class Derived>
 matrix_source<Derived> make_matrix_source(const Eigen::MatrixBase<Derived>& m) {
   return matrix_source<Derived>(m.derived());
+}
+
+/// \brief A ColumnSource seen only through `read_columns` (its `columns` view hidden), so a matrix in memory
+/// is read block by block, as a streamed source is (tests and benchmarks compare the two paths). Keeps
+/// `src` by reference.
+template <class Source>
+class streamed_source {
+ public:
+  explicit streamed_source(const Source& src) : src_(src) { BTFX_CHECK_COLUMN_SOURCE(Source); }
+  index_t rows() const { return src_.rows(); }
+  index_t cols() const { return src_.cols(); }
+  void read_columns(index_t first, index_t count, Eigen::Ref<Eigen::MatrixXd> out) const {
+    src_.read_columns(first, count, out);
+  }
+
+ private:
+  const Source& src_;
+};
+template <class Source>
+streamed_source<Source> as_streamed(const Source& src) {
+  return streamed_source<Source>(src);
 }
 
 BTFX_END_NAMESPACE

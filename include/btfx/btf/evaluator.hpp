@@ -21,6 +21,9 @@
 #include <cmath>
 #include <type_traits>
 #include <vector>
+#ifdef __F16C__
+#include <immintrin.h>
+#endif
 
 BTFX_BEGIN_NAMESPACE
 
@@ -45,6 +48,21 @@ inline void accumulate_dots(const Real* a, index_t stride, index_t nc, const Rea
   for (; j < n; ++j)
     for (index_t c = 0; c < nc; ++c) t[size_t(c)] += a[c * stride + j] * b[j];
   for (index_t c = 0; c < nc; ++c) out[size_t(c)] += w * t[size_t(c)];
+}
+
+/// dst[0 … n) = src[0 … n) as Real. f16 → float uses F16C's 8-wide conversion when the compiler targets it
+/// (Eigen 3.4's cast of a half expression converts one value at a time); everything else converts per value.
+template <class Real, class Storage>
+inline void widen(const Storage* src, index_t n, Real* dst) noexcept {
+  index_t j = 0;
+#ifdef __F16C__
+  if constexpr (std::is_same_v<Storage, half> && std::is_same_v<Real, float>) {
+    static_assert(sizeof(half) == 2, "Eigen::half is the 16 bits of a binary16");
+    for (; j + 8 <= n; j += 8)
+      _mm256_storeu_ps(dst + j, _mm256_cvtph_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(src + j))));
+  }
+#endif
+  for (; j < n; ++j) dst[j] = Real(src[j]);
 }
 
 /// Measured directions and their weights (summing to 1) chosen by an angular policy for one direction.
@@ -177,20 +195,24 @@ struct eval_sample {
 /// \tparam Real the BTF's computation type (float or double)
 /// \tparam Angular `nearest_direction`, `knn_directions<K>` or `barycentric_directions`
 /// \tparam Spatial `nearest_texel` or `bilinear_texels`
-/// \tparam Storage the BTF's storage type (`Real` or `half`; half is widened to `Real` chunk by chunk)
+/// \tparam Storage the BTF's storage type (`Real` or `half`). With `half` the evaluator widens U to `Real`
+/// once, in the constructor (rows × k values: 27 MB for Dome I at k = 100 as float), because a sample
+/// reads up to 27 U rows but only 1–4 eigen-texture rows; VΣ, the part that grows with the texture, stays
+/// half and its taps are widened per sample.
 template <class Real = float, class Angular = nearest_direction, class Spatial = bilinear_texels, class Storage = Real>
 class btf_evaluator {
   static constexpr int pairs_max = Angular::count * Angular::count;
   static constexpr index_t chunk = 128;  // components per stack chunk
-  using stored_map = Eigen::Map<const Eigen::Matrix<Storage, Eigen::Dynamic, 1>>;
+  using real_map = Eigen::Map<const Eigen::Matrix<Real, Eigen::Dynamic, 1>>;
 
  public:
   using btf_type = tsvd_btf<Real, Storage>;
 
   /// The angular part of a sample, `directions(ω_i, ω_o)`: compute it once for many samples that share
-  /// their light and view (a plane under a distant light and an orthographic camera).
+  /// their light and view (a plane under a distant light and an orthographic camera). Points into the
+  /// evaluator's U (valid while the evaluator lives).
   struct direction_pairs {
-    std::array<const Storage*, pairs_max> rows{};  ///< U row of channel 0; channel c is rows[p] + c·k
+    std::array<const Real*, pairs_max> rows{};  ///< U row of channel 0 (widened to Real); channel c is rows[p] + c·k
     std::array<Real, pairs_max> w{};
     int count = 0;
   };
@@ -202,6 +224,7 @@ class btf_evaluator {
     // Once here, so eval() stays branch-free and its outputs finite (one pass over the factors).
     require_finite(btf.eigen_abrdfs(), "U (eigen-ABRDFs)", "measurement row");
     require_finite(btf.eigen_textures(), "VΣ (eigen-textures)", "texel");
+    if constexpr (!std::is_same_v<Storage, Real>) widened_u_ = btf.eigen_abrdfs().template cast<Real>();
   }
   /// The BTF is kept by reference: a temporary would dangle.
   explicit btf_evaluator(const btf_type&&) = delete;
@@ -212,7 +235,7 @@ class btf_evaluator {
     const auto vw = views_.weigh(wo);
     direction_pairs d;
     const index_t k = btf_->components();
-    const Storage* u = btf_->eigen_abrdfs().data();
+    const Real* u = u_data();
     for (int a = 0; a < lw.used; ++a)
       for (int b = 0; b < vw.used; ++b, ++d.count) {
         d.w[size_t(d.count)] = Real(lw.w[size_t(a)]) * Real(vw.w[size_t(b)]);
@@ -241,22 +264,17 @@ class btf_evaluator {
       Eigen::Map<Eigen::Matrix<Real, Eigen::Dynamic, 1>> bm(blend, n);
       if constexpr (std::is_same_v<Spatial, nearest_texel>) {
         if constexpr (std::is_same_v<Storage, Real>) b = tex[0] + j0;
-        else bm = stored_map(tex[0] + j0, n).template cast<Real>();
-      } else {
-        bm = tw[0] * stored_map(tex[0] + j0, n).template cast<Real>() + tw[1] * stored_map(tex[1] + j0, n).template cast<Real>() +
-             tw[2] * stored_map(tex[2] + j0, n).template cast<Real>() + tw[3] * stored_map(tex[3] + j0, n).template cast<Real>();
+        else detail::widen(tex[0] + j0, n, blend);
+      } else if constexpr (std::is_same_v<Storage, Real>) {
+        bm = tw[0] * real_map(tex[0] + j0, n) + tw[1] * real_map(tex[1] + j0, n) + tw[2] * real_map(tex[2] + j0, n) +
+             tw[3] * real_map(tex[3] + j0, n);
+      } else {  // widen the four taps first, so the blend runs on vectorised Real arithmetic
+        alignas(64) Real taps[4][chunk];
+        for (size_t t = 0; t < 4; ++t) detail::widen(tex[t] + j0, n, taps[t]);
+        bm = tw[0] * real_map(taps[0], n) + tw[1] * real_map(taps[1], n) + tw[2] * real_map(taps[2], n) +
+             tw[3] * real_map(taps[3], n);
       }
-      for (int p = 0; p < d.count; ++p) {
-        const Storage* r = d.rows[size_t(p)] + j0;
-        if constexpr (std::is_same_v<Storage, Real>) {
-          detail::accumulate_dots(r, k, nc, b, n, d.w[size_t(p)], acc);
-        } else {
-          alignas(64) Real urow[3 * chunk];
-          for (index_t c = 0; c < nc; ++c)
-            Eigen::Map<Eigen::Matrix<Real, Eigen::Dynamic, 1>>(urow + c * chunk, n) = stored_map(r + c * k, n).template cast<Real>();
-          detail::accumulate_dots<Real>(urow, chunk, nc, b, n, d.w[size_t(p)], acc);
-        }
-      }
+      for (int p = 0; p < d.count; ++p) detail::accumulate_dots(d.rows[size_t(p)] + j0, k, nc, b, n, d.w[size_t(p)], acc);
     }
     return {float(acc[0]), float(acc[1]), float(acc[2])};
   }
@@ -284,6 +302,11 @@ class btf_evaluator {
           detail::fail(errc::invalid_input, "btf_evaluator: ", what, " has a non-finite value at ", row_name, " ", r,
                        ", component ", j, "; the BTF cannot be evaluated");
   }
+  /// U as Real, row-major: the BTF's own data, or its widened copy.
+  const Real* u_data() const noexcept {
+    if constexpr (std::is_same_v<Storage, Real>) return btf_->eigen_abrdfs().data();
+    else return widened_u_.data();
+  }
   /// Texel rows and weights of the spatial policy at (u, v), wrapping.
   void spatial_taps(double u, double v, std::array<const Storage*, 4>& tex, std::array<Real, 4>& tw) const noexcept {
     const index_t w = btf_->width(), h = btf_->height(), k = btf_->components();
@@ -306,6 +329,8 @@ class btf_evaluator {
 
   const btf_type* btf_;
   typename Angular::table lights_, views_;
+  /// U widened to Real (half storage only; empty otherwise).
+  Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> widened_u_;
 };
 
 BTFX_END_NAMESPACE

@@ -12,6 +12,7 @@
 #include <Eigen/SVD>
 
 #include <algorithm>
+#include <cmath>
 
 BTFX_BEGIN_NAMESPACE
 
@@ -19,52 +20,56 @@ BTFX_BEGIN_NAMESPACE
 ///
 /// Working memory is O((rows + cols) · (k + p) + rows · block): the source is read block by block, so a
 /// matrix larger than memory (a Dome-I BTF of 512² texels is 72 GB as float) compresses as long as the
-/// factors fit. Products are formed in double. Ω's entries depend only on (seed, column), so the result
-/// does not depend on the block size: streamed and in-memory runs agree for the same seed.
+/// factors fit. A source with a `columns` view (`has_column_view_v`: a `MatrixXd` in memory) is read in
+/// place instead, one GEMM over the whole matrix per pass and no block buffer. Products are formed in
+/// double. Ω's entries depend only on (seed, column), so the result does not depend on the block size:
+/// streamed and in-memory runs agree for the same seed (to rounding). p defaults to max(10, k / 2)
+/// (`oversampling_for`).
 struct randomized_svd {
   template <class Source>
   static svd_factors compress(const Source& src, const compression_params& p) {
     BTFX_CHECK_COLUMN_SOURCE(Source);
     const index_t rows = src.rows(), cols = src.cols();
     if (rows < 1 || cols < 1) detail::fail(errc::invalid_argument, "randomized_svd: empty matrix ", rows, "x", cols);
-    if (p.components < 1 || p.oversampling < 0 || p.power_iterations < 0 || p.block_columns < 1)
-      detail::fail(errc::invalid_argument, "randomized_svd: need k ≥ 1, p ≥ 0, q ≥ 0, block ≥ 1 (got k = ", p.components,
+    if (p.components < 1 || (p.oversampling < 0 && p.oversampling != auto_oversampling) || p.power_iterations < 0 ||
+        p.block_columns < 1)
+      detail::fail(errc::invalid_argument,
+                   "randomized_svd: need k ≥ 1, p ≥ 0 (or auto_oversampling), q ≥ 0, block ≥ 1 (got k = ", p.components,
                    ", p = ", p.oversampling, ", q = ", p.power_iterations, ", block = ", p.block_columns, ")");
     const index_t k = std::min({p.components, rows, cols});
-    const index_t l = std::min({k + p.oversampling, rows, cols});
+    const index_t l = std::min({k + oversampling_for(p, k), rows, cols});
     const int passes = 2 + 2 * p.power_iterations;
     int pass = 0;
     auto done_pass = [&] {
       if (p.progress) p.progress(++pass, passes);
     };
 
-    Eigen::MatrixXd block(rows, std::min(p.block_columns, cols));
-    // Y = S Ω, with Ω (cols × l) generated per column.
+    // Ω (cols × l) lives in Z's storage until the first Sᵀ Q overwrites it; its entries depend only on
+    // (seed, column, i), so streamed and in-memory runs agree for the same seed.
+    Eigen::MatrixXd z(cols, l);
     Eigen::MatrixXd y = Eigen::MatrixXd::Zero(rows, l);
-    Eigen::MatrixXd omega_block(block.cols(), l);
-    for_blocks(src, p, block, [&](index_t c0, index_t n, const Eigen::Ref<const Eigen::MatrixXd>& b) {
-      for (index_t j = 0; j < n; ++j)
-        for (index_t i = 0; i < l; ++i)
-          omega_block(j, i) = normal01(p.seed, std::uint64_t(c0 + j) * std::uint64_t(l) + std::uint64_t(i));
-      y.noalias() += b * omega_block.topRows(n);
+    Eigen::MatrixXd buf;  // rows × block, for a streamed source only
+    sweep(src, p, buf, true, [&](index_t c0, index_t n, const Eigen::Ref<const Eigen::MatrixXd>& b) {
+      for (index_t i = 0; i < l; ++i)
+        for (index_t j = c0; j < c0 + n; ++j) z(j, i) = normal01(p.seed, std::uint64_t(j) * std::uint64_t(l) + std::uint64_t(i));
+      y.noalias() += b * z.middleRows(c0, n);  // Y = S Ω
     });
     done_pass();
     Eigen::MatrixXd q = orthonormal_basis(y);
 
-    Eigen::MatrixXd z(cols, l);
     for (int it = 0; it < p.power_iterations; ++it) {
-      multiply_transposed(src, p, block, q, z);  // Z = Sᵀ Q
+      multiply_transposed(src, p, buf, q, z);  // Z = Sᵀ Q
       done_pass();
       z = orthonormal_basis(z);
       y.setZero();  // Y = S Z
-      for_blocks(src, p, block, [&](index_t c0, index_t n, const Eigen::Ref<const Eigen::MatrixXd>& b) {
+      sweep(src, p, buf, false, [&](index_t c0, index_t n, const Eigen::Ref<const Eigen::MatrixXd>& b) {
         y.noalias() += b * z.middleRows(c0, n);
       });
       done_pass();
       q = orthonormal_basis(y);
     }
     // Bᵀ = Sᵀ Q; Bᵀ = Q_b R_b; R_bᵀ = W Σ Xᵀ  ⇒  S ≈ (Q W) Σ (Q_b X)ᵀ.
-    multiply_transposed(src, p, block, q, z);
+    multiply_transposed(src, p, buf, q, z);
     done_pass();
     Eigen::HouseholderQR<Eigen::MatrixXd> qr(z);
     const Eigen::MatrixXd qb = qr.householderQ() * Eigen::MatrixXd::Identity(cols, l);
@@ -76,21 +81,40 @@ struct randomized_svd {
   }
 
  private:
+  /// One pass over S: f(c0, n, S[:, c0 … c0 + n − 1]) for consecutive column blocks. A source with a
+  /// `columns` view (held in memory) is one block read where it lies, so each pass is the single GEMM of a
+  /// plain in-memory implementation, screened for non-finite values once (`screen`, the first pass: its
+  /// data cannot change). A streamed source is copied block by block and screened on every pass, since
+  /// nothing but its contract keeps a later pass from reading other values.
   template <class Source, class F>
-  static void for_blocks(const Source& src, const compression_params& p, Eigen::MatrixXd& block, F&& f) {
-    for (index_t c0 = 0; c0 < src.cols(); c0 += p.block_columns) {
-      const index_t n = std::min(p.block_columns, src.cols() - c0);
-      src.read_columns(c0, n, block.leftCols(n));
-      if (!detail::all_finite(block.leftCols(n)))
-        detail::fail(errc::invalid_input, "randomized_svd: texel columns ", c0, "…", c0 + n - 1,
-                     " of the measurement matrix have non-finite values");
-      f(c0, n, block.leftCols(n));
+  static void sweep(const Source& src, const compression_params& p, Eigen::MatrixXd& buf, bool screen, F&& f) {
+    if constexpr (has_column_view_v<Source>) {
+      const Eigen::Ref<const Eigen::MatrixXd> s = src.columns(0, src.cols());
+      if (screen) require_finite(s, 0);
+      f(index_t(0), src.cols(), s);
+    } else {
+      if (buf.size() == 0) buf.resize(src.rows(), std::min(p.block_columns, src.cols()));
+      for (index_t c0 = 0; c0 < src.cols(); c0 += p.block_columns) {
+        const index_t n = std::min(p.block_columns, src.cols() - c0);
+        src.read_columns(c0, n, buf.leftCols(n));
+        require_finite(buf.leftCols(n), c0);
+        f(c0, n, buf.leftCols(n));
+      }
     }
   }
+  /// Throws for a non-finite entry of the columns c0 … of S held in `b`, naming the first one.
+  static void require_finite(const Eigen::Ref<const Eigen::MatrixXd>& b, index_t c0) {
+    if (detail::all_finite(b)) return;
+    for (index_t j = 0; j < b.cols(); ++j)
+      for (index_t r = 0; r < b.rows(); ++r)
+        if (!std::isfinite(b(r, j)))
+          detail::fail(errc::invalid_input, "randomized_svd: the measurement matrix has a non-finite value at row ", r,
+                       ", texel column ", c0 + j, "; screen or repair the input before compressing");
+  }
   template <class Source>
-  static void multiply_transposed(const Source& src, const compression_params& p, Eigen::MatrixXd& block,
+  static void multiply_transposed(const Source& src, const compression_params& p, Eigen::MatrixXd& buf,
                                   const Eigen::MatrixXd& q, Eigen::MatrixXd& z) {
-    for_blocks(src, p, block, [&](index_t c0, index_t n, const Eigen::Ref<const Eigen::MatrixXd>& b) {
+    sweep(src, p, buf, false, [&](index_t c0, index_t n, const Eigen::Ref<const Eigen::MatrixXd>& b) {
       z.middleRows(c0, n).noalias() = b.transpose() * q;
     });
   }

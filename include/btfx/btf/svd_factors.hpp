@@ -6,20 +6,37 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
 BTFX_BEGIN_NAMESPACE
 
+/// `compression_params::oversampling` value that picks p = max(10, k / 2) (see `oversampling_for`).
+inline constexpr index_t auto_oversampling = -1;
+
 /// Runtime knobs shared by the compression policies.
 struct compression_params {
-  index_t components = 16;          ///< k; clamped to min(rows, cols)
-  index_t oversampling = 10;        ///< p (randomized)
+  index_t components = 16;                   ///< k; clamped to min(rows, cols)
+  index_t oversampling = auto_oversampling;  ///< p (randomized): ≥ 0, or `auto_oversampling`
   int power_iterations = 2;         ///< q (randomized); 2 + 2q passes over the source
   index_t block_columns = 2048;     ///< texel columns per streamed block
   std::uint64_t seed = 0x5eed;      ///< for the random test matrix Ω (randomized)
   std::function<void(int pass, int passes)> progress;  ///< called after every pass over the source
 };
+
+/// \brief The oversampling p a randomized compression to k components uses: `p.oversampling` when set,
+/// otherwise max(10, k / 2).
+///
+/// Why proportional to k: the expected Frobenius error of the range finder without power iterations is at
+/// most √(1 + k / (p − 1)) times the optimal one (Halko, Martinsson & Tropp 2011, Thm. 10.5). A fixed p = 10
+/// lets that factor grow with k (3.5 at k = 100); p = k / 2 holds it below √3 for every k, and the power
+/// iterations shrink what is left. On BTF-like slowly decaying spectra this is what brings q = 2 within
+/// 0.1 percentage points of the optimal error at k = 100 (docs/performance.md#compression). The cost is
+/// l = 1.5 k columns instead of k + 10: GEMM time ∝ l, the QR steps ∝ l².
+inline index_t oversampling_for(const compression_params& p, index_t k) noexcept {
+  return p.oversampling >= 0 ? p.oversampling : std::max<index_t>(10, k / 2);
+}
 
 /// S ≈ U diag(σ) Vᵀ with orthonormal columns in U (#rows × k) and V (#cols × k), σ descending.
 struct svd_factors {
