@@ -6,7 +6,7 @@
 
 namespace cli {
 
-const std::vector<std::string> simulate_options{"material", "size", "sample-size", "k", "sampling", "seed", "threads", "effects", "out"};
+const std::vector<std::string> simulate_options{"material", "size", "sample-size", "k", "sampling", "seed", "threads", "effects", "supersampling", "out"};
 
 simulation simulate_into(const args& a, const std::string& dir) {
   btfx::sim::ground_truth_params p;
@@ -15,6 +15,8 @@ simulation simulate_into(const args& a, const std::string& dir) {
   p.compression.components = a.integer("k", 16, 1, 4096);
   p.sampling = btfx::angular_sampling::by_name(a.get("sampling", "coarse"));
   p.threads = unsigned(a.integer("threads", 0, 0, 1024));
+  // Each texel integrates the resampling footprint over an S× finer rendering (docs/calibration.md#footprint).
+  p.supersampling = a.integer("supersampling", 1, 1, 16);
   // The cut-out sits in the middle of the large sample, as a region chosen to show its patterns.
   p.sample_x = p.sample_y = (p.size - p.sample_size) / 2;
   simulation s;
@@ -61,7 +63,7 @@ int simulate(const std::vector<std::string>& argv) {
 }
 
 namespace {
-const command_registrar simulate_registrar{{"simulate", "--material NAME [--size N] [--sample-size M] [--k K] [--sampling coarse|dome1|ubo2003] [--effects scene|local|all] [--seed S] --out DIR | --list", &simulate}};
+const command_registrar simulate_registrar{{"simulate", "--material NAME [--size N] [--sample-size M] [--k K] [--sampling coarse|dome1|ubo2003] [--effects scene|local|all] [--supersampling S] [--seed S] --out DIR | --list", &simulate}};
 }  // namespace
 
 }  // namespace cli

@@ -4,6 +4,7 @@
 #include <btfx/features/colour.hpp>
 #include <btfx/features/colour_calibration.hpp>
 #include <btfx/features/colour_checker_chart.hpp>
+#include <btfx/features/defocus_repair.hpp>
 #include <btfx/features/feature_params.hpp>
 #include <btfx/features/features.hpp>
 #include <btfx/features/histogram_alignment.hpp>

@@ -7,6 +7,7 @@
 #include <btfx/sim/dome_simulator.hpp>
 #include <btfx/sim/embossed_wallpaper.hpp>
 #include <btfx/sim/finished_wood.hpp>
+#include <btfx/sim/footprint.hpp>
 #include <btfx/sim/ground_truth.hpp>
 #include <btfx/sim/interreflection.hpp>
 #include <btfx/sim/leather.hpp>

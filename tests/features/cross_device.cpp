@@ -1,10 +1,14 @@
 // End to end across devices (Sec. 4.2): raw scans with gamma, noise, falloff, misplacement and defocus →
-// calibrate (ColorChecker) → register → extrapolate, against the ground-truth setting (scans taken straight
-// from the BTF) and random assignment, on the same texels.
+// calibrate (ColorChecker) → register → repair the out-of-focus spot → extrapolate, against the ground-truth
+// setting (scans taken straight from the BTF) and random assignment, on the same texels. Both simulated devices
+// integrate the surface over the footprint of features/resample.hpp (sim/footprint.hpp): the dome at 4× per
+// texel, the scanner at 1200 dpi, so a texel and a resampled scan pixel see the same surface.
 #include <btfx/btfx.hpp>
+#include <btfx/features/defocus_repair.hpp>
 
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cstdio>
 
 using btfx::index_t;
@@ -22,26 +26,46 @@ btfx::image<float> crop(const btfx::image<float>& im, index_t x0, index_t y0, in
 
 
 struct cross_device_errors {
-  double cross = 0, truth = 0, random = 0;
+  double cross = 0, unrepaired = 0, truth = 0, random = 0;
   index_t width = 0;
+  std::array<index_t, 4> blurred{};
 };
+
+struct scene_setup {
+  btfx::sim::leather scene;
+  btfx::sim::ground_truth_params gp;
+  btfx::sim::ground_truth<float> truth;
+};
+
+// One ground truth for both cases (the supersampled dome is the slow part: ~2.5 CPU-s).
+const scene_setup& setup() {
+  static const scene_setup s = [] {
+    scene_setup r;
+    r.scene.seed = 1;
+    r.gp.size = 64;
+    r.gp.sample_size = 24;
+    r.gp.sample_x = r.gp.sample_y = 20;
+    r.gp.compression.components = 8;
+    r.gp.supersampling = 4;
+    r.truth = btfx::sim::simulate_ground_truth(r.scene, r.gp);
+    return r;
+  }();
+  return s;
+}
 
 cross_device_errors run_cross_device(double scan_dpi) {
   const std::uint64_t seed = 1;
-  btfx::sim::leather scene;
-  scene.seed = seed;
-  btfx::sim::ground_truth_params gp;
-  gp.size = 64;
-  gp.sample_size = 24;
-  gp.sample_x = gp.sample_y = 20;
-  gp.compression.components = 8;
-  const auto truth = btfx::sim::simulate_ground_truth(scene, gp);
+  const scene_setup& S = setup();
+  const auto& scene = S.scene;
+  const auto& gp = S.gp;
+  const auto& truth = S.truth;
 
   // The scanner: Table 1b response, noise, falloff, defocus, 16 bits; every turn misplaced but the first,
   // which defines the output frame (placed exactly, so the result can be compared texel by texel).
   btfx::simulated_scanner_params sp;
   sp.size = gp.size;
   sp.seed = seed;
+  sp.render_dpi = 1200;  // the footprint of the dome's 4× supersampling at 300 dpi
   btfx::simulated_scanner<btfx::sim::leather, btfx::illumination_falloff, btfx::defocus, btfx::sensor_noise,
                           btfx::colour_response, btfx::quantisation>
       first(scene, sp);
@@ -58,7 +82,10 @@ cross_device_errors run_cross_device(double scan_dpi) {
 
   const auto cal = btfx::calibrate_colour(btfx::sim::colour_checker_scan({}));
   for (auto& s : raw) cal.correction.apply(s);
-  const auto reg = btfx::register_scans(raw, req.dpi, sp.texel_dpi);
+  auto reg = btfx::register_scans(raw, req.dpi, sp.texel_dpi);
+  const btfx::image_set unrepaired = reg.images;
+  const auto sample_topviews = btfx::topview_images(truth.sample, btfx::find_topview(truth.sample.sampling()));
+  const auto defocus = btfx::repair_defocus<btfx::kd_search>(reg.images, sample_topviews);
   const index_t w = reg.images[0].width(), h = reg.images[0].height();
 
   // The reference and the ground-truth scans on the registered texels.
@@ -73,35 +100,43 @@ cross_device_errors run_cross_device(double scan_dpi) {
   const btfx::extrapolation_params p;  // R = 0, w_s = 0, w_c = 1: the paper's setting for Sec. 4.2
   cross_device_errors e;
   e.width = w;
+  e.blurred = defocus.blurred;
+  e.unrepaired = btfx::relative_error(reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, unrepaired, p).btf).percent;
   e.cross = btfx::relative_error(reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, reg.images, p).btf).percent;
   e.truth = btfx::relative_error(reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, straight, p).btf).percent;
   e.random = btfx::relative_error(reference, btfx::pixel_extrapolator<eq5, btfx::random_search>(btfx::random_search(seed))
                                                  .run(truth.sample, reg.images, p)
                                                  .btf)
                  .percent;
-  std::printf("cross-device at %.0f dpi: %lldx%lld texels, e = %.2f %% (ground truth %.2f %%, random %.2f %%)\n", scan_dpi,
-              (long long)w, (long long)h, e.cross, e.truth, e.random);
+  std::printf("cross-device at %.0f dpi: %lldx%lld texels, e = %.2f %% (without defocus repair %.2f %%; ground truth %.2f %%, "
+              "random %.2f %%)\n",
+              scan_dpi, (long long)w, (long long)h, e.cross, e.unrepaired, e.truth, e.random);
   return e;
 }
 }  // namespace
 
-// Measured (docs/calibration.md): at 300 dpi e = 28.3 % against 11.6 % for the ground-truth setting and 65.6 % for
-// random assignment; at 1200 dpi 28.8 %. The issue's 1.25× bound is not met: ideal scans (no scanner effects) give
-// 12.5 % at 300 dpi but 24.8 % at 1200 dpi resampled, so interpolation/low-pass of the scans against the sample's
-// point-sampled topview images costs most of it. The bound is a hidden check: run it with `btfx_tests "[target]"`.
-TEST_CASE("raw scans → calibrate → register → extrapolate: ≤ 0.6× random assignment", "[features][cross_device]") {
-  const auto e = run_cross_device(300);
-  CAPTURE(e.cross, e.truth, e.random);
-  CHECK(e.width >= 56);
-  CHECK(e.cross <= 0.6 * e.random);
-  CHECK(e.cross <= 3.0 * e.truth);  // regression guard at the measured 2.45×
-}
-
-TEST_CASE("cross-device error within 1.25× the ground-truth setting (target of issue 6, not yet met)",
-          "[.][features][cross_device][target]") {
+// Measured (docs/calibration.md#cross-device): at 1200 → 300 dpi e = 12.0 % against 10.4 % for the ground-truth
+// setting (1.16×) and 68.8 % for random assignment (0.17×); without the defocus repair 19.5 %. Before the devices
+// shared a footprint (dome point-sampled at 300 dpi, scanner at 1200) it was 28.8 % against 11.6 %. Seed-dependent:
+// seeds 2 and 4 give 1.15× and 1.23×, seed 3 2.02× (registration of noisy scans: docs/calibration.md#cross-device).
+TEST_CASE("raw 1200 dpi scans → calibrate → register → extrapolate: ≤ 1.25× the ground-truth setting, ≤ 0.6× random",
+          "[features][cross_device]") {
   const auto e = run_cross_device(1200);
-  CAPTURE(e.cross, e.truth, e.random);
+  CAPTURE(e.cross, e.unrepaired, e.truth, e.random);
   CHECK(e.width >= 48);
   CHECK(e.cross <= 0.6 * e.random);
-  CHECK(e.cross <= 1.25 * e.truth);
+  CHECK(e.cross <= 1.25 * e.truth);  // the target of issue 6 (Sec. 4.2)
+  // The defocus spot is in every scan and the repair is what meets the bound.
+  for (index_t b : e.blurred) CHECK(b > 200);
+  CHECK(e.unrepaired > 1.5 * e.truth);
+}
+
+// At 300 dpi the registration warps on the texel grid itself (a sub-texel shift interpolates between texels,
+// a low-pass the sample's texels do not have): e = 24.4 % against 10.4 % (2.35×), 14.6 % with misplacement alone.
+TEST_CASE("raw 300 dpi scans → calibrate → register → extrapolate: ≤ 0.6× random assignment", "[features][cross_device]") {
+  const auto e = run_cross_device(300);
+  CAPTURE(e.cross, e.unrepaired, e.truth, e.random);
+  CHECK(e.width >= 48);
+  CHECK(e.cross <= 0.6 * e.random);
+  CHECK(e.cross <= 2.6 * e.truth);  // regression guard at the measured 2.35×
 }

@@ -31,6 +31,19 @@ Eigen::Vector2d expected(const btfx::sample_placement& p0, const btfx::sample_pl
   return {centre.x() + pk.x() / pitch_mm, centre.y() - pk.y() / pitch_mm};
 }
 
+// Leather's relief under a uniform grey albedo: no hue to register on.
+struct grey_leather {
+  btfx::sim::leather base;
+  using effects = btfx::sim::leather::effects;
+  static std::string name() { return "grey_leather"; }
+  btfx::sim::effect_params effect_settings() const noexcept { return base.effect_settings(); }
+  btfx::sim::surface_point at(double x, double y) const noexcept {
+    btfx::sim::surface_point p = base.at(x, y);
+    p.albedo = Eigen::Array3d::Constant(0.3);
+    return p;
+  }
+};
+
 template <class Scene>
 void check_registration(const Scene& scene, std::uint64_t seed) {
   btfx::simulated_scanner_params sp;
@@ -75,6 +88,23 @@ void check_registration(const Scene& scene, std::uint64_t seed) {
 TEST_CASE("registration recovers the misplacement of relief scans lit from four sides within 0.3 texel", "[features][registration]") {
   SECTION("leather") { check_registration(btfx::sim::leather{}, 7u); }
   SECTION("cobblestones") { check_registration(btfx::sim::cobblestones{}, 3u); }
+}
+
+// A known limit (docs/calibration.md#registration): shading-based cues move with the light (on this grey leather
+// blurred log-luminance moves by 2.2 px · (l_φ − l_0°) at 1200 dpi), so hue is the only cue, and a grey material
+// is refused with the clear error rather than registered with a bias of up to 1.2 texels.
+TEST_CASE("a uniformly grey material is refused as not matching", "[features][registration][hard]") {
+  btfx::simulated_scanner_params sp;
+  sp.size = 48;
+  btfx::simulated_scanner<grey_leather, btfx::sensor_noise> a(grey_leather{}, sp);
+  btfx::scan_request req;
+  req.dpi = 1200;
+  btfx::image_set raw;
+  for (size_t o = 0; o < 4; ++o) {
+    a.place(btfx::scan_orientations_deg[o]);
+    raw[o] = a.acquire(req);
+  }
+  CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300), Catch::Contains("do not overlap"));
 }
 
 TEST_CASE("registration refuses scans that do not show the same area", "[features][registration][hard]") {

@@ -15,7 +15,9 @@
 #include <btfx/core/random.hpp>
 #include <btfx/device/scan_device.hpp>
 #include <btfx/device/scanner_effects.hpp>
+#include <btfx/features/resample.hpp>
 #include <btfx/sim/dome_simulator.hpp>
+#include <btfx/sim/footprint.hpp>
 #include <btfx/sim/surface_map.hpp>
 
 #include <cmath>
@@ -34,6 +36,10 @@ struct simulated_scanner_params {
   int lamp_samples = 5;          ///< directions along the lamp that integrate its length
   double lamp_half_angle_deg = 35;  ///< half the angle the lamp subtends along the sensor line
   double sample_x_mm = 0, sample_y_mm = 0;  ///< top-left corner of the sample's square on the glass
+  /// 0: a scan pixel is the surface at its centre. Above the scan's dpi: the surface is rendered at about this
+  /// dpi (an integer multiple s of the scan's) and each pixel integrates the footprint of `resample` by s, like
+  /// a sensor pixel (sim/footprint.hpp). 1200 matches a BTF simulated with supersampling 4 at 300 dpi.
+  double render_dpi = 0;
   std::uint64_t seed = 1;        ///< seeds the scene (if it has a seed), noise and misplacement
   unsigned threads = 0;
 };
@@ -165,23 +171,32 @@ class simulated_scanner : private detail::scanner_effect_holder<Effects>... {
                          " x ", h, " pixels");
     g.scan_seed = hash_combine(p_.seed, hash_combine(std::uint64_t(std::llround(orientation_)), scans_++));
 
-    const double texel_mm = 25.4 / p_.texel_dpi, scale = texel_mm / g.pitch_mm;  // pixels per texel
+    const index_t s = p_.render_dpi > r.dpi ? index_t(std::llround(p_.render_dpi / r.dpi)) : 1;
+    const index_t m = sim::footprint_margin(s);  // rendered around the area so the footprint sees the surface there
+    const double fine_mm = g.pitch_mm / double(s), texel_mm = 25.4 / p_.texel_dpi, scale = texel_mm / fine_mm;  // pixels per texel
     detail::placed_scene<Scene> placed{&scene_, 0, 0, p_.sample_x_mm + 0.5 * sample_mm(), p_.sample_y_mm + 0.5 * sample_mm(),
-                                       placement_.dx_mm, placement_.dy_mm, g.x0_mm, g.y0_mm, g.pitch_mm, texel_mm,
-                                       0.5 * double(p_.size - 1), scale};
+                                       placement_.dx_mm, placement_.dy_mm, g.x0_mm - double(m) * g.pitch_mm,
+                                       g.y0_mm - double(m) * g.pitch_mm, fine_mm, texel_mm, 0.5 * double(p_.size - 1), scale};
     // Glass → sample: the sample's azimuth α points at the lamp (azimuth 90° on the glass), plus the misplacement.
     detail::exact_cos_sin(scanner_lamp_phi_deg - orientation_ + placement_.rotation_deg, placed.cos_r, placed.sin_r);
-    sim::effect_params ep = sim::scene_effect_params(scene_);
-    rescale(ep, scale);
-    const sim::surface_map map = sim::surface_map::of(placed, 0, 0, w, h, p_.threads, shading_type::halo(ep));
+    const sim::effect_params ep = sim::scaled_effect_params(sim::scene_effect_params(scene_), scale);
+    const index_t fw = (w + 2 * m) * s, fh = (h + 2 * m) * s;
+    const sim::surface_map map = sim::surface_map::of(placed, 0, 0, fw, fh, p_.threads, shading_type::halo(ep));
     const sim::dome_simulator<shading_type> dome(map, angular_sampling{}, p_.threads, ep);
-    image<float> img(w, h, 3);
+    image<float> fine(fw, fh, 3);
     const int n = p_.lamp_samples;
     const double t0 = p_.lamp_theta_deg * pi / 180;
     for (int k = 0; k < n; ++k) {
       const double psi = n == 1 ? 0.0 : p_.lamp_half_angle_deg * pi / 180 * (2.0 * k / (n - 1) - 1);
       const Eigen::Vector3d wi(std::sin(psi), std::cos(psi) * std::sin(t0), std::cos(psi) * std::cos(t0));
-      img.planes() += dome.render(direction::from_vector(wi), direction{}).planes() / float(n);
+      fine.planes() += dome.render(direction::from_vector(wi), direction{}).planes() / float(n);
+    }
+    image<float> img = s > 1 ? image<float>(w, h, 3) : std::move(fine);
+    if (s > 1) {
+      const image<float> reduced = resample(fine, double(s), 1);
+      for (index_t y = 0; y < h; ++y)
+        for (index_t x = 0; x < w; ++x)
+          for (index_t c = 0; c < 3; ++c) img(x, y, c) = reduced(x + m, y + m, c);
     }
     apply_stage<scanner_stage::optics>(g, img, r.depth);
     apply_stage<scanner_stage::sensor>(g, img, r.depth);
@@ -191,15 +206,6 @@ class simulated_scanner : private detail::scanner_effect_holder<Effects>... {
   }
 
  private:
-  /// Effect reaches are in texels of the scene; the map is in scan pixels.
-  static void rescale(sim::effect_params& ep, double pixels_per_texel) {
-    auto px = [&](index_t v) { return index_t(std::ceil(double(v) * pixels_per_texel)); };
-    ep.shadow_softness *= pixels_per_texel;
-    ep.march_reach = px(ep.march_reach);
-    ep.sky_reach = px(ep.sky_reach);
-    ep.bounce_radius = px(ep.bounce_radius);
-    ep.blur_sigma *= pixels_per_texel;
-  }
   template <scanner_stage S>
   void apply_stage(const glass_frame& g, image<float>& img, int depth) {
     auto one = [&](auto tag) {

@@ -292,7 +292,7 @@ inline registration_result register_scans(const image_set& scans, double scan_dp
     for (index_t y = 0; y < ny; ++y)
       for (index_t x = 0; x < nx; ++x) {
         const Eigen::Vector2d q = r.transforms[o].apply({(double(x + r.crop_x) + 0.5) * f - 0.5, (double(y + r.crop_y) + 0.5) * f - 0.5}, c);
-        for (index_t ch = 0; ch < out.channels(); ++ch) out(x, y, ch) = float(detail::bilinear(blurred, q.x(), q.y(), ch));
+        for (index_t ch = 0; ch < out.channels(); ++ch) out(x, y, ch) = float(detail::bicubic(blurred, q.x(), q.y(), ch));
       }
     r.images[o] = std::move(out);
   }

@@ -8,6 +8,7 @@
 #include <btfx/btf/topview.hpp>
 #include <btfx/features/image_set.hpp>
 #include <btfx/sim/dome_simulator.hpp>
+#include <btfx/sim/footprint.hpp>
 
 BTFX_BEGIN_NAMESPACE
 namespace sim {
@@ -20,6 +21,11 @@ struct ground_truth_params {
   compression_params compression;      ///< k and the randomized SVD's knobs
   unsigned threads = 0;
   double topview_theta_deg = 22.0;
+  /// 1: a texel is the surface at its centre. s > 1: a texel integrates the sensor footprint of `resample` by s
+  /// over an s-times finer rendering (sim/footprint.hpp), like a camera pixel; use the same footprint as the
+  /// scans it is compared with (e.g. 4 against 1200 dpi scans resampled to 300). Holds the whole material's
+  /// measurement matrix in memory: 8 · 3 · #lights · #views bytes per texel.
+  index_t supersampling = 1;
 };
 
 template <class Real = float>
@@ -45,11 +51,29 @@ ground_truth<Real> simulate_ground_truth(const Scene& scene, const ground_truth_
       p.sample_y + p.sample_size > p.size)
     btfx::detail::fail(errc::invalid_argument, "simulate: the ", p.sample_size, "² cut-out at (", p.sample_x, ", ", p.sample_y,
                  ") must lie inside the ", p.size, "² material");
+  if (p.supersampling < 1 || p.supersampling > 16)
+    btfx::detail::fail(errc::invalid_argument, "simulate: supersampling ", p.supersampling, " must be in 1 … 16");
   ground_truth<Real> g;
   g.topview = find_topview(p.sampling, p.topview_theta_deg);
   btf_metadata meta;
   meta.measurement_setup = "btfx dome simulator";
   meta.light_source = Scene::name();
+  const direction view = p.sampling.views[size_t(g.topview.view)];
+  if (p.supersampling > 1) {
+    const index_t s = p.supersampling, nl = p.sampling.light_count();
+    const Eigen::MatrixXd whole = measure_with_footprint<Shading>(scene, 0, 0, p.size, p.size, s, p.sampling, p.threads, ep);
+    g.reference = make_tsvd_btf<Real>(randomized_svd::compress(matrix_source(whole), p.compression), p.sampling, p.size, p.size, 3, meta);
+    const Eigen::MatrixXd cut = measure_with_footprint<Shading>(scene, p.sample_x, p.sample_y, p.sample_size, p.sample_size, s,
+                                                                p.sampling, p.threads, ep);
+    g.sample = make_tsvd_btf<Real>(randomized_svd::compress(matrix_source(cut), p.compression), p.sampling, p.sample_size,
+                                   p.sample_size, 3, meta);
+    for (size_t o = 0; o < 4; ++o) {  // the topview rows of the uncompressed measurement
+      g.scans[o] = image<float>(p.size, p.size, 3);
+      for (index_t c = 0; c < 3; ++c)
+        g.scans[o].plane(c) = whole.row(c + 3 * (g.topview.lights[o] + nl * g.topview.view)).transpose().template cast<float>();
+    }
+    return g;
+  }
   const surface_map whole = surface_map::of(scene, 0, 0, p.size, p.size, p.threads, halo);
   const dome_simulator<Shading> dome(whole, p.sampling, p.threads, ep);
   g.reference = make_tsvd_btf<Real>(randomized_svd::compress(dome, p.compression), p.sampling, p.size, p.size, 3, meta);
@@ -57,7 +81,6 @@ ground_truth<Real> simulate_ground_truth(const Scene& scene, const ground_truth_
   const dome_simulator<Shading> cut_dome(cut, p.sampling, p.threads, ep);
   g.sample = make_tsvd_btf<Real>(randomized_svd::compress(cut_dome, p.compression), p.sampling, p.sample_size,
                                  p.sample_size, 3, meta);
-  const direction view = p.sampling.views[size_t(g.topview.view)];
   for (size_t o = 0; o < 4; ++o) g.scans[o] = dome.render(p.sampling.lights[size_t(g.topview.lights[o])], view);
   return g;
 }
