@@ -15,4 +15,7 @@ cp "$out/demo/sphere.png" "$here/tutorial_sphere.png"
 cp "$out/demo/cylinder.png" "$here/tutorial_cylinder.png"
 cp "$out/demo/error_map.png" "$here/tutorial_error_map.png"
 cp "$out/demo/match_distance.png" "$here/tutorial_match_distance.png"
+# The tutorial's `btfx render` command, on the demo's extrapolation.
+"$btfx" render "$out/demo/extrapolated.btf" --shape sphere --light 45,135+30,-60,0.3 --size 256 --exposure auto \
+  --out "$here/tutorial_render.png" >/dev/null 2>&1
 echo "wrote the tutorial pictures into $here"
