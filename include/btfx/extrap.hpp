@@ -3,6 +3,7 @@
 /// \brief Module header `btfx/extrap`: search policies and extrapolators.
 #include <btfx/extrap/brute_force_search.hpp>
 #include <btfx/extrap/default_search.hpp>
+#include <btfx/extrap/global_statistics.hpp>
 #include <btfx/extrap/kd_search.hpp>
 #include <btfx/extrap/naive_search.hpp>
 #include <btfx/extrap/pca_search.hpp>
@@ -10,3 +11,4 @@
 #include <btfx/extrap/random_search.hpp>
 #include <btfx/extrap/search.hpp>
 #include <btfx/extrap/texture_optimisation.hpp>
+#include <btfx/extrap/tile.hpp>

@@ -6,4 +6,5 @@
 #include <btfx/io/dfmf.hpp>
 #include <btfx/io/fmf.hpp>
 #include <btfx/io/json_reader.hpp>
+#include <btfx/io/progressive_btf.hpp>
 #include <btfx/io/report.hpp>

@@ -29,8 +29,10 @@ if(out MATCHES "perceptual")
   message(FATAL_ERROR "--no-perceptual still printed SSIM:\n${out}")
 endif()
 
-# The report carries only statistics: the match-distance map is skipped, with a note.
-btfx(compare ${ref} ${WORK}/out.btf --out ${WORK}/cmp --report ${WORK}/report.json)
+# A report with only statistics: the match-distance map is skipped, with a note. (extrapolate's own report
+# names its map; tests/cli/tiles.cmake checks that one is drawn.)
+file(WRITE ${WORK}/stats_only.json "{\"match_distance\": {\"mean\": 0.25, \"max\": 0.5}}\n")
+btfx(compare ${ref} ${WORK}/out.btf --out ${WORK}/cmp --report ${WORK}/stats_only.json)
 if(NOT out MATCHES "match_distance_map: no" OR NOT out MATCHES "note: match distances")
   message(FATAL_ERROR "compare should skip the match-distance map with a note:\n${out}")
 endif()

@@ -5,13 +5,16 @@
 #include <btfx/btf/topview.hpp>
 #include <btfx/btf/tsvd_btf.hpp>
 #include <btfx/extrap/default_search.hpp>
+#include <btfx/extrap/global_statistics.hpp>
 #include <btfx/extrap/search.hpp>
+#include <btfx/extrap/tile.hpp>
 #include <btfx/features/colour.hpp>
 #include <btfx/features/features.hpp>
 #include <btfx/features/histogram_alignment.hpp>
 #include <btfx/features/surface_descriptor.hpp>
 
 #include <chrono>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -23,6 +26,9 @@ struct extrapolation_params {
   feature_params features;
   search_params search;
   double topview_theta_deg = 22.0;  ///< θ_i of the scans (Sec. 3.2.2)
+  /// The output is matched in tiles of at most this size: working memory is O(tile · dimensions), not
+  /// O(output · dimensions). Results do not depend on it for exact and position-addressed search policies.
+  index_t tile_width = 256, tile_height = 256;
 };
 
 /// What matching the scans against the sample's topview images measured.
@@ -76,6 +82,12 @@ constraint_vectors compute_constraint_vectors(const image_set& sample_topviews, 
 /// \brief For every texel j of the scans, copies row i(j) = argmin_i ‖C^B(i) − C^S(j)‖ of the sample's VΣ
 /// (Eq. 6), where C are the constraint vectors of `Features` over the sample's topview images and the
 /// histogram-aligned scans.
+///
+/// Tiles: `prepare` does the global part once — `global_statistics` of the whole output (f_c of Eq. 2, μ and
+/// σ of Eq. 4), C^B and the search index over it (the PCA basis of `pca_search`); `match(scans, tile, p)` and
+/// `run(sample, scans, tile, p)` then do any tile of the output, reading an R-texel halo, with exactly the
+/// values an untiled run computes. Tiles are independent: they may run in any order, in other processes.
+/// The whole-output `match` and `run` go through the same tiles (`extrapolation_params::tile_width/height`).
 /// \tparam Features e.g. `features<surface_descriptor, colour>` (the order of Eq. 5)
 /// \tparam Search a SearchPolicy; `default_search` picks an exact one by dimension
 template <class Features = features<surface_descriptor, colour>, class Search = default_search>
@@ -88,48 +100,141 @@ class pixel_extrapolator {
  public:
   explicit pixel_extrapolator(Search search = {}) : search_(std::move(search)) {}
 
+  /// \brief The global part on images: statistics of the whole output from `scans`, C^B of the sample's
+  /// topview images, and the search index over C^B. Stage times go to `stage_seconds()`.
+  const global_statistics<Features>& prepare(const image_set& sample_topviews, const image_set& scans,
+                                             const extrapolation_params& p = {}) {
+    auto t0 = std::chrono::steady_clock::now();
+    stages_.clear();
+    stats_ = measure_global_statistics<Features>(sample_topviews, scans, p.features, p.search.threads);
+    auto sample = std::make_shared<constraint_matrix>(Features::compute(sample_topviews, p.features));
+    stage("features", t0);
+    search_.build(*sample);
+    sample_ = std::move(sample);  // held by pointer: the index refers to it, also in copies of *this
+    stage("index", t0);
+    return stats_;
+  }
+  /// \brief `prepare` for a TSVD sample: finds the topview directions (Sec. 3.2.2) and decodes their images.
+  template <class Real>
+  const global_statistics<Features>& prepare(const tsvd_btf<Real>& sample, const image_set& scans,
+                                             const extrapolation_params& p = {}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    topview_ = find_topview(sample.sampling(), p.topview_theta_deg);
+    const image_set topviews = topview_images(sample, topview_);
+    const double topview_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    prepare(topviews, scans, p);
+    stages_.insert(stages_.begin(), {"topview", topview_s});
+    return stats_;
+  }
+
+  /// The statistics of the last `prepare`.
+  const global_statistics<Features>& statistics() const noexcept { return stats_; }
+  /// The topview directions of the last `prepare` from a TSVD sample.
+  const topview_selection& topview() const noexcept { return topview_; }
+  /// Wall time of each stage of the last `prepare` (and of the whole-output `match` / `run`).
+  const std::vector<std::pair<std::string, double>>& stage_seconds() const noexcept { return stages_; }
+
+  /// \brief i(j) and its distance for the texels of tile `t` (raster order in the tile), after `prepare` on
+  /// these `scans`. Thread-safe (const): tiles may run concurrently.
+  /// \throws btfx::error errc::invalid_argument before `prepare`, or for a tile outside the output.
+  match_result match(const image_set& scans, const tile& t, const extrapolation_params& p) const {
+    if (!sample_) detail::fail(errc::invalid_argument, "pixel_extrapolator: match or run of a tile before prepare()");
+    const constraint_matrix c = tile_constraint_vectors(scans, stats_, p.features, t);
+    std::vector<index_t> texels(size_t(t.texels()));
+    for (index_t y = 0; y < t.height; ++y)
+      for (index_t x = 0; x < t.width; ++x) texels[size_t(x + t.width * y)] = t.x + x + stats_.width * (t.y + y);
+    search_params sp = p.search;
+    sp.texels = &texels;
+    match_result m;
+    search_.query(c, sp, m);
+    return m;
+  }
+
   /// \brief Eq. 1–6 on images: i(j) for every scan texel, given the sample's four topview images.
   /// Works for any BTF representation that can produce its topview images (TSVD, DFMF, …).
-  match_report match(const image_set& sample_topviews, image_set scans, const extrapolation_params& p = {}) {
-    using clock = std::chrono::steady_clock;
+  match_report match(const image_set& sample_topviews, const image_set& scans, const extrapolation_params& p = {}) {
     match_report r;
-    auto t0 = clock::now();
-    auto stage = [&](const char* name) {
-      const auto t1 = clock::now();
-      r.stage_seconds.emplace_back(name, std::chrono::duration<double>(t1 - t0).count());
-      t0 = t1;
-    };
-    const constraint_vectors c = compute_constraint_vectors<Features>(sample_topviews, std::move(scans), p.features);
-    r.alignment = c.alignment;
-    r.dimensions = c.sample.cols();
-    stage("features");
-    search_.build(c.sample);
-    stage("index");
-    search_.query(c.scans, p.search, r.matches);
-    stage("search");
+    prepare(sample_topviews, scans, p);
+    const index_t w = stats_.width;
+    r.matches.index.resize(size_t(w * stats_.height));
+    r.matches.distance.resize(r.matches.index.size());
+    for_each_tile(scans, p, [&](const tile& t, const match_result& m) {
+      for (index_t j = 0; j < t.texels(); ++j) {
+        const auto at = size_t(t.x + j % t.width + w * (t.y + j / t.width));
+        r.matches.index[at] = m.index[size_t(j)];
+        r.matches.distance[at] = m.distance[size_t(j)];
+      }
+    });
+    finish(r);
+    return r;
+  }
+
+  /// \brief The extrapolated BTF of tile `t` alone (t.width × t.height texels, the sample's U and Σ), after
+  /// `prepare(sample, scans, p)`: what a tiled or distributed run writes for that part of the output.
+  template <class Real>
+  extrapolation_result<Real> run(const tsvd_btf<Real>& sample, const image_set& scans, const tile& t,
+                                 const extrapolation_params& p) const {
+    extrapolation_result<Real> r;
+    r.matches = match(scans, t, p);
+    r.alignment = stats_.alignment;
+    r.dimensions = stats_.dimensions;
+    r.topview = topview_;
+    r.btf = sample.with_eigen_textures(copy_eigen_texture_rows<Real>(sample.eigen_textures(), r.matches), t.width, t.height);
     return r;
   }
 
   /// \param sample the measured small sample
   /// \param scans four linear images of the large sample on the BTF's texel grid, lit from 0°, 90°, 180°, 270°
   template <class Real>
-  extrapolation_result<Real> run(const tsvd_btf<Real>& sample, image_set scans, const extrapolation_params& p = {}) {
-    const auto t0 = std::chrono::steady_clock::now();
+  extrapolation_result<Real> run(const tsvd_btf<Real>& sample, const image_set& scans, const extrapolation_params& p = {}) {
     extrapolation_result<Real> r;
-    r.topview = find_topview(sample.sampling(), p.topview_theta_deg);
-    const image_set topviews = topview_images(sample, r.topview);
-    const auto t1 = std::chrono::steady_clock::now();
-    const index_t w = scans[0].width(), h = scans[0].height();
-    static_cast<match_report&>(r) = match(topviews, std::move(scans), p);
-    r.stage_seconds.insert(r.stage_seconds.begin(), {"topview", std::chrono::duration<double>(t1 - t0).count()});
-    const auto t2 = std::chrono::steady_clock::now();
-    r.btf = sample.with_eigen_textures(copy_eigen_texture_rows<Real>(sample.eigen_textures(), r.matches), w, h);
-    r.stage_seconds.emplace_back("copy", std::chrono::duration<double>(std::chrono::steady_clock::now() - t2).count());
+    prepare(sample, scans, p);
+    r.topview = topview_;
+    const index_t w = stats_.width, h = stats_.height;
+    r.matches.index.resize(size_t(w * h));
+    r.matches.distance.resize(r.matches.index.size());
+    typename tsvd_btf<Real>::matrix vs(w * h, sample.components());
+    for_each_tile(scans, p, [&](const tile& t, const match_result& m) {
+      for (index_t j = 0; j < t.texels(); ++j) {
+        const index_t at = t.x + j % t.width + w * (t.y + j / t.width);
+        r.matches.index[size_t(at)] = m.index[size_t(j)];
+        r.matches.distance[size_t(at)] = m.distance[size_t(j)];
+        vs.row(at) = sample.eigen_textures().row(m.index[size_t(j)]);
+      }
+    });
+    r.btf = sample.with_eigen_textures(std::move(vs), w, h);
+    finish(r);
     return r;
   }
 
  private:
+  void stage(const char* name, std::chrono::steady_clock::time_point& t0) {
+    const auto t1 = std::chrono::steady_clock::now();
+    stages_.emplace_back(name, std::chrono::duration<double>(t1 - t0).count());
+    t0 = t1;
+  }
+  /// Every tile of the output in order; the time goes to the stage "search" (features of a tile included).
+  template <class Sink>
+  void for_each_tile(const image_set& scans, const extrapolation_params& p, Sink&& sink) {
+    auto t0 = std::chrono::steady_clock::now();
+    // An extractor that does not state its footprint is computed on the whole output: one tile, not many.
+    const bool whole = detail::tiled_features<Features>::footprint < 0;
+    const tile_grid grid(stats_.width, stats_.height, whole ? stats_.width : p.tile_width,
+                         whole ? stats_.height : p.tile_height);
+    for (index_t i = 0; i < grid.size(); ++i) sink(grid[i], match(scans, grid[i], p));
+    stage("search", t0);
+  }
+  void finish(match_report& r) const {
+    r.alignment = stats_.alignment;
+    r.dimensions = stats_.dimensions;
+    r.stage_seconds = stages_;
+  }
+
   Search search_;
+  std::shared_ptr<const constraint_matrix> sample_;  ///< C^B, indexed by search_
+  global_statistics<Features> stats_;
+  topview_selection topview_;
+  std::vector<std::pair<std::string, double>> stages_;
 };
 
 BTFX_END_NAMESPACE

@@ -16,13 +16,16 @@ class random_search {
   random_search() = default;
   explicit random_search(std::uint64_t seed) : seed_(seed) {}
   void build(const constraint_matrix& data) { data_ = &data; }
-  void query(const constraint_matrix& q, const search_params&, match_result& out) const {
+  void query(const constraint_matrix& q, const search_params& p, match_result& out) const {
     detail::check_queries(*data_, q, "random_search");
     const auto n = double(data_->rows());
     out.index.resize(size_t(q.rows()));
     out.distance.resize(size_t(q.rows()));
+    if (p.texels && index_t(p.texels->size()) != q.rows())
+      detail::fail(errc::invalid_argument, "random_search: ", p.texels->size(), " texel positions for ", q.rows(), " queries");
     for (index_t j = 0; j < q.rows(); ++j) {
-      const auto i = std::min<index_t>(data_->rows() - 1, index_t(uniform01(seed_, std::uint64_t(j)) * n));
+      const index_t at = p.texels ? (*p.texels)[size_t(j)] : j;
+      const auto i = std::min<index_t>(data_->rows() - 1, index_t(uniform01(seed_, std::uint64_t(at)) * n));
       out.index[size_t(j)] = i;
       out.distance[size_t(j)] = std::sqrt(detail::squared_distance(data_->row(i), q.row(j)));
     }

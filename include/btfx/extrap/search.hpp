@@ -19,6 +19,9 @@ BTFX_BEGIN_NAMESPACE
 struct search_params {
   unsigned threads = 0;  ///< 0 = all hardware threads; results do not depend on it
   double eps = 0.0;      ///< approximate search: accept a neighbour within (1 + eps) of the nearest
+  /// The output texel of each query when the queries are a tile of the output (null: query j is texel j).
+  /// Position-addressed policies (`random_search`) use it, so a tiled run assigns what an untiled one does.
+  const std::vector<index_t>* texels = nullptr;
 };
 
 /// For each query j: i(j) of Eq. 6 and the Euclidean distance ‖C^B(i) − C^S(j)‖, computed in double.

@@ -246,11 +246,9 @@ fmf_info make_fmf_info(const tsvd_btf<Real>& btf, const fmf_write_options& o, co
   return h;
 }
 
-/// The complete header bytes for `btf` (validated; meta size filled in).
-template <class Real>
-std::vector<std::uint8_t> encode_fmf_header(const tsvd_btf<Real>& btf, const fmf_write_options& o,
-                                            const std::string& name) {
-  fmf_info h = make_fmf_info(btf, o, name);
+/// The complete header bytes for the fields `h` (validated; meta size filled in). The progressive writer
+/// (io/progressive_btf.hpp) passes the fields of a BTF whose eigen-texture rows are not in memory.
+inline std::vector<std::uint8_t> encode_fmf_header(fmf_info h, const fmf_write_options& o, const std::string& name) {
   bonn_writer io(name);
   walk_fmf_header(io, h);
   if (o.signature == fmf_signature::fmf06fc && (h.meta_size & 0xffu) == std::uint32_t('R'))
@@ -258,6 +256,13 @@ std::vector<std::uint8_t> encode_fmf_header(const tsvd_btf<Real>& btf, const fmf
          " has low byte 'R' (0x52), so readers would take the signature for !FMF06FCR; write with fmf06fcr, ",
          "or change the XML length by a byte");
   return std::move(io.bytes());
+}
+
+/// The complete header bytes for `btf`.
+template <class Real>
+std::vector<std::uint8_t> encode_fmf_header(const tsvd_btf<Real>& btf, const fmf_write_options& o,
+                                            const std::string& name) {
+  return encode_fmf_header(make_fmf_info(btf, o, name), o, name);
 }
 
 }  // namespace detail
