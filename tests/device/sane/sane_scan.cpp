@@ -58,7 +58,7 @@ TEST_CASE("gray and colour at 1, 8 and 16 bits, locally and through saned", "[de
       CHECK(w.depth == depth);
       // SANE's 1-bit gray sends 1 for black; every other format full scale for white.
       const bool lineart = depth == 1 && mode == "Gray";
-      CHECK(all_equal(w, lineart ? 0 : std::uint16_t((1u << depth) - 1u)));
+      CHECK(all_equal(w, std::uint16_t(lineart ? 0u : (1u << depth) - 1u)));
       const btfx::image<float> img = btfx::to_image(w);
       CHECK(img.planes().minCoeff() == 1.0f);
       const sane_scan b = scan_both(black, small_request(depth), mode);
