@@ -83,6 +83,19 @@ void check_registration(const Scene& scene, std::uint64_t seed) {
   CHECK(r.images[0].width() + r.crop_x <= 48);
   for (const auto& im : r.images) CHECK(im.all_finite());
 }
+/// The four turns of one scanner at 1200 dpi, placed as it places them.
+template <class Scanner>
+btfx::image_set scans_at_1200_dpi(Scanner& a) {
+  btfx::scan_request req;
+  req.dpi = 1200;
+  btfx::image_set raw;
+  for (size_t o = 0; o < 4; ++o) {
+    a.place(btfx::scan_orientations_deg[o]);
+    raw[o] = a.acquire(req);
+  }
+  return raw;
+}
+
 }  // namespace
 
 TEST_CASE("registration recovers the misplacement of relief scans lit from four sides within 0.3 texel", "[features][registration]") {
@@ -97,13 +110,7 @@ TEST_CASE("a uniformly grey material is refused as not matching", "[features][re
   btfx::simulated_scanner_params sp;
   sp.size = 48;
   btfx::simulated_scanner<grey_leather, btfx::sensor_noise> a(grey_leather{}, sp);
-  btfx::scan_request req;
-  req.dpi = 1200;
-  btfx::image_set raw;
-  for (size_t o = 0; o < 4; ++o) {
-    a.place(btfx::scan_orientations_deg[o]);
-    raw[o] = a.acquire(req);
-  }
+  btfx::image_set raw = scans_at_1200_dpi(a);
   CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300), Catch::Contains("do not overlap"));
 }
 
@@ -111,15 +118,11 @@ TEST_CASE("registration refuses scans that do not show the same area", "[feature
   btfx::simulated_scanner_params sp;
   sp.size = 48;
   btfx::simulated_scanner<btfx::sim::leather> a(btfx::sim::leather{}, sp);
-  btfx::scan_request req;
-  req.dpi = 1200;
-  btfx::image_set raw;
-  for (size_t o = 0; o < 4; ++o) {
-    a.place(btfx::scan_orientations_deg[o]);
-    raw[o] = a.acquire(req);
-  }
+  btfx::image_set raw = scans_at_1200_dpi(a);
   SECTION("another material in one of the scans") {
     btfx::simulated_scanner<btfx::sim::cobblestones> b(btfx::sim::cobblestones{}, sp);
+    btfx::scan_request req;
+    req.dpi = 1200;
     b.place(90);
     raw[1] = b.acquire(req);
     CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300), Catch::Contains("do not overlap"));
