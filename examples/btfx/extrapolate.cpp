@@ -95,6 +95,7 @@ int extrapolate(const std::vector<std::string>& argv) {
                            : meta.ppmm > 0 && std::isfinite(meta.ppmm) ? double(meta.ppmm) * 25.4 : 300.0;
   if (!(texel_dpi > 0)) btfx::detail::fail(btfx::errc::invalid_argument, "--texel-dpi must be positive, got ", texel_dpi);
   btfx::registration_result reg;
+  std::optional<btfx::defocus_map> defocus;  // with --repair-defocus
   const bool registered = a.has("register");
   if (registered || a.has("scan-dpi")) {
     if (!a.has("scan-dpi")) btfx::detail::fail(btfx::errc::invalid_argument, "--register needs --scan-dpi N (the scans' resolution)");
@@ -109,9 +110,9 @@ int extrapolate(const std::vector<std::string>& argv) {
             sample.kind == "fmf" ? sample.tsvd.sampling() : sample.dfmf.sampling(), p.topview_theta_deg);
         const btfx::image_set tvi =
             sample.kind == "fmf" ? btfx::topview_images(sample.tsvd, tv) : btfx::topview_images(sample.dfmf, tv);
-        const btfx::defocus_map d = btfx::repair_defocus<btfx::kd_search>(scans, tvi);
+        defocus = btfx::repair_defocus<btfx::kd_search>(scans, tvi);
         for (size_t o = 0; o < 4; ++o)
-          std::printf("defocus repair, scan %zu deg: %lld texels\n", o * 90, static_cast<long long>(d.blurred[o]));
+          std::printf("defocus repair, scan %zu deg: %lld texels\n", o * 90, static_cast<long long>(defocus->blurred[o]));
       }
     } else {
       for (auto& s : scans) s = btfx::resample(s, scan_dpi, texel_dpi);
@@ -155,7 +156,7 @@ int extrapolate(const std::vector<std::string>& argv) {
   btfx::image<float> distances;  // per output texel, for the report's match-distance map
   if (a.has("report")) distances = btfx::image<float>(out_w, out_h, 1);
   double search_s = 0, write_s = 0;
-  index_t tiles_done = 0, tile_count = 0;
+  index_t tiles_done = 0, tile_count = 0, grid_size = 1;
   using default_features = btfx::features<btfx::surface_descriptor, btfx::colour>;
 
   // Tile by tile (Sec. 3.3 per tile, with the global statistics of the whole output): each finished tile's
@@ -179,9 +180,10 @@ int extrapolate(const std::vector<std::string>& argv) {
     r.matches.index.clear();
     r.matches.distance.clear();
 
-    const btfx::tile_grid grid(out_w, out_h, p.tile_width, p.tile_height);
+    const btfx::tile_grid grid = extrapolator.grid(p);
     const auto [first, last] = grid.range(part, parts);
     tile_count = last - first;
+    grid_size = grid.size();
     const bool same_format = format == sample.kind;
     std::optional<btfx::btf_file_layout> layout;
     if (same_format) {
@@ -201,12 +203,10 @@ int extrapolate(const std::vector<std::string>& argv) {
       for (index_t c = 0; c < channels; ++c)
         in_memory.emplace_back(out_w * out_h, sample.kind == "fmf" ? sample.tsvd.components() : sample.dfmf.components(c));
     progress bar(quiet, tile_count);
-    for (index_t i = first; i < last; ++i) {
-      const btfx::tile t = grid[i];
-      auto t0 = std::chrono::steady_clock::now();
-      const btfx::match_result m = extrapolator.match(scans, t, p);
-      auto t1 = std::chrono::steady_clock::now();
-      search_s += std::chrono::duration<double>(t1 - t0).count();
+    // Tiles are matched --threads at a time while this thread writes the finished ones, in tile order.
+    const auto t0 = std::chrono::steady_clock::now();
+    extrapolator.match_tiles(scans, first, last, p, [&](const btfx::tile& t, const btfx::match_result& m) {
+      const auto t1 = std::chrono::steady_clock::now();
       for (index_t c = 0; c < channels; ++c) {
         const auto& vs = sample.kind == "fmf" ? sample.tsvd.eigen_textures() : sample.dfmf.channel(c).eigen_textures();
         const auto rows = btfx::copy_eigen_texture_rows<float>(vs, m);
@@ -220,7 +220,9 @@ int extrapolate(const std::vector<std::string>& argv) {
       r.matches.distance.insert(r.matches.distance.end(), m.distance.begin(), m.distance.end());
       write_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
       bar.step(++tiles_done);
-    }
+    });
+    // Writing overlaps the search; "search" is the wall time of the tile loop not spent in writing.
+    search_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() - write_s;
     const auto t2 = std::chrono::steady_clock::now();
     if (whole) whole->commit();
     if (piece) piece->commit();
@@ -303,14 +305,16 @@ int extrapolate(const std::vector<std::string>& argv) {
       j.begin_object("registration").value("scan_dpi", a.real("scan-dpi", 0)).value("texel_dpi", texel_dpi);
       j.value("crop_x_texels", (long long)reg.crop_x).value("crop_y_texels", (long long)reg.crop_y);
       j.begin_array("scans");
-      for (size_t o = 0; o < 4; ++o)
+      for (size_t o = 0; o < 4; ++o) {
         j.begin_object()
             .value("orientation_deg", (long long)(o * 90))
             .value("rotation_deg", reg.transforms[o].rotation_deg)
             .value("dx_px", reg.transforms[o].dx)
             .value("dy_px", reg.transforms[o].dy)
-            .value("feature_correlation", reg.correlation[o])
-            .end();
+            .value("feature_correlation", reg.correlation[o]);
+        if (defocus) j.value("defocus_repaired_texels", (long long)defocus->blurred[o]);
+        j.end();
+      }
       j.end().end();
     }
     double sum = 0, worst = 0;
@@ -339,7 +343,7 @@ int extrapolate(const std::vector<std::string>& argv) {
               (long long)p.features.radius, p.features.w_s, p.features.w_c, (long long)r.dimensions, total, out.c_str());
   if (partial)
     std::printf("part %lld of %lld: %lld tiles of %lld; join the parts with btfx merge\n", (long long)part, (long long)parts,
-                (long long)tile_count, (long long)btfx::tile_grid(out_w, out_h, p.tile_width, p.tile_height).size());
+                (long long)tile_count, (long long)grid_size);
   return 0;
 }
 

@@ -63,6 +63,26 @@ if(width LESS 110 OR width GREATER 128)
 endif()
 message(STATUS "registration feature correlation of scan 180: ${corr}, output width ${width}")
 
+# The same raw scans with --repair-defocus: the simulated flatbed's defocused corner (sim:leather has one) is
+# found in some scan, counted in the report, and the run still writes its output.
+btfx(extrapolate --sample ${WORK}/sim/sample.btf --scans ${raw} --calibration ${WORK}/calib.json --register --scan-dpi 600
+     --repair-defocus --out ${WORK}/repaired.btf --report ${WORK}/repaired.json)
+if(NOT out MATCHES "defocus repair, scan 0 deg: [0-9]+ texels")
+  message(FATAL_ERROR "extrapolate --repair-defocus did not report the repair:\n${out}")
+endif()
+file(READ ${WORK}/repaired.json repaired)
+set(repaired_total 0)
+foreach(o 0 1 2 3)
+  string(JSON n GET "${repaired}" registration scans ${o} defocus_repaired_texels)
+  math(EXPR repaired_total "${repaired_total} + ${n}")
+endforeach()
+if(repaired_total LESS 1)
+  message(FATAL_ERROR "--repair-defocus found no defocused texels in scans with a simulated defocus:\n${repaired}")
+endif()
+message(STATUS "defocus repair: ${repaired_total} texels over the four scans")
+expect_failure("--repair-defocus needs --register" extrapolate --sample ${WORK}/sim/sample.btf --scans ${raw} --scan-dpi 600
+               --repair-defocus --out ${WORK}/x.btf)
+
 expect_failure("--register needs --scan-dpi" extrapolate --sample ${WORK}/sim/sample.btf --scans ${raw} --register --out ${WORK}/x.btf)
 file(WRITE ${WORK}/broken.json "{\"offset\": [0, 0], \"multiplier\": [1, 1, 1], \"gamma\": [1, 1, 1]}")
 expect_failure("offset.*3 numbers" extrapolate --sample ${WORK}/sim/sample.btf --scans ${raw} --calibration ${WORK}/broken.json --out ${WORK}/x.btf)

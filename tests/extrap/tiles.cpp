@@ -7,9 +7,11 @@
 
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <stdexcept>
 
 using btfx::index_t;
 
@@ -127,6 +129,68 @@ TEST_CASE("tile constraint vectors equal the whole image's, from global statisti
     const btfx::constraint_matrix wc = F::compute(aligned, p);
     for (index_t j = 0; j < t.texels(); ++j)
       REQUIRE(cc.row(j) == wc.row(t.x + j % t.width + 37 * (t.y + j / t.width)));
+  }
+}
+
+TEST_CASE("run_tiles hands results over in tile order for any thread count", "[extrap][tiles]") {
+  const btfx::tile_grid g(37, 23, 8, 5);
+  for (unsigned threads : {1u, 2u, 3u, 7u, 40u}) {
+    std::vector<index_t> seen;
+    std::atomic<int> inner_max{0};
+    btfx::run_tiles(g, 3, 22, threads,
+                    [&](const btfx::tile& t, unsigned inner) {
+                      inner_max = std::max(inner_max.load(), int(inner));
+                      return t.x + 1000 * t.y;
+                    },
+                    [&](const btfx::tile& t, index_t v) {
+                      CHECK(v == t.x + 1000 * t.y);
+                      seen.push_back(v);
+                    });
+    REQUIRE(seen.size() == 19);
+    for (index_t i = 3; i < 22; ++i) CHECK(seen[size_t(i - 3)] == g[i].x + 1000 * g[i].y);
+    CHECK(inner_max.load() >= 1);
+  }
+  // An empty range does nothing; an exception in work or sink reaches the caller after the workers stop.
+  btfx::run_tiles(g, 5, 5, 2, [](const btfx::tile&, unsigned) { return 0; }, [](const btfx::tile&, int) { FAIL("sink called"); });
+  CHECK_THROWS_WITH(btfx::run_tiles(g, 0, g.size(), 2,
+                                    [](const btfx::tile& t, unsigned) {
+                                      if (t.y == 10) throw std::runtime_error("tile failed");
+                                      return 0;
+                                    },
+                                    [](const btfx::tile&, int) {}),
+                    "tile failed");
+  int sunk = 0;
+  CHECK_THROWS_WITH(btfx::run_tiles(g, 0, g.size(), 2, [](const btfx::tile&, unsigned) { return 0; },
+                                    [&](const btfx::tile&, int) {
+                                      if (++sunk == 4) throw std::runtime_error("disk full");
+                                    }),
+                    "disk full");
+  CHECK(sunk == 4);
+}
+
+TEST_CASE("match_tiles gives the same matches for 1, 2 and 3 threads", "[extrap][tiles]") {
+  const auto& g = shared_truth();
+  for (index_t radius : {0, 2}) {
+    std::vector<btfx::match_result> per_threads;
+    for (unsigned threads : {1u, 2u, 3u}) {
+      auto p = params(radius, 8, 5);
+      p.search.threads = threads;
+      btfx::pixel_extrapolator<> ex;
+      ex.prepare(g.sample, g.scans, p);
+      btfx::match_result all;
+      index_t next = 0;
+      ex.match_tiles(g.scans, 0, ex.grid(p).size(), p, [&](const btfx::tile& t, const btfx::match_result& m) {
+        CHECK(t == ex.grid(p)[next++]);
+        all.index.insert(all.index.end(), m.index.begin(), m.index.end());
+        all.distance.insert(all.distance.end(), m.distance.begin(), m.distance.end());
+      });
+      CHECK(next == ex.grid(p).size());
+      per_threads.push_back(std::move(all));
+    }
+    for (const auto& m : per_threads) {
+      CHECK(m.index == per_threads[0].index);
+      CHECK(m.distance == per_threads[0].distance);
+    }
   }
 }
 

@@ -86,8 +86,9 @@ constraint_vectors compute_constraint_vectors(const image_set& sample_topviews, 
 /// Tiles: `prepare` does the global part once — `global_statistics` of the whole output (f_c of Eq. 2, μ and
 /// σ of Eq. 4), C^B and the search index over it (the PCA basis of `pca_search`); `match(scans, tile, p)` and
 /// `run(sample, scans, tile, p)` then do any tile of the output, reading an R-texel halo, with exactly the
-/// values an untiled run computes. Tiles are independent: they may run in any order, in other processes.
-/// The whole-output `match` and `run` go through the same tiles (`extrapolation_params::tile_width/height`).
+/// values an untiled run computes. Tiles are independent: they may run in any order, in other processes;
+/// `match_tiles` runs a range of them on `p.search.threads` threads, handing results over in order. The
+/// whole-output `match` and `run` go through it (`extrapolation_params::tile_width/height`).
 /// \tparam Features e.g. `features<surface_descriptor, colour>` (the order of Eq. 5)
 /// \tparam Search a SearchPolicy; `default_search` picks an exact one by dimension
 template <class Features = features<surface_descriptor, colour>, class Search = default_search>
@@ -148,6 +149,27 @@ class pixel_extrapolator {
     match_result m;
     search_.query(c, sp, m);
     return m;
+  }
+
+  /// \brief The tiles of the output after `prepare`: `p.tile_width` × `p.tile_height`, or one tile when
+  /// `Features` does not state its footprint (it is then computed on the whole output).
+  tile_grid grid(const extrapolation_params& p) const {
+    const bool whole = detail::tiled_features<Features>::footprint < 0;
+    return tile_grid(stats_.width, stats_.height, whole ? stats_.width : p.tile_width, whole ? stats_.height : p.tile_height);
+  }
+
+  /// \brief `match` for tiles [first, last) of `grid(p)`, `p.search.threads` tiles at a time (`run_tiles`):
+  /// `sink(tile, match_result)` gets them in tile order on the calling thread, while the next tiles are
+  /// matched. The results equal one tile at a time for any thread count.
+  template <class Sink>
+  void match_tiles(const image_set& scans, index_t first, index_t last, const extrapolation_params& p, Sink&& sink) const {
+    run_tiles(grid(p), first, last, p.search.threads,
+              [&](const tile& t, unsigned inner) {
+                extrapolation_params q = p;
+                q.search.threads = inner;
+                return match(scans, t, q);
+              },
+              sink);
   }
 
   /// \brief Eq. 1–6 on images: i(j) for every scan texel, given the sample's four topview images.
@@ -213,15 +235,11 @@ class pixel_extrapolator {
     stages_.emplace_back(name, std::chrono::duration<double>(t1 - t0).count());
     t0 = t1;
   }
-  /// Every tile of the output in order; the time goes to the stage "search" (features of a tile included).
+  /// Every tile of the output; the time goes to the stage "search" (features of a tile included).
   template <class Sink>
   void for_each_tile(const image_set& scans, const extrapolation_params& p, Sink&& sink) {
     auto t0 = std::chrono::steady_clock::now();
-    // An extractor that does not state its footprint is computed on the whole output: one tile, not many.
-    const bool whole = detail::tiled_features<Features>::footprint < 0;
-    const tile_grid grid(stats_.width, stats_.height, whole ? stats_.width : p.tile_width,
-                         whole ? stats_.height : p.tile_height);
-    for (index_t i = 0; i < grid.size(); ++i) sink(grid[i], match(scans, grid[i], p));
+    match_tiles(scans, 0, grid(p).size(), p, sink);
     stage("search", t0);
   }
   void finish(match_report& r) const {

@@ -5,9 +5,13 @@
 /// --tiles I/N`, then `btfx merge`).
 
 #include <btfx/core/error.hpp>
+#include <btfx/core/parallel.hpp>
 
 #include <algorithm>
+#include <future>
+#include <type_traits>
 #include <utility>
+#include <vector>
 
 BTFX_BEGIN_NAMESPACE
 
@@ -67,5 +71,38 @@ class tile_grid {
  private:
   index_t width_ = 0, height_ = 0, tw_ = 1, th_ = 1, columns_ = 0, rows_ = 0;
 };
+
+/// \brief Tiles [first, last) of `grid`, `threads` at a time: `work(tile, inner_threads)` computes a tile's
+/// result on a worker, `sink(tile, result)` takes the results on the calling thread in tile order (so a writer
+/// needs no lock and output does not depend on the thread count).
+///
+/// Tiles run in batches of `threads`; the next batch is computed while `sink` consumes the current one, so
+/// writing overlaps the search. At most two batches of results are held. When a batch has fewer tiles than
+/// threads (small outputs, the last batch), each tile's `work` gets the spare threads as `inner_threads`.
+/// The first exception of `work` or `sink` is rethrown after every started worker has finished.
+/// \param threads 0 = all hardware threads
+template <class Work, class Sink>
+void run_tiles(const tile_grid& grid, index_t first, index_t last, unsigned threads, Work&& work, Sink&& sink) {
+  using result = std::decay_t<decltype(work(tile{}, 1u))>;
+  threads = resolve_threads(threads);
+  const auto compute = [&](index_t b) {
+    const index_t e = std::min<index_t>(last, b + index_t(threads));
+    const unsigned inner = std::max(1u, threads / unsigned(e - b));
+    std::vector<result> out(size_t(e - b));
+    parallel_for(e - b, threads, [&](index_t i0, index_t i1) {
+      for (index_t i = i0; i < i1; ++i) out[size_t(i)] = work(grid[b + i], inner);
+    });
+    return out;
+  };
+  if (first >= last) return;
+  std::vector<result> current = compute(first);
+  for (index_t b = first; b < last; b += index_t(threads)) {
+    const index_t next = b + index_t(threads);
+    std::future<std::vector<result>> ahead;  // its destructor waits, also when sink throws
+    if (next < last) ahead = std::async(std::launch::async, compute, next);
+    for (index_t i = b; i < std::min(last, next); ++i) sink(grid[i], std::move(current[size_t(i - b)]));
+    if (next < last) current = ahead.get();
+  }
+}
 
 BTFX_END_NAMESPACE
