@@ -10,11 +10,12 @@ using btfx::index_t;
 using namespace btfx_test;
 
 namespace {
-btfx::pca_search certified(index_t components, index_t candidates = 4, index_t block = 16) {
+btfx::pca_search certified(index_t components, index_t candidates = 4, index_t block = 16, index_t sample_block = 1024) {
   btfx::pca_params p;
   p.components = components;
   p.candidates = candidates;
   p.query_block = block;
+  p.sample_block = sample_block;
   p.exact = true;
   return btfx::pca_search(p);
 }
@@ -57,6 +58,7 @@ TEST_CASE("certified PCA search equals the naive reference on random data", "[ex
   const auto data = random_points(700, 40, 21), q = random_points(150, 40, 22);
   require_equals_naive(certified(4), data, q);
   require_equals_naive(certified(40, 1, 7), data, q);  // all components, one candidate, odd block
+  require_equals_naive(certified(4, 4, 16, 45), data, q);  // sample blocks that split the 64-bound chunks
   const auto data_hi = random_points(300, 350, 23), q_hi = random_points(60, 350, 24);
   require_equals_naive(certified(16), data_hi, q_hi);
 }
@@ -67,6 +69,7 @@ TEST_CASE("certified PCA search equals the naive reference on texture-like data,
   const auto data2 = leather_vectors(20, 2, 0), q2 = leather_vectors(14, 2, 100);
   REQUIRE(data2.cols() == 350);
   require_equals_naive(certified(16, 8, 32), data2, q2);
+  require_equals_naive(certified(16, 8, 32, 100), data2, q2);
   require_equals_naive(btfx::default_search{}, data2, q2);
   // The sample onto itself: every match is the point itself (distance 0) or an identical lower one.
   btfx::default_search chooser;
@@ -107,4 +110,7 @@ TEST_CASE("approximate PCA search: recall by distance on texture-like data", "[e
   for (size_t j = 0; j < got.distance.size(); ++j) CHECK(got.distance[j] >= exact.distance[j]);
   btfx::pca_search approx_again(pp);
   CHECK(search_with(approx_again, data, q, 3).index == got.index);
+  pp.sample_block = 77;  // the screen in small blocks: the same bounds, so the same candidates up to rounding
+  btfx::pca_search small_blocks(pp);
+  CHECK(recall_by_distance(search_with(small_blocks, data, q), exact) >= 0.99);
 }

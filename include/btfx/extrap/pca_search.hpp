@@ -21,7 +21,8 @@ struct pca_params {
   index_t components = 16;   ///< principal components kept (clamped to the dimension)
   index_t candidates = 8;    ///< smallest lower bounds re-ranked by their full distance
   bool exact = false;        ///< certify: also re-rank every point the lower bound cannot rule out
-  index_t query_block = 32;  ///< queries per GEMM block: #sample × block floats of screen (2 MB at 16 384 texels)
+  index_t query_block = 32;  ///< queries per GEMM block
+  index_t sample_block = 1024;  ///< sample texels per GEMM block: a sample_block × query_block screen stays in cache
 };
 
 /// \brief Eq. 6 for long constraint vectors (R ≥ 1), through a contraction to p + 1 dimensions.
@@ -29,8 +30,10 @@ struct pca_params {
 /// Centred vectors c are mapped to ĉ = [Pᵀc, ‖c − PPᵀc‖] with P the sample's p leading principal axes
 /// (`fit_principal_components`, double covariance). Pythagoras and the reverse triangle inequality on
 /// the residual give ‖â − b̂‖ ≤ ‖a − b‖, and the bound is tight when the residuals are small. A float
-/// GEMM screens every (sample, query) pair with this bound (‖â‖² + ‖b̂‖² − 2â·b̂, norms from the full
-/// centred vectors in double); the `candidates` smallest bounds are re-measured in full in double
+/// GEMM screens every (sample, query) pair with this bound less the query's constant ‖b̂‖²: the sample
+/// side is stored as [â, ‖â‖²] and the query side as [−2b̂, 1], so the GEMM's output is ‖â‖² − 2â·b̂ itself
+/// and is ranked while its block is in cache (norms from the full centred vectors in double). The
+/// `candidates` smallest bounds are re-measured in full in double
 /// (`nearest_candidate`: lowest index on ties). With `exact`, every point whose bound, less the GEMM's
 /// rounding margin, does not exceed the best full distance is re-measured too, so the result equals
 /// `naive_search` for any number of components and threads; fewer components only cost time.
@@ -42,9 +45,10 @@ class pca_search {
 
   void build(const constraint_matrix& data) {
     detail::check_data(data, "pca_search");
-    if (params_.components < 1 || params_.candidates < 1 || params_.query_block < 1)
+    if (params_.components < 1 || params_.candidates < 1 || params_.query_block < 1 || params_.sample_block < 1)
       detail::fail(errc::invalid_argument, "pca_search: components (", params_.components, "), candidates (",
-                   params_.candidates, ") and query_block (", params_.query_block, ") must be ≥ 1");
+                   params_.candidates, "), query_block (", params_.query_block, ") and sample_block (",
+                   params_.sample_block, ") must be ≥ 1");
     data_ = &data;
     pc_ = fit_principal_components(data, params_.components);
     const Eigen::MatrixXd centred = data.cast<double>().rowwise() - pc_.mean;
@@ -52,10 +56,11 @@ class pca_search {
     // A power of two brings the largest embedded norm to ~1: exact in float, and no overflow in the GEMM.
     const double max_full = full.maxCoeff();
     scale_ = detail::power_of_two_scale(std::sqrt(max_full));
-    embedded_.resize(data.rows(), components() + 1);
-    norms_.resize(data.rows());
-    embed(centred, full, embedded_, norms_);
-    max_norm_ = norms_.maxCoeff();
+    embedded_.resize(data.rows(), components() + 2);
+    Eigen::VectorXf norms(data.rows());
+    embed(centred, full, embedded_, norms);
+    embedded_.col(components() + 1) = norms;
+    max_norm_ = norms.maxCoeff();
   }
 
   /// Number of principal components kept (after the last build).
@@ -70,36 +75,87 @@ class pca_search {
     out.index.assign(size_t(q.rows()), 0);
     out.distance.assign(size_t(q.rows()), 0.0);
     const index_t qb = params_.query_block, blocks = (q.rows() + qb - 1) / qb;
+    const index_t n = data_->rows(), p = components();
     parallel_for(blocks, sp.threads, [&](index_t b0, index_t b1) {
-      screen_state s(data_->rows(), std::min(params_.candidates, data_->rows()));
+      screen_state s(qb, std::min(params_.candidates, n));
+      if (!params_.exact) s.screen.resize(std::min(params_.sample_block, n), qb);
       for (index_t b = b0; b < b1; ++b) {
         const index_t j0 = b * qb, m = std::min(qb, q.rows() - j0);
         const Eigen::MatrixXd centred = q.middleRows(j0, m).cast<double>().rowwise() - pc_.mean;
         const Eigen::VectorXd full = centred.rowwise().squaredNorm();
-        s.queries.resize(m, components() + 1);
+        s.queries.resize(m, p + 2);
         s.query_norms.resize(m);
         embed(centred, full, s.queries, s.query_norms);
-        s.screen.resize(data_->rows(), m);
-        s.screen.noalias() = embedded_ * s.queries.transpose();
+        s.queries.leftCols(p + 1) *= -2.f;  // exact in float
+        s.queries.col(p + 1).setOnes();
+        s.reset(m);
+        // The exact mode keeps every bound for its second pass; the approximate one only a cache-sized block.
+        if (params_.exact) s.all.resize(n, m);
+        for (index_t i0 = 0; i0 < n; i0 += params_.sample_block) {
+          const index_t len = std::min(params_.sample_block, n - i0);
+          if (params_.exact) {
+            s.all.middleRows(i0, len).noalias() = embedded_.middleRows(i0, len) * s.queries.transpose();
+          } else {
+            s.screen.topLeftCorner(len, m).noalias() = embedded_.middleRows(i0, len) * s.queries.transpose();
+          }
+          for (index_t r = 0; r < m; ++r)
+            keep_smallest(params_.exact ? s.all.col(r).data() + i0 : s.screen.col(r).data(), i0, len, s, r);
+        }
         for (index_t r = 0; r < m; ++r) pick(q.row(j0 + r), r, s, out, j0 + r);
       }
     });
   }
 
  private:
+  using row_major = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
   /// Per-thread buffers, reused across query blocks.
   struct screen_state {
-    screen_state(index_t n, index_t c) : lb(n), best_bound(size_t(c)), best_index(size_t(c)) {}
-    Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> queries;
+    screen_state(index_t block, index_t kept)
+        : c(size_t(kept)), best_bound(size_t(block) * c), best_index(best_bound.size()), worst(size_t(block)) {}
+    /// Forget the best bounds of the m queries of a new block.
+    void reset(index_t m) {
+      std::fill(best_bound.begin(), best_bound.begin() + std::ptrdiff_t(size_t(m) * c), std::numeric_limits<float>::max());
+      std::fill(worst.begin(), worst.begin() + m, std::numeric_limits<float>::max());
+    }
+    size_t c;                 ///< candidates kept per query
+    row_major queries;        ///< [−2b̂, 1] per query of the block
     Eigen::VectorXf query_norms;
-    Eigen::MatrixXf screen;  ///< #sample × block: column r holds â·b̂ for query r
-    Eigen::VectorXf lb;      ///< the lower bounds of one query
-    std::vector<float> best_bound;
+    Eigen::MatrixXf screen;   ///< sample_block × block: column r holds ‖â‖² − 2â·b̂ for query r
+    Eigen::MatrixXf all;      ///< the same for every sample texel (exact mode)
+    std::vector<float> best_bound;  ///< per query r: its c smallest, at [r·c, (r + 1)·c)
     std::vector<index_t> best_index;
+    std::vector<float> worst;       ///< per query: the largest of its kept bounds
     std::vector<index_t> candidates;  ///< of one query: the best bounds, then the survivors
     std::vector<double> fast;         ///< their squared full distances
     Eigen::RowVectorXd query;
   };
+
+  /// Merges bounds v[0 … len) of sample texels i0 … into query r's `c` smallest (ties to the lower index:
+  /// texels arrive in index order and only a strictly smaller bound displaces).
+  static void keep_smallest(const float* v, index_t i0, index_t len, screen_state& s, index_t r) noexcept {
+    float* bound = s.best_bound.data() + size_t(r) * s.c;
+    index_t* index = s.best_index.data() + size_t(r) * s.c;
+    float worst = s.worst[size_t(r)];
+    for (index_t a = 0; a < len; a += chunk) {
+      const index_t l = std::min(chunk, len - a);
+      if (!(min_of<chunk>(v + a, l) < worst)) continue;  // most chunks stop here
+      for (index_t g = a; g < a + l; g += group) {  // then a vectorised test per group, scalar work only in a hit
+        const index_t gl = std::min(group, a + l - g);
+        if (!(min_of<group>(v + g, gl) < worst)) continue;
+        for (index_t i = g; i < g + gl; ++i) {
+          const float x = v[i];
+          if (!(x < worst)) continue;
+          size_t k = s.c - 1;
+          for (; k > 0 && bound[k - 1] > x; --k) bound[k] = bound[k - 1], index[k] = index[k - 1];
+          bound[k] = x;
+          index[k] = i0 + i;
+          worst = bound[s.c - 1];
+        }
+      }
+    }
+    s.worst[size_t(r)] = worst;
+  }
 
   /// Rows of `centred` → [Pᵀc, residual] · scale in float, and their full squared norms · scale².
   template <class Out>
@@ -121,8 +177,8 @@ class pca_search {
     }
   }
 
-  /// The `candidates` smallest bounds (ties to the lower index), re-measured in full; with `exact`, also
-  /// every point the bound cannot rule out.
+  /// The `candidates` smallest bounds, re-measured in full; with `exact`, also every point the bound cannot
+  /// rule out.
   template <class Query>
   void pick(const Query& query, index_t r, screen_state& s, match_result& out, index_t j) const {
     auto nearest = detail::make_nearest_candidate(*data_, query);
@@ -133,40 +189,25 @@ class pca_search {
       nearest.store(out, j);
       return;
     }
-    s.lb = (norms_.array() + qn) - 2.f * s.screen.col(r).array();
-    const size_t c = s.best_bound.size();
-    std::fill(s.best_bound.begin(), s.best_bound.end(), std::numeric_limits<float>::max());
-    float worst = std::numeric_limits<float>::max();
-    for (index_t i0 = 0; i0 < n; i0 += chunk) {
-      const index_t len = std::min(chunk, n - i0);
-      if (!(s.lb.segment(i0, len).minCoeff() < worst)) continue;  // vectorised: most chunks stop here
-      for (index_t i = i0; i < i0 + len; ++i) {
-        const float v = s.lb(i);
-        if (!(v < worst)) continue;  // strict: an equal bound later keeps the lower index
-        size_t k = c - 1;
-        for (; k > 0 && s.best_bound[k - 1] > v; --k)
-          s.best_bound[k] = s.best_bound[k - 1], s.best_index[k] = s.best_index[k - 1];
-        s.best_bound[k] = v;
-        s.best_index[k] = i;
-        worst = s.best_bound[c - 1];
-      }
-    }
     s.query = query.template cast<double>();
     s.candidates.clear();
-    for (size_t k = 0; k < c; ++k)
-      if (s.best_bound[k] < std::numeric_limits<float>::max()) s.candidates.push_back(s.best_index[k]);
+    const float* bound = s.best_bound.data() + size_t(r) * s.c;
+    for (size_t k = 0; k < s.c; ++k)
+      if (bound[k] < std::numeric_limits<float>::max()) s.candidates.push_back(s.best_index[size_t(r) * s.c + k]);
     double best = measure(s, 0);
     if (params_.exact) {
       // |fl(bound) − bound| ≲ (p + 8)·u·(‖â‖² + ‖b̂‖²) from rounding the embedding and the GEMM; 8× margin.
+      // The screen holds bound − ‖b̂‖², so the limit is compared less ‖b̂‖².
       const double margin = 8.0 * double(components() + 8) * double(std::numeric_limits<float>::epsilon()) *
                             (double(qn) + double(max_norm_));
-      const double limit = best * (1 + near_tie) * scale_ * scale_ + margin + double(std::numeric_limits<float>::min());
+      const double limit = best * (1 + near_tie) * scale_ * scale_ + margin + double(std::numeric_limits<float>::min()) - double(qn);
       const size_t first = s.candidates.size();
+      const float* v = s.all.col(r).data();
       for (index_t i0 = 0; i0 < n; i0 += chunk) {
         const index_t len = std::min(chunk, n - i0);
-        if (!(double(s.lb.segment(i0, len).minCoeff()) <= limit)) continue;
+        if (!(double(Eigen::Map<const Eigen::VectorXf>(v + i0, len).minCoeff()) <= limit)) continue;
         for (index_t i = i0; i < i0 + len; ++i)
-          if (double(s.lb(i)) <= limit) s.candidates.push_back(i);
+          if (double(v[i]) <= limit) s.candidates.push_back(i);
       }
       best = std::min(best, measure(s, first));
     }
@@ -176,11 +217,24 @@ class pca_search {
     nearest.store(out, j);
   }
 
+  /// min of v[0 … l), l ≤ N: a fixed-size, fully vectorised reduction when l == N.
+  template <index_t N>
+  static float min_of(const float* v, index_t l) noexcept {
+    if (l == N) return Eigen::Map<const Eigen::Matrix<float, N, 1>>(v).minCoeff();
+    return Eigen::Map<const Eigen::VectorXf>(v, l).minCoeff();
+  }
+
   /// Squared full distances of candidates `first`… by a vectorised double sum: it differs from the
   /// sequential sum of `nearest_candidate` by at most d·u relative (all terms ≥ 0), far below `near_tie`.
   double measure(screen_state& s, size_t first) const {
     s.fast.resize(s.candidates.size());
     double best = std::numeric_limits<double>::max();
+#if defined(__GNUC__) || defined(__clang__)
+    // The candidates' rows are scattered over C^B: start fetching all of them before the first sum needs one.
+    const index_t bytes = data_->cols() * index_t(sizeof(float));
+    for (size_t k = first; k < s.candidates.size(); ++k)
+      for (index_t b = 0; b < bytes; b += 64) __builtin_prefetch(reinterpret_cast<const char*>(data_->row(s.candidates[k]).data()) + b);
+#endif
     for (size_t k = first; k < s.candidates.size(); ++k) {
       s.fast[k] = unordered_squared_distance(data_->row(s.candidates[k]).data(), s.query.data(), s.query.size());
       best = std::min(best, s.fast[k]);
@@ -208,15 +262,14 @@ class pca_search {
     return sum;
   }
 
-  static constexpr index_t chunk = 64;
+  static constexpr index_t chunk = 64, group = 16;
   static constexpr double near_tie = 1e-9;
 
   pca_params params_;
   const constraint_matrix* data_ = nullptr;
   principal_components pc_;
   double scale_ = 1;
-  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> embedded_;  ///< #sample × (p + 1)
-  Eigen::VectorXf norms_;
+  row_major embedded_;  ///< #sample × (p + 2): [â, ‖â‖²]
   float max_norm_ = 0;
 };
 
