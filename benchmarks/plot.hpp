@@ -86,9 +86,11 @@ inline void write_pareto_plot(const std::vector<plot_point>& pts, const std::str
   }
   for (double l = lt0; l <= lt1 + 1e-9; ++l) {
     c.line(px(std::pow(10, l)), double(top), px(std::pow(10, l)), double(h - bottom), light);
-    // tick label: the exponent of ten (0 = 1 s); negative exponents get a bar below
-    c.number(btfx::index_t(px(std::pow(10, l))) - 4, h - bottom + 12, int(std::abs(l)), 2, black);
-    if (l < 0) c.line(px(std::pow(10, l)) - 5, double(h - bottom + 26), px(std::pow(10, l)) + 5, double(h - bottom + 26), black);
+    // tick label: the exponent of ten (0 = 1 s), a minus sign drawn before negative ones (the face has digits only)
+    const btfx::index_t lx = btfx::index_t(px(std::pow(10, l))) - 4, ly = h - bottom + 12;
+    c.number(lx, ly, int(std::abs(l)), 2, black);
+    if (l < 0)
+      for (btfx::index_t t = 0; t < 2; ++t) c.line(double(lx - 9), double(ly + 4 + t), double(lx - 4), double(ly + 4 + t), black);
   }
   c.line(double(left), double(h - bottom), double(w - right), double(h - bottom), black);
   c.line(double(left), double(top), double(left), double(h - bottom), black);
