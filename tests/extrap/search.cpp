@@ -5,6 +5,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <optional>
 #include <random>
 
 using btfx::index_t;
@@ -77,4 +79,47 @@ TEST_CASE("approximate policies: recall is measured and meets the documented flo
   CHECK(r_pca >= 0.95);
   CHECK(r_kd >= 0.5);
   for (size_t j = 0; j < approx.distance.size(); ++j) CHECK(approx.distance[j] <= (1 + 0.5) * exact.distance[j] + 1e-9);
+}
+
+TEST_CASE("built search policies survive moves and copies (the KD-tree refers to its points)", "[extrap][search]") {
+  const auto data = random_points(400, 12, 31), q = random_points(90, 12, 32);
+  // Data scaled by 2^60: kd_search indexes a scaled copy, which must move with the tree.
+  const btfx::constraint_matrix huge = data * std::ldexp(1.f, 60), huge_q = q * std::ldexp(1.f, 60);
+  btfx::naive_search naive;
+  for (const auto* d : {&data, &huge}) {
+    const auto& queries = d == &data ? q : huge_q;
+    const auto ref = search_with(naive, *d, queries);
+    // The originals are destroyed before the moved and copied ones are queried.
+    std::optional<btfx::kd_search> built(std::in_place);
+    built->build(*d);
+    std::optional<btfx::default_search> chooser(std::in_place);
+    chooser->build(*d);
+    const btfx::kd_search moved(std::move(*built));
+    built.reset();
+    std::optional<btfx::kd_search> original_copy(moved);
+    const btfx::kd_search copied = *original_copy;
+    original_copy.reset();
+    const btfx::default_search chooser_moved(std::move(*chooser));
+    chooser.reset();
+    btfx::search_params sp;
+    for (const auto* s : {&moved, &copied}) {
+      btfx::match_result m;
+      s->query(queries, sp, m);
+      CHECK(m.index == ref.index);
+      CHECK(m.distance == ref.distance);
+    }
+    btfx::match_result m;
+    chooser_moved.query(queries, sp, m);
+    CHECK(m.index == ref.index);
+  }
+  // A prepared extrapolator moved into another object, the original destroyed, still matches.
+  const auto g = btfx_test::leather_topviews(24, 0);
+  using extrapolator = btfx::pixel_extrapolator<btfx::features<btfx::surface_descriptor, btfx::colour>, btfx::kd_search>;
+  std::optional<extrapolator> first(std::in_place);
+  first->prepare(g, g);
+  const extrapolator ex(std::move(*first));
+  first.reset();
+  const auto r = ex.match(g, btfx::tile{0, 0, 24, 24}, btfx::extrapolation_params{});
+  REQUIRE(r.distance.size() == 24 * 24);
+  for (size_t j = 0; j < r.distance.size(); ++j) CHECK(r.distance[j] == 0.0);  // the sample onto itself
 }

@@ -24,6 +24,9 @@ BTFX_BEGIN_NAMESPACE
 /// near 1e-19. Data whose largest magnitude lies outside [2^-40, 2^40] are indexed as a copy scaled by a
 /// power of two (exact in float) into [1, 2); a query whose scaled values exceed 2^50 is compared with every
 /// sample vector in double instead of through the tree.
+///
+/// The built tree refers to its point cloud, so both live in one shared, immutable index: copies and moves of
+/// a built `kd_search` (and of an extrapolator holding one) share it and stay valid.
 class kd_search {
  public:
   kd_search() = default;
@@ -34,15 +37,16 @@ class kd_search {
     data_ = &data;
     const double peak = double(data.cwiseAbs().maxCoeff());
     scale_ = peak > max_plain || (peak > 0 && peak < min_plain) ? detail::power_of_two_scale(peak) : 1.0;
+    auto built = std::make_shared<index>();
     if (scale_ != 1.0) {
-      scaled_ = (data.cast<double>() * scale_).cast<float>();
-      cloud_.m = &scaled_;
+      built->scaled = (data.cast<double>() * scale_).cast<float>();
+      built->cloud.m = &built->scaled;
     } else {
-      scaled_.resize(0, 0);
-      cloud_.m = &data;
+      built->cloud.m = &data;
     }
-    tree_ = std::make_unique<detail::kd_tree>(int(data.cols()), cloud_, detail::kd_tree_params(leaf_size_));
-    tree_->buildIndex();
+    built->tree = std::make_unique<detail::kd_tree>(int(data.cols()), built->cloud, detail::kd_tree_params(leaf_size_));
+    built->tree->buildIndex();
+    index_ = std::move(built);
   }
 
   void query(const constraint_matrix& q, const search_params& p, match_result& out) const {
@@ -62,7 +66,7 @@ class kd_search {
           rs.clear();
           const float* point = q.row(j).data();
           if (scale_ != 1.0) point = (scaled = (q.row(j).cast<double>() * scale_).cast<float>()).data();
-          detail::find_neighbours(*tree_, rs, point, float(p.eps));
+          detail::find_neighbours(*index_->tree, rs, point, float(p.eps));
           for (std::uint32_t i : rs.candidates) nearest.consider(index_t(i));
         }
         nearest.store(out, j);
@@ -103,12 +107,17 @@ class kd_search {
 
   static constexpr double max_plain = 1099511627776.0, min_plain = 1.0 / max_plain;  // 2^±40
   static constexpr double far_limit = 1125899906842624.0;                            // 2^50
+  /// The tree and the points it indexes (held at a fixed address, so the tree's references stay valid).
+  struct index {
+    constraint_matrix scaled;  ///< the data × scale_, only when scale_ ≠ 1
+    detail::constraint_cloud cloud;
+    std::unique_ptr<detail::kd_tree> tree;
+  };
+
   std::size_t leaf_size_ = 16;
   const constraint_matrix* data_ = nullptr;
   double scale_ = 1;
-  constraint_matrix scaled_;  ///< the data × scale_, only when scale_ ≠ 1
-  detail::constraint_cloud cloud_;
-  std::unique_ptr<detail::kd_tree> tree_;
+  std::shared_ptr<const index> index_;
 };
 
 BTFX_END_NAMESPACE
