@@ -38,6 +38,26 @@ TEST_CASE("constraint vectors have the paper's dimensions and leave zero weights
   CHECK_THROWS_AS(eq5::compute(s, p), btfx::error);
 }
 
+TEST_CASE("weights beyond float's range are refused, not turned into Inf or 0 features", "[features][hard]") {
+  const auto s = gradient_set(6, 5);
+  btfx::feature_params p;
+  p.radius = 0;
+  for (double w : {1e300, 1e39, 1e-300, 1e-40}) {
+    p.w_c = w;
+    CHECK_THROWS_WITH(eq5::compute(s, p), Catch::Contains("must be 0 or within") && Catch::Contains("ratio"));
+  }
+  // The ends of the range give finite, non-zero constraint vectors.
+  for (double w : {eq5::min_weight, eq5::max_weight}) {
+    p.w_c = w;
+    const auto c = eq5::compute(s, p);
+    CHECK(btfx::detail::all_finite(c));
+    CHECK(c.cwiseAbs().maxCoeff() > 0);
+  }
+  p.w_c = 1;
+  p.w_s = 1e25;
+  CHECK_THROWS_AS(eq5::compute(s, p), btfx::error);
+}
+
 TEST_CASE("colour feature enrolls the four images and is weighted by w_c", "[features]") {
   const auto s = gradient_set(4, 3);
   btfx::feature_params p;

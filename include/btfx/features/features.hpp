@@ -63,9 +63,17 @@ struct features {
     if (p.radius < 0) detail::fail(errc::invalid_argument, "radius R = ", p.radius, " must be ≥ 0");
     if (!std::isfinite(p.w_s) || !std::isfinite(p.w_c) || p.w_s < 0 || p.w_c < 0)
       detail::fail(errc::invalid_argument, "weights w_s = ", p.w_s, ", w_c = ", p.w_c, " must be finite and ≥ 0");
+    // The weighted features are floats: a weight beyond float's range would turn every feature into Inf or
+    // 0. Only the weights' ratio matters for Eq. 6, so the range costs nothing.
+    for (const double w : {p.w_s, p.w_c})
+      if (w != 0 && !(w >= min_weight && w <= max_weight))
+        detail::fail(errc::invalid_argument, "weights w_s = ", p.w_s, ", w_c = ", p.w_c, " must be 0 or within [", min_weight,
+                     ", ", max_weight, "] (only their ratio matters; scale both)");
     if (((Extractors::weight(p) == 0.0) && ...))
       detail::fail(errc::invalid_argument, "every feature weight is 0: nothing to match on (set w_c or w_s > 0)");
   }
+
+  static constexpr double min_weight = 1e-20, max_weight = 1e20;  ///< the weights' range (or exactly 0)
 
  private:
   template <class E>
