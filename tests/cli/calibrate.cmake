@@ -1,7 +1,5 @@
 # btfx calibrate on a simulated ColorChecker scan (sim:colour_checker), then the calibration, registration and
 # resampling of raw scans from the simulated flatbed (sim:leather) in btfx extrapolate, with its debug pictures.
-file(REMOVE_RECURSE ${WORK})
-file(MAKE_DIRECTORY ${WORK})
 include(${CMAKE_CURRENT_LIST_DIR}/common.cmake)
 
 btfx(scan --device sim:colour_checker --dpi 300 --out ${WORK}/chart.png)
@@ -43,7 +41,7 @@ endif()
 # Raw scans at 600 dpi of the simulated material, every scanner effect on, into extrapolate.
 btfx(simulate --size 128 --sample-size 32 --k 8 --out ${WORK}/sim)
 btfx(scan-set --device sim:leather --dpi 600 --out ${WORK}/raw)
-set(raw ${WORK}/raw/scan_000.png ${WORK}/raw/scan_090.png ${WORK}/raw/scan_180.png ${WORK}/raw/scan_270.png)
+scan_files(raw ${WORK}/raw)
 btfx(extrapolate --sample ${WORK}/sim/sample.btf --scans ${raw} --calibration ${WORK}/calib.json --register --scan-dpi 600
      --debug-dir ${WORK}/debug --out ${WORK}/out.btf --report ${WORK}/report.json)
 if(NOT out MATCHES "registered scan 90 deg: rotation")

@@ -1,5 +1,13 @@
 # Shared by the CLI test scripts: run btfx (the program in BTFX) and require success, or expect a clean
 # failure with a one-line message. Standard input comes from BTFX_STDIN when the caller sets it.
+# Including it starts the script from an empty ${WORK}.
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK})
+
+# scan_files(VAR DIR): the four scans btfx simulate or btfx scan-set write into DIR (0, 90, 180, 270 degrees).
+function(scan_files var dir)
+  set(${var} ${dir}/scan_000.png ${dir}/scan_090.png ${dir}/scan_180.png ${dir}/scan_270.png PARENT_SCOPE)
+endfunction()
 macro(_btfx_stdin)
   set(input)
   if(DEFINED BTFX_STDIN)

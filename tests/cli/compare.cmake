@@ -1,11 +1,9 @@
 # btfx compare and btfx error's perceptual lines: renderings, error map, match distances and index.html.
-file(REMOVE_RECURSE ${WORK})
-file(MAKE_DIRECTORY ${WORK})
 include(${CMAKE_CURRENT_LIST_DIR}/common.cmake)
 
 btfx(simulate --material leather --size 48 --sample-size 16 --k 6 --out ${WORK}/sim)
 set(ref ${WORK}/sim/reference.btf)
-set(scans ${WORK}/sim/scan_000.png ${WORK}/sim/scan_090.png ${WORK}/sim/scan_180.png ${WORK}/sim/scan_270.png)
+scan_files(scans ${WORK}/sim)
 btfx(extrapolate --sample ${WORK}/sim/sample.btf --scans ${scans} --out ${WORK}/out.btf --report ${WORK}/report.json)
 btfx(extrapolate --sample ${WORK}/sim/sample.btf --scans ${scans} --search random --out ${WORK}/random.btf)
 

@@ -1,7 +1,5 @@
 # Bad arguments and unreadable files: one line on stderr naming the problem, a non-zero exit, no crash,
 # and no input file touched.
-file(REMOVE_RECURSE ${WORK})
-file(MAKE_DIRECTORY ${WORK})
 include(${CMAKE_CURRENT_LIST_DIR}/common.cmake)
 
 file(WRITE ${WORK}/garbage.btf "this is not a btf file at all, just some bytes to be rejected by the reader")
@@ -28,7 +26,8 @@ expect_failure("--light" render ${WORK}/garbage.btf --light 95,0 --out ${WORK}/r
 btfx(simulate --material leather --size 16 --sample-size 8 --k 4 --out ${WORK}/sim)
 file(SHA256 ${WORK}/sim/sample.btf sample_before)
 set(run extrapolate --sample ${WORK}/sim/sample.btf --out ${WORK}/o.btf)
-set(scans --scans ${WORK}/sim/scan_000.png ${WORK}/sim/scan_090.png ${WORK}/sim/scan_180.png ${WORK}/sim/scan_270.png)
+scan_files(scans ${WORK}/sim)
+list(PREPEND scans --scans)
 expect_failure("--search must be default, kd, brute" ${run} ${scans} --search x)
 expect_failure("--method must be pixel or texture-optimisation" ${run} ${scans} --method x)
 expect_failure("--precision must be f16, f32 or f64" ${run} ${scans} --precision f8)

@@ -1,7 +1,5 @@
 # Bonn formats through the btfx program: FMF <-> DFMF conversion, info, error paths, DFMF samples in
 # extrapolate, and importing a folder of images with a sampling list.
-file(REMOVE_RECURSE ${WORK})
-file(MAKE_DIRECTORY ${WORK})
 include(${CMAKE_CURRENT_LIST_DIR}/common.cmake)
 function(expect text)
   if(NOT out MATCHES "${text}")

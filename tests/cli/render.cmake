@@ -1,6 +1,4 @@
 # btfx render: every shape, camera, light kind and angular policy; the picture has the asked size; bad options fail cleanly.
-file(REMOVE_RECURSE ${WORK})
-file(MAKE_DIRECTORY ${WORK})
 include(${CMAKE_CURRENT_LIST_DIR}/common.cmake)
 
 # png_size(FILE W H): width and height from the IHDR chunk.

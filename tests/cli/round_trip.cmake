@@ -1,6 +1,4 @@
 # simulate -> extrapolate -> error through the btfx program; the error must be well below random assignment.
-file(REMOVE_RECURSE ${WORK})
-file(MAKE_DIRECTORY ${WORK})
 include(${CMAKE_CURRENT_LIST_DIR}/common.cmake)
 function(error_of test var)
   btfx(error ${WORK}/sim/reference.btf ${test})
@@ -14,7 +12,7 @@ foreach(f reference.btf sample.btf scan_000.png scan_090.png scan_180.png scan_2
     message(FATAL_ERROR "simulate did not write ${f}")
   endif()
 endforeach()
-set(scans ${WORK}/sim/scan_000.png ${WORK}/sim/scan_090.png ${WORK}/sim/scan_180.png ${WORK}/sim/scan_270.png)
+scan_files(scans ${WORK}/sim)
 btfx(extrapolate --sample ${WORK}/sim/sample.btf --scans ${scans} --out ${WORK}/out.btf --report ${WORK}/report.json)
 btfx(extrapolate --sample ${WORK}/sim/sample.btf --scans ${scans} --search random --out ${WORK}/random.btf)
 btfx(info ${WORK}/out.btf)

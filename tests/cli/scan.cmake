@@ -1,6 +1,6 @@
 # btfx scan / scan-set against the SANE test backend (test:0) with a private SANE_CONFIG_DIR: the scan set feeds
 # straight into btfx extrapolate; a missing or busy scanner is a one-line message.
-file(REMOVE_RECURSE ${WORK})
+include(${CMAKE_CURRENT_LIST_DIR}/common.cmake)
 file(MAKE_DIRECTORY ${WORK}/sane ${WORK}/busy)
 file(WRITE ${WORK}/sane/dll.conf "test\n")
 file(WRITE ${WORK}/sane/test.conf "number_of_devices 1\ngeometry_max 300.0\ntest-picture \"Color pattern\"\n")
@@ -8,7 +8,6 @@ file(WRITE ${WORK}/busy/dll.conf "test\n")
 file(WRITE ${WORK}/busy/test.conf "read-status-code \"SANE_STATUS_DEVICE_BUSY\"\n")
 set(ENV{SANE_CONFIG_DIR} ${WORK}/sane)
 
-include(${CMAKE_CURRENT_LIST_DIR}/common.cmake)
 set(BTFX_STDIN ${WORK}/enter)
 
 file(WRITE ${WORK}/enter "\n\n\n\n")  # the user presses Enter after turning the sample
@@ -33,8 +32,8 @@ if(NOT ihdr STREQUAL "10")
 endif()
 # The set feeds straight into btfx extrapolate.
 btfx(simulate --size 16 --sampling coarse --out ${WORK}/sim)
-btfx(extrapolate --sample ${WORK}/sim/sample.btf --scans ${WORK}/set/scan_000.png ${WORK}/set/scan_090.png
-    ${WORK}/set/scan_180.png ${WORK}/set/scan_270.png --out ${WORK}/extrapolated.btf)
+scan_files(set ${WORK}/set)
+btfx(extrapolate --sample ${WORK}/sim/sample.btf --scans ${set} --out ${WORK}/extrapolated.btf)
 
 # Without Enter on stdin the scan set stops cleanly.
 file(WRITE ${WORK}/enter "")

@@ -1,13 +1,11 @@
 # btfx extrapolate in tiles: the match-distance map beside the report (btfx compare draws it), tile-size
 # independence, a job split with --tiles I/N and joined by btfx merge (bit-identical to one process), and
 # merge's refusals of missing or mismatched parts.
-file(REMOVE_RECURSE ${WORK})
-file(MAKE_DIRECTORY ${WORK})
 include(${CMAKE_CURRENT_LIST_DIR}/common.cmake)
 
 btfx(simulate --material leather --size 45 --sample-size 16 --k 6 --out ${WORK}/sim)
 set(ref ${WORK}/sim/reference.btf)
-set(scans ${WORK}/sim/scan_000.png ${WORK}/sim/scan_090.png ${WORK}/sim/scan_180.png ${WORK}/sim/scan_270.png)
+scan_files(scans ${WORK}/sim)
 set(job --sample ${WORK}/sim/sample.btf --scans ${scans} --radius 1 --ws 1 --tile-size 7)
 
 # One process, with the report: the per-texel distances go to <report stem>.match_distance.pfm.
