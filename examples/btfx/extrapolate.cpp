@@ -155,6 +155,14 @@ int extrapolate(const std::vector<std::string>& argv) {
   btfx::topview_selection topview;
   btfx::image<float> distances;  // per output texel, for the report's match-distance map
   if (a.has("report")) distances = btfx::image<float>(out_w, out_h, 1);
+  // The report's mean and max match distance, summed as the tiles arrive (in texel order): the whole
+  // vector of distances would cost 8 bytes per output texel.
+  double distance_sum = 0, distance_max = 0;
+  std::size_t distance_count = 0;
+  const auto add_distances = [&](const std::vector<double>& d) {
+    for (double v : d) distance_sum += v, distance_max = std::max(distance_max, v);
+    distance_count += d.size();
+  };
   double search_s = 0, write_s = 0;
   index_t tiles_done = 0, tile_count = 0, grid_size = 1;
   using default_features = btfx::features<btfx::surface_descriptor, btfx::colour>;
@@ -177,8 +185,6 @@ int extrapolate(const std::vector<std::string>& argv) {
     for (const auto& st : extrapolator.stage_seconds()) r.stage_seconds.push_back(st);
     r.alignment = extrapolator.statistics().alignment;
     r.dimensions = extrapolator.statistics().dimensions;
-    r.matches.index.clear();
-    r.matches.distance.clear();
 
     const btfx::tile_grid grid = extrapolator.grid(p);
     const auto [first, last] = grid.range(part, parts);
@@ -217,7 +223,7 @@ int extrapolate(const std::vector<std::string>& argv) {
       }
       for (index_t j = 0; j < t.texels() && !distances.empty(); ++j)
         distances(t.x + j % t.width, t.y + j / t.width, 0) = float(m.distance[size_t(j)]);
-      r.matches.distance.insert(r.matches.distance.end(), m.distance.begin(), m.distance.end());
+      add_distances(m.distance);
       write_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
       bar.step(++tiles_done);
     });
@@ -248,6 +254,7 @@ int extrapolate(const std::vector<std::string>& argv) {
     any_btf result;
     result.kind = "fmf";
     result.tsvd = std::move(e.btf);
+    add_distances(e.matches.distance);
     r = std::move(static_cast<btfx::match_report&>(e));
     write_any_btf(result, out, format, scalar_size, btfx::colour_model::rgb);
     write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -317,9 +324,7 @@ int extrapolate(const std::vector<std::string>& argv) {
       }
       j.end().end();
     }
-    double sum = 0, worst = 0;
-    for (double d : r.matches.distance) sum += d, worst = std::max(worst, d);
-    j.begin_object("match_distance").value("mean", sum / double(std::max<size_t>(1, r.matches.distance.size()))).value("max", worst);
+    j.begin_object("match_distance").value("mean", distance_sum / double(std::max<size_t>(1, distance_count))).value("max", distance_max);
     // The per-texel map beside the report (btfx compare draws it); a part of a split job has only its tiles.
     if (!partial) {
       std::filesystem::path map(report);
