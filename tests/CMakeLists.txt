@@ -25,7 +25,9 @@ target_link_libraries(btfx_tests PRIVATE btfx_test_main btfx::image_io Catch2::C
 btfx_unity(btfx_tests)
 target_compile_definitions(btfx_tests PRIVATE BTFX_TEST_DATA_DIR="${CMAKE_CURRENT_BINARY_DIR}/data")
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/data)
-catch_discover_tests(btfx_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/data)
+# Every test has a time limit, so a hang fails with the test's name instead of running into CI's limit
+# (the slowest unit test takes ~40 s under ASan; the sane.* entries set their own, below).
+catch_discover_tests(btfx_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/data PROPERTIES TIMEOUT 600)
 
 # SANE: only with btfx::sane. One executable of its own, run under with_sane_stack.sh, which gives it a private
 # SANE_CONFIG_DIR and a saned on 127.0.0.1 (in a private network namespace when possible) that it stops by PID.
@@ -98,3 +100,13 @@ if(TARGET btfx_cli AND TARGET example_extrapolate_minimal)
     add_test(NAME example.${_example} COMMAND example_${_example})
   endforeach()
 endif()
+
+# The same limit for the script-driven entries (cli.*, consumer.*, compile_fail.*, example.*): the slowest,
+# consumer.find_package, builds a program against the installed tree in ~100 s.
+get_property(_btfx_tests DIRECTORY PROPERTY TESTS)
+foreach(_test IN LISTS _btfx_tests)
+  get_test_property(${_test} TIMEOUT _btfx_timeout)
+  if(NOT _btfx_timeout)
+    set_tests_properties(${_test} PROPERTIES TIMEOUT 900)
+  endif()
+endforeach()
