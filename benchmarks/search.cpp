@@ -119,7 +119,7 @@ TEST_CASE("search R = 2, w_s = 1, w_c = 10 (350 dimensions), 128² -> 512²", "[
     btfx::pca_search certified(pp);
     BENCHMARK("pca_search exact (certified), " + std::to_string(comps) + " components") { return search(certified, w).index[0]; };
   }
-  for (auto [comps, cands] : {std::pair<index_t, index_t>{8, 16}, {8, 32}, {12, 16}, {16, 8}, {16, 16}, {24, 16}}) {
+  for (auto [comps, cands] : {std::pair<index_t, index_t>{8, 16}, {8, 32}, {12, 16}, {16, 8}, {16, 12}, {16, 16}, {24, 16}}) {
     btfx::pca_params pp;
     pp.components = comps;
     pp.candidates = cands;

@@ -139,10 +139,10 @@ class pca_search {
     float worst = s.worst[size_t(r)];
     for (index_t a = 0; a < len; a += chunk) {
       const index_t l = std::min(chunk, len - a);
-      if (!(min_of<chunk>(v + a, l) < worst)) continue;  // most chunks stop here
+      if (!any_below<chunk>(v + a, l, worst)) continue;  // most chunks stop here
       for (index_t g = a; g < a + l; g += group) {  // then a vectorised test per group, scalar work only in a hit
         const index_t gl = std::min(group, a + l - g);
-        if (!(min_of<group>(v + g, gl) < worst)) continue;
+        if (!any_below<group>(v + g, gl, worst)) continue;
         for (index_t i = g; i < g + gl; ++i) {
           const float x = v[i];
           if (!(x < worst)) continue;
@@ -217,6 +217,20 @@ class pca_search {
     nearest.store(out, j);
   }
 
+  /// Whether any of v[0 … l) is below t, l ≤ N. With AVX2 or wider, a branch-free compare-and-or loop the
+  /// compiler vectorises is the fastest test (R = 2, 16 / 16: 3.1 → 2.9 s); with SSE2 only, the vectorised
+  /// minimum is (the loop was 4 % slower there).
+  template <index_t N>
+  static bool any_below(const float* v, index_t l, float t) noexcept {
+#ifdef __AVX2__
+    if (l == N) {
+      int any = 0;
+      for (index_t i = 0; i < N; ++i) any |= v[i] < t;
+      return any != 0;
+    }
+#endif
+    return min_of<N>(v, l) < t;
+  }
   /// min of v[0 … l), l ≤ N: a fixed-size, fully vectorised reduction when l == N.
   template <index_t N>
   static float min_of(const float* v, index_t l) noexcept {
@@ -262,7 +276,9 @@ class pca_search {
     return sum;
   }
 
-  static constexpr index_t chunk = 64, group = 16;
+  /// Screen values per first test, then per second test within a chunk that passed (32 / 8 measured
+  /// best of 16…256 / 8…32 on the R = 2 workload).
+  static constexpr index_t chunk = 32, group = 8;
   static constexpr double near_tie = 1e-9;
 
   pca_params params_;
