@@ -136,7 +136,7 @@ std::vector<method> methods(unsigned t) {
       pixelwise<btfx::kd_search>("R = 0, w_c = 1, kd eps = 0.5", setting(0, 0, 1, t, 0.5)),
       pixelwise<btfx::kd_search>("R = 0, w_c = 1, kd eps = 2", setting(0, 0, 1, t, 2)),
       pixelwise<btfx::pca_search>("R = 1, w_s = 1, w_c = 10, PCA 16 / 16 candidates", setting(1, 1, 10, t), pca(16, 16)),
-      pixelwise<btfx::pca_search>("R = 2, w_s = 1, w_c = 10, PCA 16 / 16 candidates", setting(2, 1, 10, t), pca(16, 16)),
+      pixelwise<btfx::pca_search>("R = 2, w_s = 1, w_c = 10, PCA 16 / 12 candidates", setting(2, 1, 10, t), pca(16, 12)),
       pixelwise<btfx::pca_search>("R = 2, w_s = 1, w_c = 10, PCA 8 / 4 candidates", setting(2, 1, 10, t), pca(8, 4)),
   };
 }
