@@ -21,8 +21,8 @@ BTFX_BEGIN_NAMESPACE
 /// of its principal axes (`principal_components`, double covariance). A rotation keeps every distance, but
 /// a tree's cells are axis-aligned: constraint vectors are strongly correlated (at R = 0 the twelve colour
 /// values of simulated leather have three large variances and nine below 1 % of them), and cells aligned with
-/// the data's own axes hold no empty corners, so fewer are visited (262 144 queries against 16 384 vectors:
-/// 201 → 105 ms).
+/// the data's own axes hold no empty corners, so fewer are visited (stock nanoflann, 262 144 queries against
+/// 16 384 vectors: 201 → 105 ms).
 ///
 /// nanoflann's float distances and its strict `dist < worst` leaf test would decide ties and near-ties by
 /// tree order. So the result set keeps every candidate within a small relative slack of the best float
@@ -73,7 +73,10 @@ class kd_search {
       for (index_t b0 = b; b0 < e; b0 += rotate_block) {
         const index_t n = std::min<index_t>(rotate_block, e - b0);
         rotated.noalias() = ix.axes.project(q.middleRows(b0, n)) * ix.scale;  // one GEMM per block
-        point = rotated.cast<float>();
+        // Clamped first: a far query's coordinates may exceed float's range (it never reaches the tree).
+        point = rotated.cwiseMax(-double(std::numeric_limits<float>::max()))
+                    .cwiseMin(double(std::numeric_limits<float>::max()))
+                    .cast<float>();
         for (index_t r = 0; r < n; ++r) {
           const index_t j = b0 + r;
           auto nearest = detail::make_nearest_candidate(*data_, q.row(j));
