@@ -497,6 +497,17 @@ TEST_CASE("strict reading: huge counts in small files never allocate", "[io][fmf
   set_u32(k, k_at, 0xffffffffu);
   set_u32(k, k_at + 5, 0xffffffffu);
   expect_fmf_error(k, errc::format, {"'S'", "truncated"});
+  // A version-1 file names no channels; rows claiming billions of them are refused by the length check
+  // before a name is made for each (found by fuzz_fmf: 2^26 names, a 2 GB allocation).
+  {
+    btfx::fmf_write_options v1;
+    v1.version = 1;
+    bytes old = btfx::encode_fmf(random_btf<float>(2, 3, 3, true, 7), v1);
+    const auto info = btfx::decode_fmf_info(old.data(), old.size());
+    const std::uint64_t directions = std::uint64_t(info.rows) / std::uint64_t(info.channels);
+    set_u32(old, info.data_offset - 8, std::uint32_t(0xffffffffu / directions * directions));
+    expect_fmf_error(old, errc::format, {"'U'", "truncated"});
+  }
   // Width and height of 2^32-1 each do not overflow cols = w·h.
   bytes wh = good;
   set_u32(wh, tiny::views_at + 60, 0xffffffffu);

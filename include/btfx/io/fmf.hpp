@@ -168,7 +168,6 @@ inline fmf_info parse_fmf_header(const std::uint8_t* data, std::size_t size, con
   walk_fmf_header(io, h);
   h.data_offset = io.offset();
   h.file_size = size;
-  if (h.version <= 3) h.meta.channel_names = default_channel_names(h.channels);
 
   const auto k = std::uint64_t(h.components), ss = std::uint64_t(h.scalar_size);
   const std::uint64_t s_end = sat_add(h.data_offset, k * ss);
@@ -184,6 +183,9 @@ inline fmf_info parse_fmf_header(const std::uint8_t* data, std::size_t size, con
   if (size > v_end)
     io.reject("SxV", v_end, size - v_end, " trailing bytes after the end of SxV (K = ", k, ", rows = ", h.rows,
               ", cols = ", h.cols, ", scalar size ", ss, ")");
+  // Only now, when the file has proved to hold its rows: a version ≤ 3 header names no channels, and its
+  // claimed rows / directions could otherwise make billions of names (found by fuzz_fmf).
+  if (h.version <= 3) h.meta.channel_names = default_channel_names(h.channels);
   return h;
 }
 
