@@ -94,8 +94,8 @@ class kd_search {
   }
 
  private:
-  /// A 1-NN result set that keeps all near-ties: float squared distances within bound() of the best, which
-  /// is the best distance plus twice the rounding margin, squared, times 1 + slack.
+  /// A 1-NN result set that keeps all near-ties: float squared distances up to `limit`, which is the best
+  /// distance plus twice the rounding margin, squared, times 1 + slack.
   struct near_ties {
     static constexpr float slack = 1e-4f;
     float best = std::numeric_limits<float>::max(), margin = 0, limit = std::numeric_limits<float>::max();
@@ -107,7 +107,6 @@ class kd_search {
       candidates.clear();
       dists.clear();
     }
-    float bound() const noexcept { return limit; }
     float worstDist() const noexcept { return limit; }
     bool addPoint(float dist, std::uint32_t index) {
       if (dist < best) {
