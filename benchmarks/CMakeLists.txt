@@ -1,7 +1,7 @@
 # Catch2 v2 benchmarks. Debian's Catch2WithMain was built without benchmarking, so the benchmarks have
 # their own main and every file sees CATCH_CONFIG_ENABLE_BENCHMARKING.
 find_package(Catch2 REQUIRED)
-add_executable(btfx_benchmarks main.cpp median_listener.cpp compression.cpp eval.cpp extrapolation.cpp search.cpp simulation.cpp)
+add_executable(btfx_benchmarks main.cpp median_listener.cpp compression.cpp eval.cpp extrapolation.cpp registration.cpp search.cpp simulation.cpp)
 target_compile_definitions(btfx_benchmarks PRIVATE CATCH_CONFIG_ENABLE_BENCHMARKING)
 set_source_files_properties(main.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)  # Catch2's implementation
 btfx_unity(btfx_benchmarks)

@@ -103,7 +103,9 @@ int extrapolate(const std::vector<std::string>& argv) {
       btfx::detail::fail(btfx::errc::invalid_argument, "--repair-defocus needs --register (it compares the aligned scans)");
     const double scan_dpi = a.real("scan-dpi", 0);
     if (registered) {
-      reg = btfx::register_scans(scans, scan_dpi, texel_dpi);
+      btfx::registration_params rp;
+      rp.threads = p.search.threads;
+      reg = btfx::register_scans(scans, scan_dpi, texel_dpi, rp);
       scans = reg.images;
       if (a.has("repair-defocus")) {  // opt-in: cast shadows (cobblestones) can look like defocus spots
         const btfx::topview_selection tv = btfx::find_topview(

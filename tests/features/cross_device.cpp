@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cstdio>
+#include <map>
 
 using btfx::index_t;
 
@@ -37,25 +38,26 @@ struct scene_setup {
   btfx::sim::ground_truth<float> truth;
 };
 
-// One ground truth for both cases (the supersampled dome is the slow part: ~2.5 CPU-s).
-const scene_setup& setup() {
-  static const scene_setup s = [] {
-    scene_setup r;
-    r.scene.seed = 1;
+// One ground truth per seed for every case (the supersampled dome is the slow part: ~2.5 CPU-s).
+const scene_setup& setup(std::uint64_t seed) {
+  static std::map<std::uint64_t, scene_setup> cache;
+  auto it = cache.find(seed);
+  if (it != cache.end()) return it->second;
+  scene_setup& r = cache[seed];
+  {
+    r.scene.seed = seed;
     r.gp.size = 64;
     r.gp.sample_size = 24;
     r.gp.sample_x = r.gp.sample_y = 20;
     r.gp.compression.components = 8;
     r.gp.supersampling = 4;
     r.truth = btfx::sim::simulate_ground_truth(r.scene, r.gp);
-    return r;
-  }();
-  return s;
+  }
+  return r;
 }
 
-cross_device_errors run_cross_device(double scan_dpi) {
-  const std::uint64_t seed = 1;
-  const scene_setup& S = setup();
+cross_device_errors run_cross_device(double scan_dpi, std::uint64_t seed = 1) {
+  const scene_setup& S = setup(seed);
   const auto& scene = S.scene;
   const auto& gp = S.gp;
   const auto& truth = S.truth;
@@ -80,7 +82,13 @@ cross_device_errors run_cross_device(double scan_dpi) {
     raw[o] = others.acquire(req);
   }
 
-  const auto cal = btfx::calibrate_colour(btfx::sim::colour_checker_scan({}));
+  // The chart at 120 px per patch (a ColorChecker Classic patch is ~40 mm, 470 px at 300 dpi): its noise
+  // averages out to offsets within ~3e-4, where the default 20 px chart leaves up to 2e-3 — and the hue the
+  // registration matches on drifts with brightness by that error (docs/calibration.md#cross-device).
+  btfx::sim::colour_checker_params chart;
+  chart.patch_px = chart.margin_px = 120;
+  chart.gap_px = 24;
+  const auto cal = btfx::calibrate_colour(btfx::sim::colour_checker_scan(chart));
   for (auto& s : raw) cal.correction.apply(s);
   auto reg = btfx::register_scans(raw, req.dpi, sp.texel_dpi);
   const btfx::image_set unrepaired = reg.images;
@@ -108,21 +116,23 @@ cross_device_errors run_cross_device(double scan_dpi) {
                                                  .run(truth.sample, reg.images, p)
                                                  .btf)
                  .percent;
-  std::printf("cross-device at %.0f dpi: %lldx%lld texels, e = %.2f %% (without defocus repair %.2f %%; ground truth %.2f %%, "
+  std::printf("cross-device at %.0f dpi, seed %llu: %lldx%lld texels, e = %.2f %% (without defocus repair %.2f %%; ground truth %.2f %%, "
               "random %.2f %%)\n",
-              scan_dpi, (long long)w, (long long)h, e.cross, e.unrepaired, e.truth, e.random);
+              scan_dpi, (unsigned long long)seed, (long long)w, (long long)h, e.cross, e.unrepaired, e.truth, e.random);
   return e;
 }
 }  // namespace
 
-// Measured (docs/calibration.md#cross-device): at 1200 → 300 dpi e = 12.0 % against 10.4 % for the ground-truth
-// setting (1.16×) and 68.8 % for random assignment (0.17×); without the defocus repair 19.5 %. Before the devices
-// shared a footprint (dome point-sampled at 300 dpi, scanner at 1200) it was 28.8 % against 11.6 %. Seed-dependent:
-// seeds 2 and 4 give 1.15× and 1.23×, seed 3 2.02× (registration of noisy scans: docs/calibration.md#cross-device).
+// Measured (docs/calibration.md#cross-device): at 1200 → 300 dpi e = 11.8 % against 10.4 % for the ground-truth
+// setting (1.14×) and 68.8 % for random assignment (0.17×), without the defocus repair 19.2 %; seed 3 1.14×.
+// Over seeds 1–8 1.12–1.23× (with perfect registration 1.13–1.14×). Before the weighted registration pass
+// seed 3 gave 2.18× and seed 7 1.60×.
 TEST_CASE("raw 1200 dpi scans → calibrate → register → extrapolate: ≤ 1.25× the ground-truth setting, ≤ 0.6× random",
           "[features][cross_device]") {
-  const auto e = run_cross_device(1200);
-  CAPTURE(e.cross, e.unrepaired, e.truth, e.random);
+  // Seed 3 is the case where noisy hue in dark creases turned the 180° scan by 0.5° before the weighted pass.
+  const std::uint64_t seed = GENERATE(1u, 3u);
+  const auto e = run_cross_device(1200, seed);
+  CAPTURE(seed, e.cross, e.unrepaired, e.truth, e.random);
   CHECK(e.width >= 48);
   CHECK(e.cross <= 0.6 * e.random);
   CHECK(e.cross <= 1.25 * e.truth);  // the target of issue 6 (Sec. 4.2)
@@ -132,11 +142,12 @@ TEST_CASE("raw 1200 dpi scans → calibrate → register → extrapolate: ≤ 1.
 }
 
 // At 300 dpi the registration warps on the texel grid itself (a sub-texel shift interpolates between texels,
-// a low-pass the sample's texels do not have): e = 24.4 % against 10.4 % (2.35×), 14.6 % with misplacement alone.
+// a low-pass the sample's texels do not have): e = 25.6 % against 10.4 % (2.47×; 2.35× with one registration
+// pass), 14.6 % with misplacement alone.
 TEST_CASE("raw 300 dpi scans → calibrate → register → extrapolate: ≤ 0.6× random assignment", "[features][cross_device]") {
   const auto e = run_cross_device(300);
   CAPTURE(e.cross, e.unrepaired, e.truth, e.random);
   CHECK(e.width >= 48);
   CHECK(e.cross <= 0.6 * e.random);
-  CHECK(e.cross <= 2.6 * e.truth);  // regression guard at the measured 2.35×
+  CHECK(e.cross <= 2.6 * e.truth);  // regression guard at the measured 2.47×
 }

@@ -59,7 +59,9 @@ void check_registration(const Scene& scene, std::uint64_t seed) {
     placed[o] = scanner.placement();
     raw[o] = scanner.acquire(req);
   }
-  const auto r = btfx::register_scans(raw, 1200, 300);
+  btfx::registration_params three_threads;
+  three_threads.threads = 3;
+  const auto r = btfx::register_scans(raw, 1200, 300, three_threads);
   const double pitch = 25.4 / 1200;
   const Eigen::Vector2d c(0.5 * double(raw[0].width() - 1), 0.5 * double(raw[0].height() - 1));
   for (size_t o = 1; o < 4; ++o) {
@@ -75,6 +77,15 @@ void check_registration(const Scene& scene, std::uint64_t seed) {
     // quarter of a texel at 300 dpi, the grid the features are matched on.
     CHECK(worst <= 0.3 * r.factor);
     CHECK(r.correlation[o] > 0.5);
+  }
+  // The Gauss–Newton sums are added in row order: the thread count does not change a bit.
+  btfx::registration_params one_thread;
+  one_thread.threads = 1;
+  const auto r1 = btfx::register_scans(raw, 1200, 300, one_thread);
+  for (size_t o = 1; o < 4; ++o) {
+    CHECK(r1.transforms[o].rotation_deg == r.transforms[o].rotation_deg);
+    CHECK(r1.transforms[o].dx == r.transforms[o].dx);
+    CHECK(r1.transforms[o].dy == r.transforms[o].dy);
   }
   // Cropped to the common area, at the texel pitch.
   CHECK(r.factor == 4);
@@ -141,6 +152,11 @@ TEST_CASE("registration refuses scans that do not show the same area", "[feature
       raw[1](3, 4, 2) = std::numeric_limits<float>::quiet_NaN();
     }
     CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300), Catch::Contains("scan 90°: pixel (3, 4) channel 2 is not finite"));
+  }
+  SECTION("a chroma knee out of range") {
+    btfx::registration_params p;
+    p.chroma_knee = -0.1;
+    CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300, p), Catch::Contains("chroma knee -0.1"));
   }
   SECTION("texels finer than the scan") { CHECK_THROWS_WITH(btfx::register_scans(raw, 300, 1200), Catch::Contains("at least as fine")); }
   SECTION("without misplacement the transforms are the identity") {

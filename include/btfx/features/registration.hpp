@@ -11,15 +11,20 @@
 /// the light, log-chromaticity (not invariant to highlights) by 0.5–2.6 px (docs/calibration.md). The estimate is coarse to
 /// fine: an exhaustive normalised cross-correlation over rotations and integer shifts on the coarsest level of
 /// a 2× pyramid, then Gauss–Newton (Lucas–Kanade, forward additive) on rotation, translation, gain and bias at
-/// every level, accumulated in double (docs/calibration.md#registration).
+/// every level, accumulated in double; then a second, weighted pass from that estimate: the hue of a pixel
+/// with little chroma is mostly noise, so each pixel of the pair counts by the smaller of its two chromas
+/// (the same weight in both scans, so the weighting cannot move the estimate with the light) and the features
+/// are blurred as a normalised convolution with that weight (docs/calibration.md#registration).
 
 #include <btfx/core/finite.hpp>
+#include <btfx/core/parallel.hpp>
 #include <btfx/device/simulated_scanner.hpp>
 #include <btfx/features/image_set.hpp>
 #include <btfx/features/resample.hpp>
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
@@ -36,6 +41,11 @@ struct rigid_transform {
     const Eigen::Vector2d u = q - centre;
     return centre + Eigen::Vector2d(cs * u.x() - sn * u.y() + dx, sn * u.x() + cs * u.y() + dy);
   }
+  /// The map back: q = Rᵀ(q' − c) + c − Rᵀ t.
+  rigid_transform inverse() const {
+    const double a = rotation_deg * 3.14159265358979323846 / 180, cs = std::cos(a), sn = std::sin(a);
+    return {-rotation_deg, -(cs * dx + sn * dy), -(-sn * dx + cs * dy)};
+  }
 };
 
 /// Knobs of `register_scans`.
@@ -47,6 +57,10 @@ struct registration_params {
   double feature_sigma = 2;         ///< blur of the features, pixels of the full-resolution scan
   double min_correlation = 0.25;    ///< below this NCC of the aligned feature images the scans do not match
   double min_overlap = 0.25;        ///< the common area must cover at least this fraction of the first scan
+  /// Second pass: a pixel counts by m² / (m² + (k · median m)²), m the smaller of its chromas in the two scans,
+  /// k this knee; 0 = no second pass (every pixel's hue alike).
+  double chroma_knee = 0.3;
+  unsigned threads = 0;             ///< for the Gauss–Newton sums; 0 = all hardware threads (results do not depend on it)
   resample_params resampling;
 };
 
@@ -64,11 +78,13 @@ using feature_map = image<float>;  ///< registration features, one channel per c
 
 /// \brief Hue as a unit vector in the opponent plane, (2R − G − B, √3 (G − B)) / its length, blurred with σ
 /// pixels and standardised per channel: shading and falloff scale a pixel's channels alike and a white
-/// highlight adds to all alike, so neither moves it (on linear, i.e. calibrated, scans).
-inline feature_map registration_feature(const image<float>& img, double sigma) {
+/// highlight adds to all alike, so neither moves it (on linear, i.e. calibrated, scans). With a `weight` map the
+/// blur is a normalised convolution, G * (w · hue) / G * w, and a third channel holds G * w (the residual weight
+/// of `refine`).
+inline feature_map registration_feature(const image<float>& img, double sigma, const image<float>* weight = nullptr) {
   const index_t w = img.width(), h = img.height(), nc = img.channels();
   if (nc < 3) fail(errc::invalid_input, "registration: the scans have ", nc, " channels; it matches on colour (RGB) scans");
-  feature_map f(w, h, 2);
+  feature_map f(w, h, weight ? 3 : 2);
   double opp_sum = 0;
   for (index_t t = 0; t < img.texels(); ++t) {
     const double r = img.planes()(t, 0), g = img.planes()(t, 1), b = img.planes()(t, 2);
@@ -78,16 +94,36 @@ inline feature_map registration_feature(const image<float>& img, double sigma) {
   for (index_t t = 0; t < img.texels(); ++t) {
     const double r = img.planes()(t, 0), g = img.planes()(t, 1), b = img.planes()(t, 2);
     const double a = 2 * r - g - b, bb = 1.7320508075688772 * (g - b), n = std::hypot(a, bb) + eps;
-    f.planes()(t, 0) = float(a / n);
-    f.planes()(t, 1) = float(bb / n);
+    const double wt = weight ? double(weight->planes()(t, 0)) : 1.0;
+    f.planes()(t, 0) = float(wt * a / n);
+    f.planes()(t, 1) = float(wt * bb / n);
+    if (weight) f.planes()(t, 2) = float(wt);
   }
   sim::detail::separable_filter(f.planes(), w, h, sim::detail::gaussian_taps(sigma));
+  if (weight) {
+    // Where no weight reaches, the feature is 0 (the mean after standardisation) rather than 0 / 0.
+    const double floor_w = std::max(1e-30, 1e-3 * f.plane(2).template cast<double>().mean());
+    for (index_t t = 0; t < img.texels(); ++t) {
+      const double d = std::max(double(f.planes()(t, 2)), floor_w);
+      f.planes()(t, 0) = float(f.planes()(t, 0) / d), f.planes()(t, 1) = float(f.planes()(t, 1) / d);
+    }
+  }
   for (index_t c = 0; c < 2; ++c) {
     const double mu = f.plane(c).template cast<double>().mean();
     const double sd = std::sqrt((f.plane(c).template cast<double>().array() - mu).square().mean());
     f.plane(c) = ((f.plane(c).template cast<double>().array() - mu) / (sd > 1e-12 ? sd : 1.0)).template cast<float>().matrix();
   }
   return f;
+}
+
+/// Chroma |(2R − G − B, √3 (G − B))| of every pixel.
+inline image<float> chroma(const image<float>& img) {
+  image<float> c(img.width(), img.height(), 1);
+  for (index_t t = 0; t < img.texels(); ++t) {
+    const double r = img.planes()(t, 0), g = img.planes()(t, 1), b = img.planes()(t, 2);
+    c.planes()(t, 0) = float(std::hypot(2 * r - g - b, 1.7320508075688772 * (g - b)));
+  }
+  return c;
 }
 
 /// 2× reduction by 2 × 2 box means (a trailing odd row or column is dropped).
@@ -104,6 +140,34 @@ inline image<float> halve(const image<float>& img) {
 
 inline Eigen::Vector2d centre_of(const image<float>& img) { return {0.5 * double(img.width() - 1), 0.5 * double(img.height() - 1)}; }
 
+/// \brief The second pass's weights of a pair aligned by `t`, in the reference's pixels and in the moving
+/// scan's: the same surface point weighs the same in both (see `registration_params::chroma_knee`).
+inline std::array<image<float>, 2> pair_weights(const image<float>& reference, const image<float>& moving, const rigid_transform& t,
+                                                double knee) {
+  const index_t w = reference.width(), h = reference.height();
+  const image<float> c0 = chroma(reference), c1 = chroma(moving);
+  const Eigen::Vector2d c = centre_of(reference);
+  auto warp = [&](const image<float>& from, const rigid_transform& map) {  // out(q) = from(map q), 0 outside
+    image<float> out(w, h, 1, 0.f);
+    for (index_t y = 0; y < h; ++y)
+      for (index_t x = 0; x < w; ++x) {
+        const Eigen::Vector2d q = map.apply({double(x), double(y)}, c);
+        if (q.x() >= 0 && q.y() >= 0 && q.x() <= double(w - 1) && q.y() <= double(h - 1)) out(x, y, 0) = float(bilinear(from, q.x(), q.y(), 0));
+      }
+    return out;
+  };
+  image<float> m = warp(c1, t);
+  for (index_t i = 0; i < m.texels(); ++i) m.planes()(i, 0) = std::min(m.planes()(i, 0), c0.planes()(i, 0));
+  std::vector<float> sorted(m.planes().data(), m.planes().data() + m.texels());
+  std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() / 2), sorted.end());
+  const double k2 = std::pow(knee * double(sorted[sorted.size() / 2]), 2);
+  for (index_t i = 0; i < m.texels(); ++i) {
+    const double m2 = double(m.planes()(i, 0)) * double(m.planes()(i, 0));
+    m.planes()(i, 0) = m2 > 0 ? float(m2 / (m2 + k2)) : 0.f;
+  }
+  return {m, warp(m, t.inverse())};
+}
+
 /// NCC of f0(q) and f1(T q) over the pixels of f0 inside `margin` whose image lies inside f1.
 inline double aligned_correlation(const feature_map& f0, const feature_map& f1, const rigid_transform& t, index_t margin) {
   const Eigen::Vector2d c = centre_of(f0);
@@ -112,7 +176,7 @@ inline double aligned_correlation(const feature_map& f0, const feature_map& f1, 
     for (index_t x = margin; x < f0.width() - margin; ++x) {
       const Eigen::Vector2d q = t.apply({double(x), double(y)}, c);
       if (q.x() < 0 || q.y() < 0 || q.x() > double(f1.width() - 1) || q.y() > double(f1.height() - 1)) continue;
-      for (index_t ch = 0; ch < f0.channels(); ++ch) {
+      for (index_t ch = 0; ch < 2; ++ch) {  // the hue channels, not the weight
         const double a = f0(x, y, ch), b = bilinear(f1, q.x(), q.y(), ch);
         n += 1, sa += a, sb += b, saa += a * a, sbb += b * b, sab += a * b;
       }
@@ -165,74 +229,124 @@ inline rigid_transform coarse_search(const feature_map& f0, const feature_map& f
   return best;
 }
 
-/// Gauss–Newton on (θ, t, gain, bias) minimising Σ (g f1(T q) + b − f0(q))² over f0's interior.
+/// Gauss–Newton on (θ, t, gain, bias) minimising Σ ω(q) (g f1(T q) + b − f0(q))² over f0's interior, ω f0's
+/// weight channel if it has one, else 1.
 inline rigid_transform refine(const feature_map& f0, const feature_map& f1, rigid_transform t, const registration_params& p) {
   const index_t w = f0.width(), h = f0.height();
-  const index_t nc = f1.channels();
-  feature_map gx(w, h, nc), gy(w, h, nc);
-  for (index_t ch = 0; ch < nc; ++ch)
-    for (index_t y = 0; y < h; ++y)
-      for (index_t x = 0; x < w; ++x) {
-        gx(x, y, ch) = 0.5f * (f1(std::min(x + 1, w - 1), y, ch) - f1(std::max<index_t>(x - 1, 0), y, ch));
-        gy(x, y, ch) = 0.5f * (f1(x, std::min(y + 1, h - 1), ch) - f1(x, std::max<index_t>(y - 1, 0), ch));
+  const index_t nc = 2;
+  const bool weighted = f0.channels() > 2;
+  // f1 and its central differences interleaved per pixel (v₀, v₁, ∂x₀, ∂x₁, ∂y₀, ∂y₁): one bilinear
+  // lookup serves all six.
+  std::vector<float> s(size_t(6 * w * h));
+  for (index_t y = 0; y < h; ++y)
+    for (index_t x = 0; x < w; ++x) {
+      float* px = &s[size_t(6 * (x + w * y))];
+      for (index_t ch = 0; ch < nc; ++ch) {
+        px[ch] = f1(x, y, ch);
+        px[2 + ch] = 0.5f * (f1(std::min(x + 1, w - 1), y, ch) - f1(std::max<index_t>(x - 1, 0), y, ch));
+        px[4 + ch] = 0.5f * (f1(x, std::min(y + 1, h - 1), ch) - f1(x, std::max<index_t>(y - 1, 0), ch));
       }
+    }
   const Eigen::Vector2d c = centre_of(f0);
   const index_t margin = std::max<index_t>(2, std::min(w, h) / 32);
   double gain = 1, bias = 0;
   for (int it = 0; it < p.iterations; ++it) {
-    Eigen::Matrix<double, 5, 5> jtj = Eigen::Matrix<double, 5, 5>::Zero();
-    Eigen::Matrix<double, 5, 1> jtr = Eigen::Matrix<double, 5, 1>::Zero();
+    // Per row: the upper triangle of Jᵀ W J (15) and Jᵀ W r (5); rows in parallel, summed in row order so the
+    // result does not depend on the thread count.
+    std::vector<std::array<double, 20>> rows(static_cast<size_t>(h));
     const double a = t.rotation_deg * 3.14159265358979323846 / 180, cs = std::cos(a), sn = std::sin(a);
-    for (index_t y = margin; y < h - margin; ++y)
-      for (index_t x = margin; x < w - margin; ++x) {
-        const Eigen::Vector2d q = t.apply({double(x), double(y)}, c);
-        if (q.x() < 1 || q.y() < 1 || q.x() > double(w - 2) || q.y() > double(h - 2)) continue;
-        const double u0 = double(x) - c.x(), v0 = double(y) - c.y();
-        for (index_t ch = 0; ch < nc; ++ch) {
-          const double v = bilinear(f1, q.x(), q.y(), ch);
-          const double ix = gain * bilinear(gx, q.x(), q.y(), ch), iy = gain * bilinear(gy, q.x(), q.y(), ch);
-          Eigen::Matrix<double, 5, 1> j;
-          j << ix * (-sn * u0 - cs * v0) + iy * (cs * u0 - sn * v0), ix, iy, v, 1.0;
-          const double r = gain * v + bias - double(f0(x, y, ch));
-          jtj.selfadjointView<Eigen::Lower>().rankUpdate(j);
-          jtr += j * r;
+    parallel_for(h - 2 * margin, p.threads, [&](index_t r0, index_t r1) {
+      for (index_t y = margin + r0; y < margin + r1; ++y) {
+        std::array<double, 20>& acc = rows[size_t(y)];
+        acc.fill(0);
+        for (index_t x = margin; x < w - margin; ++x) {
+          const double u0 = double(x) - c.x(), v0 = double(y) - c.y();
+          const double qx = c.x() + cs * u0 - sn * v0 + t.dx, qy = c.y() + sn * u0 + cs * v0 + t.dy;
+          if (qx < 1 || qy < 1 || qx > double(w - 2) || qy > double(h - 2)) continue;
+          const index_t x0 = index_t(qx), y0 = index_t(qy);
+          const double fx = qx - double(x0), fy = qy - double(y0);
+          const double w00 = (1 - fx) * (1 - fy), w10 = fx * (1 - fy), w01 = (1 - fx) * fy, w11 = fx * fy;
+          const float* p00 = &s[size_t(6 * (x0 + w * y0))];
+          const float *p10 = p00 + 6, *p01 = p00 + 6 * w, *p11 = p01 + 6;
+          double val[6];
+          for (int k = 0; k < 6; ++k) val[k] = w00 * double(p00[k]) + w10 * double(p10[k]) + w01 * double(p01[k]) + w11 * double(p11[k]);
+          const double omega = weighted ? double(f0(x, y, 2)) : 1.0;
+          const double du = -sn * u0 - cs * v0, dv = cs * u0 - sn * v0;  // ∂q/∂θ
+          for (index_t ch = 0; ch < nc; ++ch) {
+            const double v = val[ch], ix = gain * val[2 + ch], iy = gain * val[4 + ch];
+            const double j[5] = {ix * du + iy * dv, ix, iy, v, 1.0};
+            const double r = gain * v + bias - double(f0(x, y, ch));
+            for (int i = 0, k = 0; i < 5; ++i) {
+              const double wj = omega * j[i];
+              acc[size_t(15 + i)] += wj * r;
+              for (int l = i; l < 5; ++l) acc[size_t(k++)] += wj * j[l];
+            }
+          }
         }
       }
-    jtj = jtj.selfadjointView<Eigen::Lower>();
+    });
+    std::array<double, 20> sum{};
+    for (index_t y = margin; y < h - margin; ++y)
+      for (size_t k = 0; k < 20; ++k) sum[k] += rows[size_t(y)][k];
+    Eigen::Matrix<double, 5, 5> jtj;
+    Eigen::Matrix<double, 5, 1> jtr;
+    for (int i = 0, k = 0; i < 5; ++i) {
+      jtr(i) = sum[size_t(15 + i)];
+      for (int l = i; l < 5; ++l, ++k) jtj(i, l) = jtj(l, i) = sum[size_t(k)];
+    }
     const Eigen::Matrix<double, 5, 1> step = jtj.ldlt().solve(-jtr);
     if (!detail::all_finite(step)) break;
     t.rotation_deg += step(0) * 180 / 3.14159265358979323846;
     t.dx += step(1), t.dy += step(2), gain += step(3), bias += step(4);
-    if (std::abs(step(1)) < 1e-4 && std::abs(step(2)) < 1e-4 && std::abs(step(0)) * double(std::max(w, h)) < 1e-4) break;
+    // Converged when no corner moves by 0.001 px (the estimate is good to ~0.1 px).
+    if (std::abs(step(1)) < 1e-3 && std::abs(step(2)) < 1e-3 && std::abs(step(0)) * double(std::max(w, h)) < 1e-3) break;
+  }
+  return t;
+}
+/// \brief Coarse to fine over the pyramids `l0`, `l1` (finest first): from `start`, given at the finest level,
+/// or from an exhaustive search on the coarsest when there is none; `w0`, `w1` (pyramids alike) weight the features.
+inline rigid_transform coarse_to_fine(const std::vector<image<float>>& l0, const std::vector<image<float>>& l1,
+                                      const std::vector<image<float>>* w0, const std::vector<image<float>>* w1,
+                                      const rigid_transform* start, const registration_params& p, double& correlation) {
+  rigid_transform t;
+  const double coarsest = double(index_t(1) << (l0.size() - 1));
+  if (start) t = *start, t.dx /= coarsest, t.dy /= coarsest;
+  for (size_t lvl = l0.size(); lvl-- > 0;) {
+    const double sigma = std::max(1.0, p.feature_sigma / double(index_t(1) << lvl));
+    const auto f0 = registration_feature(l0[lvl], sigma, w0 ? &(*w0)[lvl] : nullptr);
+    const auto f1 = registration_feature(l1[lvl], sigma, w1 ? &(*w1)[lvl] : nullptr);
+    if (lvl + 1 != l0.size()) {
+      t.dx *= 2, t.dy *= 2;
+    } else if (!start) {
+      double ncc;
+      t = coarse_search(f0, f1, p, ncc);
+    }
+    t = refine(f0, f1, t, p);
+    if (lvl == 0) correlation = aligned_correlation(f0, f1, t, std::max<index_t>(2, f0.width() / 32));
   }
   return t;
 }
 }  // namespace detail
 
 /// \brief Estimates the rigid transform that maps `reference` pixels onto the same surface points of `moving`
-/// (both in the sample frame, lit from anywhere); `correlation` receives the NCC of the aligned features.
+/// (both in the sample frame, lit from anywhere); `correlation` receives the NCC of the aligned features (of
+/// the weighted pass when there is one, `registration_params::chroma_knee`).
 inline rigid_transform estimate_rigid_transform(const image<float>& reference, const image<float>& moving,
                                                 const registration_params& p, double& correlation) {
   if (reference.width() != moving.width() || reference.height() != moving.height())
     detail::fail(errc::invalid_input, "registration: scans of ", reference.width(), "x", reference.height(), " and ", moving.width(),
                  "x", moving.height(), " pixels; the four scans must have one size (the same scan area)");
-  std::vector<image<float>> l0{reference}, l1{moving};
-  while (std::min(l0.back().width(), l0.back().height()) >= 2 * p.coarse_size) {
-    l0.push_back(detail::halve(l0.back()));
-    l1.push_back(detail::halve(l1.back()));
-  }
-  rigid_transform t;
-  for (size_t lvl = l0.size(); lvl-- > 0;) {
-    const double sigma = std::max(1.0, p.feature_sigma / double(index_t(1) << lvl));
-    const auto f0 = detail::registration_feature(l0[lvl], sigma), f1 = detail::registration_feature(l1[lvl], sigma);
-    if (lvl + 1 == l0.size()) {
-      double ncc;
-      t = detail::coarse_search(f0, f1, p, ncc);
-    } else {
-      t.dx *= 2, t.dy *= 2;
-    }
-    t = detail::refine(f0, f1, t, p);
-    if (lvl == 0) correlation = detail::aligned_correlation(f0, f1, t, std::max<index_t>(2, f0.width() / 32));
+  auto pyramid = [&](const image<float>& finest) {
+    std::vector<image<float>> l{finest};
+    while (std::min(l.back().width(), l.back().height()) >= 2 * p.coarse_size) l.push_back(detail::halve(l.back()));
+    return l;
+  };
+  const std::vector<image<float>> l0 = pyramid(reference), l1 = pyramid(moving);
+  rigid_transform t = detail::coarse_to_fine(l0, l1, nullptr, nullptr, nullptr, p, correlation);
+  if (p.chroma_knee > 0 && correlation >= p.min_correlation) {
+    const auto w = detail::pair_weights(reference, moving, t, p.chroma_knee);
+    const std::vector<image<float>> w0 = pyramid(w[0]), w1 = pyramid(w[1]);
+    t = detail::coarse_to_fine(l0, l1, &w0, &w1, &t, p, correlation);
   }
   return t;
 }
@@ -248,9 +362,10 @@ inline registration_result register_scans(const image_set& scans, double scan_dp
     detail::fail(errc::invalid_argument, "registration: scan ", scan_dpi, " dpi and texel pitch ", texel_dpi,
                  " dpi must be finite and positive, the scan at least as fine as the texels");
   if (!(p.max_shift > 0 && p.max_shift < 0.5) || !(p.max_rotation_deg >= 0 && p.max_rotation_deg <= 20) || p.coarse_size < 16 ||
-      p.iterations < 1)
+      p.iterations < 1 || !(p.chroma_knee >= 0 && p.chroma_knee <= 100))
     detail::fail(errc::invalid_argument, "registration: max shift ", p.max_shift, " (0 … 0.5), max rotation ", p.max_rotation_deg,
-                 "° (0 … 20), coarse size ", p.coarse_size, " (≥ 16), ", p.iterations, " iterations (≥ 1)");
+                 "° (0 … 20), coarse size ", p.coarse_size, " (≥ 16), ", p.iterations, " iterations (≥ 1), chroma knee ",
+                 p.chroma_knee, " (0 … 100)");
   image_set s;
   for (size_t o = 0; o < 4; ++o) {
     require_finite(scans[o], "scan " + std::to_string(o * 90) + "°");

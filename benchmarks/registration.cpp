@@ -1,0 +1,34 @@
+// What the registration of four raw 1200 dpi scans costs (features/registration.hpp): leather with every
+// scanner effect, calibrated, at 64 and 256 texels (256² and 1024² scan pixels), with and without the second,
+// chroma-weighted pass (`registration_params::chroma_knee`; docs/calibration.md#registration has what it buys).
+#include <btfx/btfx.hpp>
+
+#include <catch2/catch.hpp>
+
+using btfx::index_t;
+
+namespace {
+btfx::image_set calibrated_scans(index_t texels) {
+  btfx::simulated_scanner_params sp;
+  sp.size = texels;
+  sp.seed = 3;
+  btfx::realistic_scanner<btfx::sim::leather> scanner(btfx::sim::leather{}, sp);
+  btfx::scan_request req;
+  req.dpi = 1200;
+  btfx::image_set raw = btfx::four_orientation_scan(scanner, req, [&](double phi) { scanner.place(phi); }).images;
+  const auto cal = btfx::calibrate_colour(btfx::sim::colour_checker_scan({}));
+  for (auto& s : raw) cal.correction.apply(s);
+  return raw;
+}
+}  // namespace
+
+TEST_CASE("register_scans: four 1200 dpi scans to 300 dpi", "[registration]") {
+  for (index_t texels : {index_t(64), index_t(256)}) {
+    const btfx::image_set raw = calibrated_scans(texels);
+    const std::string px = std::to_string(4 * texels) + "² px";
+    btfx::registration_params one_pass;
+    one_pass.chroma_knee = 0;
+    BENCHMARK("hue, one pass, " + px) { return btfx::register_scans(raw, 1200, 300, one_pass).factor; };
+    BENCHMARK("hue + chroma-weighted pass (default), " + px) { return btfx::register_scans(raw, 1200, 300).factor; };
+  }
+}
