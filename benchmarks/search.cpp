@@ -131,3 +131,17 @@ TEST_CASE("search R = 2, w_s = 1, w_c = 10 (350 dimensions), 128² -> 512²", "[
   btfx::brute_force_search bf;  // baseline: blocked GEMM in the full dimension
   BENCHMARK("baseline: brute_force_search exact") { return search(bf, w).index[0]; };
 }
+
+TEST_CASE("search R = 2 on PCA-reduced vectors: pca_reduced<kd_search>, 128² -> 512²", "[search][reduced]") {
+  const auto w = make(2, 1, 10, 512);
+  btfx::default_search chosen;
+  const auto exact = search(chosen, w);
+  for (index_t comps : {8, 12, 16}) {
+    btfx::pca_reduction_params rp;
+    rp.components = comps;
+    btfx::pca_reduced<btfx::kd_search> reduced(rp);
+    const std::string name = std::to_string(comps) + " components";
+    BENCHMARK("pca_reduced<kd_search>, " + name) { return search(reduced, w).index[0]; };
+    std::printf("recall pca_reduced %s: %.5f\n", name.c_str(), recall(search(reduced, w), exact));
+  }
+}

@@ -270,13 +270,17 @@ int extrapolate(const std::vector<std::string>& argv) {
   } else if (search == "pca" || search == "pca-exact") {
     pca.exact = search == "pca-exact";
     extrapolate_with(btfx::pixel_extrapolator<default_features, btfx::pca_search>(btfx::pca_search(pca)));
+  } else if (search == "pca-reduced") {
+    btfx::pca_reduction_params rp;
+    rp.components = pca.components;
+    extrapolate_with(btfx::pixel_extrapolator<default_features, btfx::pca_reduced<btfx::kd_search>>(btfx::pca_reduced<btfx::kd_search>(rp)));
   } else if (search == "naive") {
     extrapolate_with(btfx::pixel_extrapolator<default_features, btfx::naive_search>());
   } else if (search == "random") {
     const btfx::random_search baseline(std::uint64_t(a.integer("seed", 1, 0, 1ll << 62)));
     extrapolate_with(btfx::pixel_extrapolator<default_features, btfx::random_search>(baseline));
   } else {
-    btfx::detail::fail(btfx::errc::invalid_argument, "--search must be default, kd, brute, pca, pca-exact, naive or random, got '", search, "'");
+    btfx::detail::fail(btfx::errc::invalid_argument, "--search must be default, kd, brute, pca, pca-exact, pca-reduced, naive or random, got '", search, "'");
   }
   if (method != "texture-optimisation") {
     r.stage_seconds.emplace_back("search", search_s);
@@ -355,7 +359,7 @@ int extrapolate(const std::vector<std::string>& argv) {
 }
 
 namespace {
-const command_registrar extrapolate_registrar{{"extrapolate", "--sample S.btf --scans A B C D [--radius R] [--ws W] [--wc W] [--method pixel|texture-optimisation] [--search default|kd|brute|pca|pca-exact|naive|random] [--eps E] [--pca-components P] [--pca-candidates C] --out OUT.btf [--format fmf|dfmf] [--precision f16|f32|f64] [--report R.json] [--calibration calib.json] [--register] [--repair-defocus] [--scan-dpi N] [--texel-dpi N] [--debug-dir DIR] [--tile-size T] [--tiles I/N] [--threads N] [--quiet]", &extrapolate}};
+const command_registrar extrapolate_registrar{{"extrapolate", "--sample S.btf --scans A B C D [--radius R] [--ws W] [--wc W] [--method pixel|texture-optimisation] [--search default|kd|brute|pca|pca-exact|pca-reduced|naive|random] [--eps E] [--pca-components P] [--pca-candidates C] --out OUT.btf [--format fmf|dfmf] [--precision f16|f32|f64] [--report R.json] [--calibration calib.json] [--register] [--repair-defocus] [--scan-dpi N] [--texel-dpi N] [--debug-dir DIR] [--tile-size T] [--tiles I/N] [--threads N] [--quiet]", &extrapolate}};
 }  // namespace
 
 }  // namespace cli

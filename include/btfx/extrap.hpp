@@ -6,6 +6,7 @@
 #include <btfx/extrap/global_statistics.hpp>
 #include <btfx/extrap/kd_search.hpp>
 #include <btfx/extrap/naive_search.hpp>
+#include <btfx/extrap/pca_reduced.hpp>
 #include <btfx/extrap/pca_search.hpp>
 #include <btfx/extrap/pixel_extrapolator.hpp>
 #include <btfx/extrap/random_search.hpp>

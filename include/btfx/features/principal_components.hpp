@@ -1,8 +1,8 @@
 #pragma once
 /// \file
 /// \brief `principal_components`: the leading principal axes of a set of constraint vectors, from their
-/// covariance accumulated in double — the PCA reduction shared by the search policies (and, later, by
-/// the feature side).
+/// covariance accumulated in double — the PCA reduction shared by the search policies and by the
+/// constraint vectors' optional reduction (`pca_reduced`).
 
 #include <btfx/core/error.hpp>
 #include <btfx/features/feature_params.hpp>
