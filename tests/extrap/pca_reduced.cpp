@@ -2,8 +2,11 @@
 // C^S). With every component it is the exact search; reduced, it matches in a few dimensions and reports
 // the full distance; constant data and bad parameters are handled.
 #include "search_support.hpp"
+#include "../test_support.hpp"
 
 #include <btfx/extrap/pca_reduced.hpp>
+
+#include <limits>
 
 using btfx::index_t;
 using namespace btfx_test;
@@ -65,6 +68,19 @@ TEST_CASE("pca_reduced on constant vectors and with bad parameters", "[extrap][p
   bad.components = -1;
   btfx::pca_reduced<> r1(bad);
   CHECK_THROWS_WITH(r1.build(flat), Catch::Contains("components = -1"));
+  // NaN in C^B or C^S: the shared refusals of every policy.
+  btfx::constraint_matrix nan_data = random_points(30, 6, 2), nan_q = q;
+  {
+    btfx_test::fp_traps_off guard;
+    nan_data(3, 2) = std::numeric_limits<float>::quiet_NaN();
+    nan_q(5, 1) = std::numeric_limits<float>::infinity();
+  }
+  btfx::pca_reduced<> r2;
+  CHECK_THROWS_WITH(r2.build(nan_data), Catch::Contains("not finite"));
+  btfx::pca_reduced<> r3;
+  r3.build(random_points(30, 6, 2));
+  btfx::match_result mq;
+  CHECK_THROWS_WITH(r3.query(nan_q, {}, mq), Catch::Contains("query constraint vector 5 is not finite"));
   btfx::pca_reduced<> unbuilt;
   btfx::match_result m;
   CHECK_THROWS_WITH(unbuilt.query(q, {}, m), Catch::Contains("before build"));
