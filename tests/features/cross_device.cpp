@@ -125,11 +125,12 @@ cross_device_errors run_cross_device(double scan_dpi, std::uint64_t seed = 1) {
 
 // Measured (docs/calibration.md#cross-device): at 1200 → 300 dpi e = 11.8 % against 10.4 % for the ground-truth
 // setting (1.14×) and 68.8 % for random assignment (0.17×), without the defocus repair 19.2 %; seed 3 1.14×.
-// Over seeds 1–8 1.12–1.23× (with perfect registration 1.13–1.14×). Before the weighted registration pass
-// seed 3 gave 2.18× and seed 7 1.60×.
+// Over seeds 1–8 1.12–1.23× (with perfect registration 1.12–1.14× on seeds 1–6). Before the weighted
+// registration pass seed 3 gave 2.18× and seed 7 1.60×.
 TEST_CASE("raw 1200 dpi scans → calibrate → register → extrapolate: ≤ 1.25× the ground-truth setting, ≤ 0.6× random",
           "[features][cross_device]") {
-  // Seed 3 is the case where noisy hue in dark creases turned the 180° scan by 0.5° before the weighted pass.
+  // Seed 3 is the case where noisy hue in dark creases put the 180° scan's rotation off by 0.86° before the
+  // weighted pass.
   const std::uint64_t seed = GENERATE(1u, 3u);
   const auto e = run_cross_device(1200, seed);
   CAPTURE(seed, e.cross, e.unrepaired, e.truth, e.random);
