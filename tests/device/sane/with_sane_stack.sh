@@ -53,18 +53,20 @@ until grep -q "waiting for control connection" "$work/saned.log" 2>/dev/null; do
   sleep 0.05
 done
 
-# libsane's `test` backend can deadlock when its reader thread exits (seen once in the non-blocking read case:
+# libsane's `test` backend can deadlock when its reader thread exits (in the non-blocking read case:
 # sane_test_read → sanei_thread_waitpid → pthread_join, the thread stuck in glibc's tcache_thread_shutdown on a
-# malloc arena lock nobody holds; docs/sane.md). Not ours to fix: a run that hangs is stopped after 120 s and run
-# once more, and says so.
-attempt() { SANE_CONFIG_DIR="$work/client" BTFX_SANE_STACK=1 timeout 120 "$@"; }
+# malloc arena lock nobody holds; docs/sane.md). Not ours to fix: a run that hangs is stopped after 50 s (a whole
+# run takes ~6 s, ~20 s under ASan) and run again, up to four times in all (ctest allows 300 s), saying so.
+attempt() { SANE_CONFIG_DIR="$work/client" BTFX_SANE_STACK=1 timeout 50 "$@"; }
 attempt "$@"
 rc=$?
-if [ "$rc" -eq 124 ]; then
-  echo "with_sane_stack: the run hung for 120 s (libsane test backend thread-exit deadlock); running it once more" >&2
+n=1
+while [ "$rc" -eq 124 ] && [ "$n" -lt 4 ]; do
+  n=$((n + 1))
+  echo "with_sane_stack: the run hung for 50 s (libsane test backend thread-exit deadlock); attempt $n of 4" >&2
   attempt "$@"
   rc=$?
-fi
+done
 if [ "$rc" -ne 0 ]; then
   echo "with_sane_stack: saned log:" >&2
   tail -n 40 "$work/saned.log" >&2
