@@ -77,8 +77,9 @@ TEST_CASE("pca_reduced on constant vectors and with bad parameters", "[extrap][p
   }
   btfx::pca_reduced<> r2;
   CHECK_THROWS_WITH(r2.build(nan_data), Catch::Contains("not finite"));
+  const btfx::constraint_matrix finite = random_points(30, 6, 2);  // kept alive: build keeps a reference
   btfx::pca_reduced<> r3;
-  r3.build(random_points(30, 6, 2));
+  r3.build(finite);
   btfx::match_result mq;
   CHECK_THROWS_WITH(r3.query(nan_q, {}, mq), Catch::Contains("query constraint vector 5 is not finite"));
   btfx::pca_reduced<> unbuilt;
