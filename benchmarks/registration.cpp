@@ -1,6 +1,7 @@
 // What the registration of four raw 1200 dpi scans costs (features/registration.hpp): leather with every
 // scanner effect, calibrated, at 64 and 256 texels (256² and 1024² scan pixels), with and without the second,
-// chroma-weighted pass (`registration_params::chroma_knee`; docs/calibration.md#registration has what it buys).
+// chroma-weighted pass (`registration_params::chroma_knee`; docs/calibration.md#registration has what it buys),
+// and what computing the surface descriptor's L̃ before downsampling adds (`fine_lightness`).
 #include <btfx/btfx.hpp>
 
 #include <catch2/catch.hpp>
@@ -30,5 +31,8 @@ TEST_CASE("register_scans: four 1200 dpi scans to 300 dpi", "[registration]") {
     one_pass.chroma_knee = 0;
     BENCHMARK("hue, one pass, " + px) { return btfx::register_scans(raw, 1200, 300, one_pass).factor; };
     BENCHMARK("hue + chroma-weighted pass (default), " + px) { return btfx::register_scans(raw, 1200, 300).factor; };
+    const btfx::registration_result reg = btfx::register_scans(raw, 1200, 300);
+    const std::vector<double> f{1.0, 1.0, 1.0};
+    BENCHMARK("L* before downsampling (fine_lightness), " + px) { return btfx::fine_lightness(raw, reg, f)[0].width(); };
   }
 }

@@ -37,6 +37,7 @@ std::string job_description(const args& a, index_t parts) {
     if (a.has(o)) job += std::string("; ") + o + " " + a.get(o, "");
   if (a.has("calibration")) job += "; calibration " + file(a.get("calibration", ""));
   if (a.has("register")) job += "; register";
+  if (a.has("fine-descriptors")) job += "; fine-descriptors";
   if (a.has("repair-defocus")) job += "; repair-defocus";
   return job;
 }
@@ -66,7 +67,7 @@ int extrapolate(const std::vector<std::string>& argv) {
   const args a(argv, {"sample", "radius", "ws", "wc", "out", "report", "threads", "search", "seed", "format", "precision",
                       "eps", "pca-components", "pca-candidates", "calibration", "scan-dpi", "texel-dpi", "debug-dir", "method",
                       "tile-size", "tiles"},
-               {"register", "repair-defocus", "quiet"}, {"scans"});
+               {"register", "repair-defocus", "fine-descriptors", "quiet"}, {"scans"});
   const std::string sample_path = a.required("sample"), out = a.required("out");
   if (!a.has("scans")) btfx::detail::fail(btfx::errc::invalid_argument, "missing --scans A B C D (0°, 90°, 180°, 270°)");
   btfx::extrapolation_params p;
@@ -96,22 +97,28 @@ int extrapolate(const std::vector<std::string>& argv) {
   if (!(texel_dpi > 0)) btfx::detail::fail(btfx::errc::invalid_argument, "--texel-dpi must be positive, got ", texel_dpi);
   btfx::registration_result reg;
   std::optional<btfx::defocus_map> defocus;  // with --repair-defocus
-  const bool registered = a.has("register");
+  const bool registered = a.has("register"), fine = a.has("fine-descriptors");
+  const btfx::topview_selection topview_of_sample =
+      btfx::find_topview(sample.kind == "fmf" ? sample.tsvd.sampling() : sample.dfmf.sampling(), p.topview_theta_deg);
+  auto sample_topviews = [&] {
+    return sample.kind == "fmf" ? btfx::topview_images(sample.tsvd, topview_of_sample) : btfx::topview_images(sample.dfmf, topview_of_sample);
+  };
   if (registered || a.has("scan-dpi")) {
     if (!a.has("scan-dpi")) btfx::detail::fail(btfx::errc::invalid_argument, "--register needs --scan-dpi N (the scans' resolution)");
     if (a.has("repair-defocus") && !registered)
       btfx::detail::fail(btfx::errc::invalid_argument, "--repair-defocus needs --register (it compares the aligned scans)");
+    if (fine && !(p.features.w_s > 0))
+      btfx::detail::fail(btfx::errc::invalid_argument, "--fine-descriptors needs --ws > 0 (with w_s = 0 the surface descriptor is left out)");
     const double scan_dpi = a.real("scan-dpi", 0);
+    const btfx::image_set raw = fine ? scans : btfx::image_set{};  // the scans at their own resolution, for L̃
+    btfx::image_set tvi;
+    if (a.has("repair-defocus") || fine) tvi = sample_topviews();
     if (registered) {
       btfx::registration_params rp;
       rp.threads = p.search.threads;
       reg = btfx::register_scans(scans, scan_dpi, texel_dpi, rp);
       scans = reg.images;
       if (a.has("repair-defocus")) {  // opt-in: cast shadows (cobblestones) can look like defocus spots
-        const btfx::topview_selection tv = btfx::find_topview(
-            sample.kind == "fmf" ? sample.tsvd.sampling() : sample.dfmf.sampling(), p.topview_theta_deg);
-        const btfx::image_set tvi =
-            sample.kind == "fmf" ? btfx::topview_images(sample.tsvd, tv) : btfx::topview_images(sample.dfmf, tv);
         defocus = btfx::repair_defocus<btfx::kd_search>(scans, tvi);
         for (size_t o = 0; o < 4; ++o)
           std::printf("defocus repair, scan %zu deg: %lld texels\n", o * 90, static_cast<long long>(defocus->blurred[o]));
@@ -119,15 +126,19 @@ int extrapolate(const std::vector<std::string>& argv) {
     } else {
       for (auto& s : scans) s = btfx::resample(s, scan_dpi, texel_dpi);
     }
+    if (fine) {  // Sec. 4.2: the surface descriptor's L̃ from the scans before downsampling, of the aligned colour (Eq. 1–2)
+      const std::vector<double> f = btfx::histogram_alignment_factors(tvi, scans);
+      scans.lightness = registered ? btfx::fine_lightness(raw, reg, f) : btfx::fine_lightness(raw, scan_dpi, texel_dpi, f);
+      if (defocus) btfx::repair_lightness(scans, *defocus, f);
+    }
+  } else if (fine) {
+    btfx::detail::fail(btfx::errc::invalid_argument, "--fine-descriptors needs --scan-dpi N (scans finer than the texels)");
   }
   const double prepare_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_prepare).count();
   if (!debug.empty()) {
     for (size_t o = 0; o < 4; ++o)
       write_preview(scans[o], debug + "/aligned_" + std::to_string(o * 90) + ".png");
-    const btfx::topview_selection tv =
-        btfx::find_topview(sample.kind == "fmf" ? sample.tsvd.sampling() : sample.dfmf.sampling(), p.topview_theta_deg);
-    const btfx::image_set topviews = sample.kind == "fmf" ? btfx::topview_images(sample.tsvd, tv) : btfx::topview_images(sample.dfmf, tv);
-    write_feature_figures(debug, topviews, scans);
+    write_feature_figures(debug, sample_topviews(), scans);
   }
 
   // The search policy is a compile-time choice; the CLI instantiates the ones it offers.
@@ -178,8 +189,8 @@ int extrapolate(const std::vector<std::string>& argv) {
       topview = extrapolator.topview();
     } else {
       const auto t0 = std::chrono::steady_clock::now();
-      topview = btfx::find_topview(sample.dfmf.sampling(), p.topview_theta_deg);
-      const btfx::image_set topviews = btfx::topview_images(sample.dfmf, topview);
+      topview = topview_of_sample;
+      const btfx::image_set topviews = sample_topviews();
       const double topview_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       extrapolator.prepare(topviews, scans, p);
       r.stage_seconds.emplace_back("topview", topview_s);
@@ -298,6 +309,7 @@ int extrapolate(const std::vector<std::string>& argv) {
         .value("w_c", p.features.w_c)
         .value("method", method)
         .value("search", search)
+        .value("fine_descriptors", fine)
         .value("threads", btfx::resolve_threads(p.search.threads))
         .value("tile_size", (long long)p.tile_width)
         .end();
@@ -359,7 +371,7 @@ int extrapolate(const std::vector<std::string>& argv) {
 }
 
 namespace {
-const command_registrar extrapolate_registrar{{"extrapolate", "--sample S.btf --scans A B C D [--radius R] [--ws W] [--wc W] [--method pixel|texture-optimisation] [--search default|kd|brute|pca|pca-exact|pca-reduced|naive|random] [--eps E] [--pca-components P] [--pca-candidates C] --out OUT.btf [--format fmf|dfmf] [--precision f16|f32|f64] [--report R.json] [--calibration calib.json] [--register] [--repair-defocus] [--scan-dpi N] [--texel-dpi N] [--debug-dir DIR] [--tile-size T] [--tiles I/N] [--threads N] [--quiet]", &extrapolate}};
+const command_registrar extrapolate_registrar{{"extrapolate", "--sample S.btf --scans A B C D [--radius R] [--ws W] [--wc W] [--method pixel|texture-optimisation] [--search default|kd|brute|pca|pca-exact|pca-reduced|naive|random] [--eps E] [--pca-components P] [--pca-candidates C] --out OUT.btf [--format fmf|dfmf] [--precision f16|f32|f64] [--report R.json] [--calibration calib.json] [--register] [--repair-defocus] [--scan-dpi N] [--fine-descriptors] [--texel-dpi N] [--debug-dir DIR] [--tile-size T] [--tiles I/N] [--threads N] [--quiet]", &extrapolate}};
 }  // namespace
 
 }  // namespace cli

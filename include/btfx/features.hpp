@@ -6,6 +6,7 @@
 #include <btfx/features/colour_checker_chart.hpp>
 #include <btfx/features/defocus_repair.hpp>
 #include <btfx/features/feature_params.hpp>
+#include <btfx/features/fine_lightness.hpp>
 #include <btfx/features/features.hpp>
 #include <btfx/features/histogram_alignment.hpp>
 #include <btfx/features/image_set.hpp>

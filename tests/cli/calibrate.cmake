@@ -78,6 +78,26 @@ if(repaired_total LESS 1)
   message(FATAL_ERROR "--repair-defocus found no defocused texels in scans with a simulated defocus:\n${repaired}")
 endif()
 message(STATUS "defocus repair: ${repaired_total} texels over the four scans")
+# --fine-descriptors: the surface descriptor's L* from the 600 dpi scans; with it the output differs from the
+# same run on the texels' L*.
+btfx(extrapolate --sample ${WORK}/sim/sample.btf --scans ${raw} --calibration ${WORK}/calib.json --register --scan-dpi 600
+     --repair-defocus --ws 1 --out ${WORK}/texel_l.btf)
+btfx(extrapolate --sample ${WORK}/sim/sample.btf --scans ${raw} --calibration ${WORK}/calib.json --register --scan-dpi 600
+     --repair-defocus --ws 1 --fine-descriptors --out ${WORK}/fine_l.btf --report ${WORK}/fine_l.json)
+file(READ ${WORK}/fine_l.json fine_report)
+string(JSON fine_flag GET "${fine_report}" parameters fine_descriptors)
+file(SHA256 ${WORK}/texel_l.btf h_texel)
+file(SHA256 ${WORK}/fine_l.btf h_fine)
+if(NOT fine_flag STREQUAL "ON" AND NOT fine_flag STREQUAL "true")
+  message(FATAL_ERROR "the report does not say fine_descriptors: ${fine_flag}\n${fine_report}")
+endif()
+if(h_texel STREQUAL h_fine)
+  message(FATAL_ERROR "--fine-descriptors gave the same output as the texels' L*")
+endif()
+expect_failure("--fine-descriptors needs --ws > 0" extrapolate --sample ${WORK}/sim/sample.btf --scans ${raw} --register
+               --scan-dpi 600 --fine-descriptors --out ${WORK}/x.btf)
+expect_failure("--fine-descriptors needs --scan-dpi" extrapolate --sample ${WORK}/sim/sample.btf --scans ${raw} --ws 1
+               --fine-descriptors --out ${WORK}/x.btf)
 expect_failure("--repair-defocus needs --register" extrapolate --sample ${WORK}/sim/sample.btf --scans ${raw} --scan-dpi 600
                --repair-defocus --out ${WORK}/x.btf)
 

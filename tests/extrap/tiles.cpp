@@ -132,6 +132,32 @@ TEST_CASE("tile constraint vectors equal the whole image's, from global statisti
   }
 }
 
+TEST_CASE("tiles crop a set's given lightness with its images (L* computed before downsampling)", "[extrap][tiles]") {
+  const auto& g = shared_truth();
+  using F = btfx::features<btfx::surface_descriptor, btfx::colour>;
+  const btfx::image_set topviews = btfx::topview_images(g.sample, g.topview);
+  const auto f = btfx::histogram_alignment_factors(topviews, g.scans);
+  btfx::image_set scans = g.scans;
+  for (size_t o = 0; o < 4; ++o) {
+    scans.lightness[o] = btfx::lightness_image(g.scans[o], &f);
+    for (index_t t = 0; t < scans.lightness[o].texels(); ++t) scans.lightness[o].planes()(t, 0) += float((t * 7 + index_t(o)) % 5);
+  }
+  btfx::image_set aligned = scans;
+  btfx::apply_histogram_alignment(aligned, f);
+  const auto p = params(1, 8, 5).features;
+  const btfx::constraint_matrix whole = F::compute(aligned, p);
+  const auto stats = btfx::measure_global_statistics<F>(topviews, scans, p, 2, 3);
+  const btfx::tile t{5, 9, 11, 6};
+  const btfx::constraint_matrix c = btfx::tile_constraint_vectors(scans, stats, p, t);
+  double worst = 0;
+  for (index_t j = 0; j < t.texels(); ++j)
+    worst = std::max(worst, double((c.row(j) - whole.row(t.x + j % t.width + 37 * (t.y + j / t.width))).cwiseAbs().maxCoeff()));
+  CHECK(worst < 1e-5);
+  // The perturbed lightness is what they used: without it the descriptor columns differ.
+  const btfx::constraint_matrix own = F::compute([&] { btfx::image_set a = aligned; a.lightness = {}; return a; }(), p);
+  CHECK((own - whole).cwiseAbs().maxCoeff() > 0.1f);
+}
+
 TEST_CASE("run_tiles hands results over in tile order for any thread count", "[extrap][tiles]") {
   const btfx::tile_grid g(37, 23, 8, 5);
   for (unsigned threads : {1u, 2u, 3u, 7u, 40u}) {

@@ -28,6 +28,9 @@ btfx::image<float> crop(const btfx::image<float>& im, index_t x0, index_t y0, in
 
 struct cross_device_errors {
   double cross = 0, unrepaired = 0, truth = 0, random = 0;
+  // With the surface descriptor (w_s = 1): its L̃ from the texels, from the scans before downsampling, and the
+  // ground-truth setting's.
+  double descriptor = 0, fine_descriptor = 0, descriptor_truth = 0;
   index_t width = 0;
   std::array<index_t, 4> blurred{};
 };
@@ -94,6 +97,10 @@ cross_device_errors run_cross_device(double scan_dpi, std::uint64_t seed = 1) {
   const btfx::image_set unrepaired = reg.images;
   const auto sample_topviews = btfx::topview_images(truth.sample, btfx::find_topview(truth.sample.sampling()));
   const auto defocus = btfx::repair_defocus<btfx::kd_search>(reg.images, sample_topviews);
+  btfx::image_set fine = reg.images;
+  const auto f = btfx::histogram_alignment_factors(sample_topviews, fine);
+  fine.lightness = btfx::fine_lightness(raw, reg, f);
+  btfx::repair_lightness(fine, defocus, f);
   const index_t w = reg.images[0].width(), h = reg.images[0].height();
 
   // The reference and the ground-truth scans on the registered texels.
@@ -116,6 +123,13 @@ cross_device_errors run_cross_device(double scan_dpi, std::uint64_t seed = 1) {
                                                  .run(truth.sample, reg.images, p)
                                                  .btf)
                  .percent;
+  btfx::extrapolation_params pd;
+  pd.features.w_s = 1;
+  e.descriptor = btfx::relative_error(reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, reg.images, pd).btf).percent;
+  e.fine_descriptor = btfx::relative_error(reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, fine, pd).btf).percent;
+  e.descriptor_truth = btfx::relative_error(reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, straight, pd).btf).percent;
+  std::printf("  with w_s = 1: e = %.2f %%, L* before downsampling %.2f %%, ground truth %.2f %%\n", e.descriptor, e.fine_descriptor,
+              e.descriptor_truth);
   std::printf("cross-device at %.0f dpi, seed %llu: %lldx%lld texels, e = %.2f %% (without defocus repair %.2f %%; ground truth %.2f %%, "
               "random %.2f %%)\n",
               scan_dpi, (unsigned long long)seed, (long long)w, (long long)h, e.cross, e.unrepaired, e.truth, e.random);
@@ -140,6 +154,12 @@ TEST_CASE("raw 1200 dpi scans → calibrate → register → extrapolate: ≤ 1.
   // The defocus spot is in every scan and the repair is what meets the bound.
   for (index_t b : e.blurred) CHECK(b > 200);
   CHECK(e.unrepaired > 1.5 * e.truth);
+  // The surface descriptor with L̃ from the 1200 dpi scans (as the paper did for its cloth, Sec. 4.2): the sample's
+  // L̃ is that of its texels' mean colour, so on these scenes it matches no better than the texels' own L*.
+  CAPTURE(e.descriptor, e.fine_descriptor, e.descriptor_truth);
+  CHECK(e.fine_descriptor <= 1.25 * e.descriptor_truth);
+  CHECK(e.fine_descriptor <= 1.1 * e.descriptor);
+  CHECK(e.fine_descriptor != e.descriptor);  // the fine L̃ took effect
 }
 
 // At 300 dpi the registration warps on the texel grid itself (a sub-texel shift interpolates between texels,

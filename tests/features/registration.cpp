@@ -3,6 +3,7 @@
 #include <btfx/features/registration.hpp>
 #include <btfx/sim/cobblestones.hpp>
 #include <btfx/sim/leather.hpp>
+#include <btfx/sim/woven_cloth.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -44,33 +45,47 @@ struct grey_leather {
   }
 };
 
+/// Four misplaced, noisy 1200 dpi scans of `scene` and where the scanner placed them.
 template <class Scene>
-void check_registration(const Scene& scene, std::uint64_t seed) {
+btfx::image_set placed_scans(const Scene& scene, std::uint64_t seed, index_t texels, std::array<btfx::sample_placement, 4>& placed) {
   btfx::simulated_scanner_params sp;
-  sp.size = 48;
+  sp.size = texels;
   sp.seed = seed;
   btfx::simulated_scanner<Scene, btfx::misplacement, btfx::illumination_falloff, btfx::sensor_noise> scanner(scene, sp);
   btfx::scan_request req;
   req.dpi = 1200;
-  std::array<btfx::sample_placement, 4> placed;
   btfx::image_set raw;
   for (size_t o = 0; o < 4; ++o) {
     scanner.place(btfx::scan_orientations_deg[o]);
     placed[o] = scanner.placement();
     raw[o] = scanner.acquire(req);
   }
+  return raw;
+}
+
+/// The largest distance (scan pixels) between where `r` and the placements put nine pixels of scan 0 in scan o.
+double worst_error(const btfx::registration_result& r, const std::array<btfx::sample_placement, 4>& placed, const btfx::image<float>& first,
+                   size_t o) {
+  const double pitch = 25.4 / 1200;
+  const Eigen::Vector2d c(0.5 * double(first.width() - 1), 0.5 * double(first.height() - 1));
+  double worst = 0;
+  for (double fx : {0.2, 0.5, 0.8})
+    for (double fy : {0.2, 0.5, 0.8}) {
+      const Eigen::Vector2d q(fx * double(first.width()), fy * double(first.height()));
+      worst = std::max(worst, (r.transforms[o].apply(q, c) - expected(placed[0], placed[o], q, c, pitch)).norm());
+    }
+  return worst;
+}
+
+template <class Scene>
+void check_registration(const Scene& scene, std::uint64_t seed) {
+  std::array<btfx::sample_placement, 4> placed;
+  const btfx::image_set raw = placed_scans(scene, seed, 48, placed);
   btfx::registration_params three_threads;
   three_threads.threads = 3;
   const auto r = btfx::register_scans(raw, 1200, 300, three_threads);
-  const double pitch = 25.4 / 1200;
-  const Eigen::Vector2d c(0.5 * double(raw[0].width() - 1), 0.5 * double(raw[0].height() - 1));
   for (size_t o = 1; o < 4; ++o) {
-    double worst = 0;
-    for (double fx : {0.2, 0.5, 0.8})
-      for (double fy : {0.2, 0.5, 0.8}) {
-        const Eigen::Vector2d q(fx * double(raw[0].width()), fy * double(raw[0].height()));
-        worst = std::max(worst, (r.transforms[o].apply(q, c) - expected(placed[0], placed[o], q, c, pitch)).norm());
-      }
+    const double worst = worst_error(r, placed, raw[0], o);
     INFO(Scene::name() << " scan " << o * 90 << "°: rotation " << r.transforms[o].rotation_deg << "°, shift (" << r.transforms[o].dx
                        << ", " << r.transforms[o].dy << ") px, NCC " << r.correlation[o] << ", worst error " << worst << " px");
     // Measured: 0.05 px on ideal scans; 0.2–1.0 px with misplacement and noise (docs/calibration.md): within a
@@ -112,6 +127,27 @@ btfx::image_set scans_at_1200_dpi(Scanner& a) {
 TEST_CASE("registration recovers the misplacement of relief scans lit from four sides within 0.3 texel", "[features][registration]") {
   SECTION("leather") { check_registration(btfx::sim::leather{}, 7u); }
   SECTION("cobblestones") { check_registration(btfx::sim::cobblestones{}, 3u); }
+}
+
+// The weave repeats every 32 scan pixels, less than the 38 px the search spans: shifted by one period the threads
+// match about as well (coarse NCC within 0.01 of the true shift's, often above it), so the search takes the
+// smallest shift among near-equal peaks. Without that (peak_tolerance = 0) scans lock one period off.
+TEST_CASE("a periodic weave registers at the smallest of its equally good shifts", "[features][registration]") {
+  std::array<btfx::sample_placement, 4> placed;
+  const btfx::image_set raw = placed_scans(btfx::sim::woven_cloth{}, 1, 64, placed);
+  const auto r = btfx::register_scans(raw, 1200, 300);
+  btfx::registration_params greedy;
+  greedy.peak_tolerance = 0;
+  const auto locked = btfx::register_scans(raw, 1200, 300, greedy);
+  double worst_locked = 0;
+  for (size_t o = 1; o < 4; ++o) {
+    const double worst = worst_error(r, placed, raw[0], o);
+    CAPTURE(o, worst, r.transforms[o].dx, r.transforms[o].dy);
+    // Cloth's hue moves with the light by up to 1.2 px (docs/calibration.md#periodic): half a texel.
+    CHECK(worst <= 0.5 * r.factor);
+    worst_locked = std::max(worst_locked, worst_error(locked, placed, raw[0], o));
+  }
+  CHECK(worst_locked > 20);  // one period is 32 px
 }
 
 // A known limit (docs/calibration.md#registration): shading-based cues move with the light (on this grey leather

@@ -23,13 +23,18 @@
 
 BTFX_BEGIN_NAMESPACE
 
-/// The four images cropped to `t` (a copy: a tile's working set).
+/// The four images, and their lightness if the set has one, cropped to `t` (a copy: a tile's working set).
 inline image_set crop(const image_set& s, const tile& t) {
+  auto cut = [&](const image<float>& im) {
+    image<float> out(t.width, t.height, im.channels());
+    for (index_t r = 0; r < t.height; ++r)
+      out.planes().middleRows(r * t.width, t.width) = im.planes().middleRows(t.x + im.width() * (t.y + r), t.width);
+    return out;
+  };
   image_set out;
   for (size_t o = 0; o < 4; ++o) {
-    out[o] = image<float>(t.width, t.height, s[o].channels());
-    for (index_t r = 0; r < t.height; ++r)
-      out[o].planes().middleRows(r * t.width, t.width) = s[o].planes().middleRows(t.x + s[o].width() * (t.y + r), t.width);
+    out[o] = cut(s[o]);
+    if (s.has_lightness()) out.lightness[o] = cut(s.lightness[o]);
   }
   return out;
 }
@@ -82,14 +87,9 @@ struct tile_statistics<surface_descriptor> {
   };
   static constexpr int passes = 2;
   static constexpr index_t footprint = 0;
-  /// ñ₁ = L̃_{0°} − L̃_{180°}, ñ₂ = L̃_{270°} − L̃_{90°} (Eq. 3) of a crop.
-  static void differences(const image_set& s, Eigen::VectorXd& n1, Eigen::VectorXd& n2) {
-    n1 = surface_descriptor::lightness(s[0]) - surface_descriptor::lightness(s[2]);
-    n2 = surface_descriptor::lightness(s[3]) - surface_descriptor::lightness(s[1]);
-  }
   static void accumulate(statistics& st, const image_set& band, int pass) {
     Eigen::VectorXd n[2];
-    differences(band, n[0], n[1]);
+    surface_descriptor::differences(band, n[0], n[1]);
     for (int i = 0; i < 2; ++i)
       for (index_t t = 0; t < n[i].size(); ++t) {
         if (pass == 0) {
@@ -116,7 +116,7 @@ struct tile_statistics<surface_descriptor> {
   }
   static void compute(const image_set& crop, const statistics& st, Eigen::Ref<constraint_matrix> out) {
     Eigen::VectorXd n[2];
-    differences(crop, n[0], n[1]);
+    surface_descriptor::differences(crop, n[0], n[1]);
     for (int i = 0; i < 2; ++i)
       for (index_t t = 0; t < n[i].size(); ++t)
         out(t, i) = st.flat[i] ? 0.f : float((n[i](t) - st.mu[i]) / st.sigma[i]);

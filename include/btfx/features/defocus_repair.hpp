@@ -16,6 +16,7 @@
 #include <btfx/extrap/search.hpp>
 #include <btfx/features/histogram_alignment.hpp>
 #include <btfx/features/image_set.hpp>
+#include <btfx/features/surface_descriptor.hpp>
 #include <btfx/sim/detail/separable_filter.hpp>
 
 #include <algorithm>
@@ -52,11 +53,7 @@ inline defocus_map detect_defocus(const image_set& scans, const defocus_params& 
   sim::detail::planar_map energy(n, 4);
   for (size_t o = 0; o < 4; ++o) {
     const image<float>& im = scans[o];
-    sim::detail::planar_map l(n, 1);
-    for (index_t t = 0; t < n; ++t) {
-      const auto px = im.planes().row(t);
-      l(t, 0) = float(im.channels() >= 3 ? cielab_lightness(px(0), px(1), px(2)) : cielab_lightness(px(0), px(0), px(0)));
-    }
+    const sim::detail::planar_map l = lightness_image(im).planes();
     sim::detail::planar_map smooth = l;
     sim::detail::separable_filter(smooth, w, h, sim::detail::gaussian_taps(p.detail_sigma));
     sim::detail::planar_map e = (l - smooth).array().square().matrix();
@@ -134,6 +131,25 @@ defocus_map repair_defocus(image_set& scans, const image_set& sample_topviews, c
             scans[o].planes()(texels[j], c) = float(double(sample_topviews[o].planes()(m.index[j], c)) / f[size_t(c)]);
   }
   return d;
+}
+
+/// \brief After `repair_defocus`, for a set whose `lightness` was computed before downsampling from the blurred
+/// scans (`fine_lightness`): each repaired observation's L̃ becomes the L* of its repaired colour scaled by
+/// `factors` (f_c of Eq. 2, those the lightness was computed with). Unrepaired texels keep their fine L̃.
+inline void repair_lightness(image_set& scans, const defocus_map& d, const std::vector<double>& factors, const defocus_params& p = {}) {
+  validate_image_set(scans, "defocus repair: scan");
+  if (!scans.has_lightness()) detail::fail(errc::invalid_argument, "defocus repair: the scans have no lightness to repair");
+  if (d.width != scans[0].width() || d.height != scans[0].height())
+    detail::fail(errc::invalid_argument, "defocus repair: a ", d.width, "x", d.height, " defocus map for ", scans[0].width(), "x",
+                 scans[0].height(), " scans");
+  for (size_t o = 0; o < 4; ++o) {
+    const image<float> l = lightness_image(scans[o], &factors);
+    for (index_t t = 0; t < l.texels(); ++t) {
+      const unsigned m = d.mask[size_t(t)];
+      const int blurred = int((m & 1u) + ((m >> 1) & 1u) + ((m >> 2) & 1u) + ((m >> 3) & 1u));
+      if (((m >> o) & 1u) && blurred <= p.max_blurred) scans.lightness[o].planes()(t, 0) = l.planes()(t, 0);
+    }
+  }
 }
 
 BTFX_END_NAMESPACE

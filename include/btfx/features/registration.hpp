@@ -60,6 +60,9 @@ struct registration_params {
   /// Second pass: a pixel counts by m² / (m² + (k · median m)²), m the smaller of its chromas in the two scans,
   /// k this knee; 0 = no second pass (every pixel's hue alike).
   double chroma_knee = 0.3;
+  /// Peaks of the exhaustive search within this NCC of the best count as equally good; the one with the smallest
+  /// shift wins (a periodic weave matches one period off about as well: docs/calibration.md#periodic).
+  double peak_tolerance = 0.02;
   unsigned threads = 0;             ///< for the Gauss–Newton sums; 0 = all hardware threads (results do not depend on it)
   resample_params resampling;
 };
@@ -70,8 +73,27 @@ struct registration_result {
   std::array<rigid_transform, 4> transforms;  ///< scan o's residual misplacement against scan 0, scan pixels
   std::array<double, 4> correlation{1, 0, 0, 0};  ///< NCC of the aligned feature images
   index_t crop_x = 0, crop_y = 0;             ///< first texel of the crop in scan 0's texel grid
+  index_t width = 0, height = 0;              ///< the registered grid, texels
   double factor = 1;                          ///< scan pixels per texel
+  resample_params resampling;                 ///< the low-pass applied before sampling
 };
+
+/// \brief `scan`, scan o of a set `register_scans` registered into `r`, turned into the sample frame and at the
+/// scans' resolution (any channels, e.g. its L* computed before downsampling), low-passed and resampled onto the
+/// registered grid exactly as the colour was.
+inline image<float> resample_registered(const image<float>& scan, size_t o, const registration_result& r) {
+  if (o > 3) detail::fail(errc::invalid_argument, "resample_registered: scan ", o, " of 4");
+  const double f = r.factor;
+  const Eigen::Vector2d c(0.5 * double(scan.width() - 1), 0.5 * double(scan.height() - 1));
+  const image<float> blurred = low_pass(scan, f, r.resampling);
+  image<float> out(r.width, r.height, scan.channels());
+  for (index_t y = 0; y < r.height; ++y)
+    for (index_t x = 0; x < r.width; ++x) {
+      const Eigen::Vector2d q = r.transforms[o].apply({(double(x + r.crop_x) + 0.5) * f - 0.5, (double(y + r.crop_y) + 0.5) * f - 0.5}, c);
+      for (index_t ch = 0; ch < out.channels(); ++ch) out(x, y, ch) = float(detail::bicubic(blurred, q.x(), q.y(), ch));
+    }
+  return out;
+}
 
 namespace detail {
 using feature_map = image<float>;  ///< registration features, one channel per cue
@@ -186,8 +208,9 @@ inline double aligned_correlation(const feature_map& f0, const feature_map& f1, 
   return va > 0 && vb > 0 ? (sab - sa * sb / n) / std::sqrt(va * vb) : 0;
 }
 
-/// Exhaustive search over rotations and integer shifts (shift applied before the rotation, so one rotated
-/// copy serves every shift); returns the best transform and its NCC.
+/// \brief Exhaustive search over rotations and integer shifts (shift applied before the rotation, so one rotated
+/// copy serves every shift); returns the transform of the smallest shift among the peaks (local maxima over the
+/// shifts, each at its best rotation) within `peak_tolerance` of the best NCC, and that peak's NCC.
 inline rigid_transform coarse_search(const feature_map& f0, const feature_map& f1, const registration_params& p, double& best_ncc) {
   const index_t w = f0.width(), h = f0.height();
   const index_t s = std::max<index_t>(1, index_t(std::ceil(p.max_shift * double(std::min(w, h)))));
@@ -196,8 +219,9 @@ inline rigid_transform coarse_search(const feature_map& f0, const feature_map& f
   const index_t margin = s + 1;
   if (w - 2 * margin < 8 || h - 2 * margin < 8) fail(errc::invalid_input, "registration: the scans are too small (", w, "x", h, ") to register");
   const Eigen::Vector2d c = centre_of(f0);
-  best_ncc = -2;
-  rigid_transform best;
+  const index_t side = 2 * s + 1;
+  std::vector<double> peak(size_t(side * side), -2);  // per shift: the best NCC over the rotations …
+  std::vector<rigid_transform> at(peak.size());       // … and its transform
   feature_map rotated(w, h, f1.channels());
   for (index_t k = -nr; k <= nr; ++k) {
     const double deg = double(k) * step;
@@ -219,13 +243,30 @@ inline rigid_transform coarse_search(const feature_map& f0, const feature_map& f
           }
         const double va = saa - sa * sa / n, vb = sbb - sb * sb / n;
         const double ncc = va > 0 && vb > 0 ? (sab - sa * sb / n) / std::sqrt(va * vb) : -1;
-        if (ncc > best_ncc) {
-          best_ncc = ncc;
+        const size_t i = size_t((sx + s) + side * (sy + s));
+        if (ncc > peak[i]) {
+          peak[i] = ncc;
           const double a = deg * 3.14159265358979323846 / 180;
-          best = {deg, std::cos(a) * double(sx) - std::sin(a) * double(sy), std::sin(a) * double(sx) + std::cos(a) * double(sy)};
+          at[i] = {deg, std::cos(a) * double(sx) - std::sin(a) * double(sy), std::sin(a) * double(sx) + std::cos(a) * double(sy)};
         }
       }
   }
+  const double top = *std::max_element(peak.begin(), peak.end());
+  best_ncc = -2;
+  rigid_transform best;
+  double best_shift = 0;
+  for (index_t y = 0; y < side; ++y)
+    for (index_t x = 0; x < side; ++x) {
+      const size_t i = size_t(x + side * y);
+      if (peak[i] < top - p.peak_tolerance) continue;
+      bool local_max = true;
+      for (index_t dy = -1; dy <= 1 && local_max; ++dy)
+        for (index_t dx = -1; dx <= 1; ++dx)
+          if (x + dx >= 0 && y + dy >= 0 && x + dx < side && y + dy < side && peak[size_t(x + dx + side * (y + dy))] > peak[i]) local_max = false;
+      const double shift = std::hypot(at[i].dx, at[i].dy);
+      if (local_max && (best_ncc < -1 || shift < best_shift || (shift == best_shift && peak[i] > best_ncc)))
+        best_ncc = peak[i], best = at[i], best_shift = shift;
+    }
   return best;
 }
 
@@ -362,10 +403,10 @@ inline registration_result register_scans(const image_set& scans, double scan_dp
     detail::fail(errc::invalid_argument, "registration: scan ", scan_dpi, " dpi and texel pitch ", texel_dpi,
                  " dpi must be finite and positive, the scan at least as fine as the texels");
   if (!(p.max_shift > 0 && p.max_shift < 0.5) || !(p.max_rotation_deg >= 0 && p.max_rotation_deg <= 20) || p.coarse_size < 16 ||
-      p.iterations < 1 || !(p.chroma_knee >= 0 && p.chroma_knee <= 100))
+      p.iterations < 1 || !(p.chroma_knee >= 0 && p.chroma_knee <= 100) || !(p.peak_tolerance >= 0 && p.peak_tolerance <= 1))
     detail::fail(errc::invalid_argument, "registration: max shift ", p.max_shift, " (0 … 0.5), max rotation ", p.max_rotation_deg,
                  "° (0 … 20), coarse size ", p.coarse_size, " (≥ 16), ", p.iterations, " iterations (≥ 1), chroma knee ",
-                 p.chroma_knee, " (0 … 100)");
+                 p.chroma_knee, " (0 … 100), peak tolerance ", p.peak_tolerance, " (0 … 1)");
   image_set s;
   for (size_t o = 0; o < 4; ++o) {
     require_finite(scans[o], "scan " + std::to_string(o * 90) + "°");
@@ -401,16 +442,8 @@ inline registration_result register_scans(const image_set& scans, double scan_dp
   if (nx < 1 || ny < 1 || double(nx * ny) * f * f < p.min_overlap * double(w * h))
     detail::fail(errc::invalid_input, "registration: the four scans overlap in ", std::max<index_t>(nx, 0), "x", std::max<index_t>(ny, 0),
                  " texels only, below ", p.min_overlap * 100, " % of the first scan: the scans do not overlap enough");
-  for (size_t o = 0; o < 4; ++o) {
-    const image<float> blurred = low_pass(s[o], f, p.resampling);
-    image<float> out(nx, ny, s[o].channels());
-    for (index_t y = 0; y < ny; ++y)
-      for (index_t x = 0; x < nx; ++x) {
-        const Eigen::Vector2d q = r.transforms[o].apply({(double(x + r.crop_x) + 0.5) * f - 0.5, (double(y + r.crop_y) + 0.5) * f - 0.5}, c);
-        for (index_t ch = 0; ch < out.channels(); ++ch) out(x, y, ch) = float(detail::bicubic(blurred, q.x(), q.y(), ch));
-      }
-    r.images[o] = std::move(out);
-  }
+  r.width = nx, r.height = ny, r.resampling = p.resampling;
+  for (size_t o = 0; o < 4; ++o) r.images[o] = resample_registered(s[o], o, r);
   return r;
 }
 
