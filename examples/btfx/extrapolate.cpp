@@ -100,8 +100,17 @@ int extrapolate(const std::vector<std::string>& argv) {
   const bool registered = a.has("register"), fine = a.has("fine-descriptors");
   const btfx::topview_selection topview_of_sample =
       btfx::find_topview(sample.kind == "fmf" ? sample.tsvd.sampling() : sample.dfmf.sampling(), p.topview_theta_deg);
-  auto sample_topviews = [&] {
-    return sample.kind == "fmf" ? btfx::topview_images(sample.tsvd, topview_of_sample) : btfx::topview_images(sample.dfmf, topview_of_sample);
+  // The sample's topview images, decoded once for whichever step needs them first (a DFMF decodes all four).
+  std::optional<btfx::image_set> topviews_once;
+  double topview_s = 0;
+  auto sample_topviews = [&]() -> const btfx::image_set& {
+    if (!topviews_once) {
+      const auto t0 = std::chrono::steady_clock::now();
+      topviews_once = sample.kind == "fmf" ? btfx::topview_images(sample.tsvd, topview_of_sample)
+                                           : btfx::topview_images(sample.dfmf, topview_of_sample);
+      topview_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    return *topviews_once;
   };
   if (registered || a.has("scan-dpi")) {
     if (!a.has("scan-dpi")) btfx::detail::fail(btfx::errc::invalid_argument, "--register needs --scan-dpi N (the scans' resolution)");
@@ -111,15 +120,13 @@ int extrapolate(const std::vector<std::string>& argv) {
       btfx::detail::fail(btfx::errc::invalid_argument, "--fine-descriptors needs --ws > 0 (with w_s = 0 the surface descriptor is left out)");
     const double scan_dpi = a.real("scan-dpi", 0);
     const btfx::image_set raw = fine ? scans : btfx::image_set{};  // the scans at their own resolution, for L̃
-    btfx::image_set tvi;
-    if (a.has("repair-defocus") || fine) tvi = sample_topviews();
     if (registered) {
       btfx::registration_params rp;
       rp.threads = p.search.threads;
       reg = btfx::register_scans(scans, scan_dpi, texel_dpi, rp);
       scans = reg.images;
       if (a.has("repair-defocus")) {  // opt-in: cast shadows (cobblestones) can look like defocus spots
-        defocus = btfx::repair_defocus<btfx::kd_search>(scans, tvi);
+        defocus = btfx::repair_defocus<btfx::kd_search>(scans, sample_topviews());
         for (size_t o = 0; o < 4; ++o)
           std::printf("defocus repair, scan %zu deg: %lld texels\n", o * 90, static_cast<long long>(defocus->blurred[o]));
       }
@@ -127,7 +134,7 @@ int extrapolate(const std::vector<std::string>& argv) {
       for (auto& s : scans) s = btfx::resample(s, scan_dpi, texel_dpi);
     }
     if (fine) {  // Sec. 4.2: the surface descriptor's L̃ from the scans before downsampling, of the aligned colour (Eq. 1–2)
-      const std::vector<double> f = btfx::histogram_alignment_factors(tvi, scans);
+      const std::vector<double> f = btfx::histogram_alignment_factors(sample_topviews(), scans);
       scans.lightness = registered ? btfx::fine_lightness(raw, reg, f) : btfx::fine_lightness(raw, scan_dpi, texel_dpi, f);
       if (defocus) btfx::repair_lightness(scans, *defocus, f);
     }
@@ -188,11 +195,8 @@ int extrapolate(const std::vector<std::string>& argv) {
       extrapolator.prepare(sample.tsvd, scans, p);
       topview = extrapolator.topview();
     } else {
-      const auto t0 = std::chrono::steady_clock::now();
       topview = topview_of_sample;
-      const btfx::image_set topviews = sample_topviews();
-      const double topview_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      extrapolator.prepare(topviews, scans, p);
+      extrapolator.prepare(sample_topviews(), scans, p);
       r.stage_seconds.emplace_back("topview", topview_s);
     }
     for (const auto& st : extrapolator.stage_seconds()) r.stage_seconds.push_back(st);

@@ -42,6 +42,11 @@ struct defocus_map {
   std::array<index_t, 4> blurred{};  ///< texels blurred in scan o
 };
 
+namespace detail {
+/// How many scans a `defocus_map::mask` entry marks blurred.
+inline int blurred_count(unsigned mask) noexcept { return int((mask & 1u) + ((mask >> 1) & 1u) + ((mask >> 2) & 1u) + ((mask >> 3) & 1u)); }
+}  // namespace detail
+
 /// \brief Finds out-of-focus areas of four registered scans (same grid, finite values).
 inline defocus_map detect_defocus(const image_set& scans, const defocus_params& p = {}) {
   validate_image_set(scans, "defocus detection: scan");
@@ -104,8 +109,7 @@ defocus_map repair_defocus(image_set& scans, const image_set& sample_topviews, c
   for (double& fc : f)
     if (!(fc > 0)) fc = 1;  // a black sample channel: nothing to scale
   for (unsigned pattern = 1; pattern < 15; ++pattern) {
-    int blurred = 0;
-    for (unsigned o = 0; o < 4; ++o) blurred += (pattern >> o) & 1u;
+    const int blurred = detail::blurred_count(pattern);
     if (blurred > p.max_blurred) continue;
     std::vector<index_t> texels;
     for (index_t t = 0; t < index_t(d.mask.size()); ++t)
@@ -146,8 +150,7 @@ inline void repair_lightness(image_set& scans, const defocus_map& d, const std::
     const image<float> l = lightness_image(scans[o], &factors);
     for (index_t t = 0; t < l.texels(); ++t) {
       const unsigned m = d.mask[size_t(t)];
-      const int blurred = int((m & 1u) + ((m >> 1) & 1u) + ((m >> 2) & 1u) + ((m >> 3) & 1u));
-      if (((m >> o) & 1u) && blurred <= p.max_blurred) scans.lightness[o].planes()(t, 0) = l.planes()(t, 0);
+      if (((m >> o) & 1u) && detail::blurred_count(m) <= p.max_blurred) scans.lightness[o].planes()(t, 0) = l.planes()(t, 0);
     }
   }
 }

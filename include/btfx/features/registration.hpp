@@ -78,23 +78,6 @@ struct registration_result {
   resample_params resampling;                 ///< the low-pass applied before sampling
 };
 
-/// \brief `scan`, scan o of a set `register_scans` registered into `r`, turned into the sample frame and at the
-/// scans' resolution (any channels, e.g. its L* computed before downsampling), low-passed and resampled onto the
-/// registered grid exactly as the colour was.
-inline image<float> resample_registered(const image<float>& scan, size_t o, const registration_result& r) {
-  if (o > 3) detail::fail(errc::invalid_argument, "resample_registered: scan ", o, " of 4");
-  const double f = r.factor;
-  const Eigen::Vector2d c(0.5 * double(scan.width() - 1), 0.5 * double(scan.height() - 1));
-  const image<float> blurred = low_pass(scan, f, r.resampling);
-  image<float> out(r.width, r.height, scan.channels());
-  for (index_t y = 0; y < r.height; ++y)
-    for (index_t x = 0; x < r.width; ++x) {
-      const Eigen::Vector2d q = r.transforms[o].apply({(double(x + r.crop_x) + 0.5) * f - 0.5, (double(y + r.crop_y) + 0.5) * f - 0.5}, c);
-      for (index_t ch = 0; ch < out.channels(); ++ch) out(x, y, ch) = float(detail::bicubic(blurred, q.x(), q.y(), ch));
-    }
-  return out;
-}
-
 namespace detail {
 using feature_map = image<float>;  ///< registration features, one channel per cue
 
@@ -368,6 +351,23 @@ inline rigid_transform coarse_to_fine(const std::vector<image<float>>& l0, const
   return t;
 }
 }  // namespace detail
+
+/// \brief `scan`, scan o of a set `register_scans` registered into `r`, turned into the sample frame and at the
+/// scans' resolution (any channels, e.g. its L* computed before downsampling), low-passed and resampled onto the
+/// registered grid exactly as the colour was.
+inline image<float> resample_registered(const image<float>& scan, size_t o, const registration_result& r) {
+  if (o > 3) detail::fail(errc::invalid_argument, "resample_registered: scan ", o, " of 4");
+  const double f = r.factor;
+  const Eigen::Vector2d c = detail::centre_of(scan);
+  const image<float> blurred = low_pass(scan, f, r.resampling);
+  image<float> out(r.width, r.height, scan.channels());
+  for (index_t y = 0; y < r.height; ++y)
+    for (index_t x = 0; x < r.width; ++x) {
+      const Eigen::Vector2d q = r.transforms[o].apply({(double(x + r.crop_x) + 0.5) * f - 0.5, (double(y + r.crop_y) + 0.5) * f - 0.5}, c);
+      for (index_t ch = 0; ch < out.channels(); ++ch) out(x, y, ch) = float(detail::bicubic(blurred, q.x(), q.y(), ch));
+    }
+  return out;
+}
 
 /// \brief Estimates the rigid transform that maps `reference` pixels onto the same surface points of `moving`
 /// (both in the sample frame, lit from anywhere); `correlation` receives the NCC of the aligned features (of
