@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// \brief `btfx::error`: what went wrong, where, and what to do (STYLE rule 9).
+/// \brief `btfx::error`: what went wrong, where, and what to do.
 
 #include <btfx/core/config.hpp>
 
@@ -43,13 +43,17 @@ class error : public std::runtime_error {
   errc code_;
 };
 
-namespace detail {
+/// \brief Throws `btfx::error(code, message)`, the message the `parts` streamed one after another: the error
+/// helper for the library and for programs built on it (`btfx::fail(errc::invalid_argument, "--k must be ≥ 1, got ", k)`).
 template <class... Args>
 [[noreturn]] void fail(errc code, Args&&... parts) {
   std::ostringstream s;
   (s << ... << std::forward<Args>(parts));
   throw error(code, s.str());
 }
+
+namespace detail {
+using btfx::fail;  // the library's headers say detail::fail; the same function
 }  // namespace detail
 
 /// Outcome of a numerical routine that does not throw (Eigen's `ComputationInfo` idea).

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// \brief The one place that speaks nanoflann 1.4.3's (pre-1.5) API (STYLE rule 11).
+/// \brief The one place that speaks nanoflann 1.4.3's (pre-1.5) API: every other header speaks to it through here, so a nanoflann upgrade changes one file.
 
 #include <btfx/features/feature_params.hpp>
 
