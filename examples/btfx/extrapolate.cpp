@@ -232,8 +232,11 @@ int extrapolate(const std::vector<std::string>& argv) {
       const auto t1 = std::chrono::steady_clock::now();
       for (index_t c = 0; c < channels; ++c) {
         const auto& vs = sample.kind == "fmf" ? sample.tsvd.eigen_textures() : sample.dfmf.channel(c).eigen_textures();
+        if (whole) {  // gathered from the sample's rows straight into the file
+          whole->write_tile_rows(c, t.x, t.y, t.width, t.height, vs, m.index);
+          continue;
+        }
         const auto rows = btfx::copy_eigen_texture_rows<float>(vs, m);
-        if (whole) whole->write_tile(c, t.x, t.y, t.width, t.height, rows);
         if (piece) piece->write_tile(c, t.x, t.y, t.width, t.height, rows);
         if (!same_format)
           for (index_t j = 0; j < t.texels(); ++j) in_memory[size_t(c)].row(t.x + j % t.width + out_w * (t.y + j / t.width)) = rows.row(j);

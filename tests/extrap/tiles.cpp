@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <stdexcept>
 
 using btfx::index_t;
@@ -271,6 +272,57 @@ TEST_CASE("the progressive writer writes what write_fmf and write_dfmf write", "
     w.commit();
   }
   CHECK(bytes_of(out) == bytes_of(ref));
+}
+
+TEST_CASE("gathered tiles (write_tile_rows) write what write_fmf writes, at every precision", "[extrap][tiles][io]") {
+  const auto& g = shared_truth();
+  btfx::pixel_extrapolator<> ex;
+  const auto p = params(0, 8, 5);
+  const auto whole = ex.run(g.sample, g.scans, p);
+  const btfx::tile_grid grid(37, 37, 8, 5);
+  const auto wide = g.sample.with_storage<double>();  // the same values as double rows
+  for (int ss : {2, 4, 8}) {  // f16 and f64 from float rows are encoded, f32 from float and f64 from double gathered
+    btfx::fmf_write_options o;
+    o.scalar_size = ss;
+    const std::string ref = btfx_test::data_path("gather_ref.btf"), out = btfx_test::data_path("gather_prog.btf"),
+                      out_wide = btfx_test::data_path("gather_wide.btf");
+    btfx::write_fmf(whole.btf, ref, o);
+    {
+      btfx::progressive_btf_writer w(btfx::fmf_layout(g.sample, 37, 37, o, out), out);
+      btfx::progressive_btf_writer w_wide(btfx::fmf_layout(g.sample, 37, 37, o, out_wide), out_wide);
+      for (index_t i = grid.size() - 1; i >= 0; --i) {
+        const btfx::tile t = grid[i];
+        std::vector<index_t> index;
+        for (index_t j = 0; j < t.texels(); ++j)
+          index.push_back(whole.matches.index[size_t(t.x + j % t.width + 37 * (t.y + j / t.width))]);
+        w.write_tile_rows(0, t.x, t.y, t.width, t.height, g.sample.eigen_textures(), index);
+        w_wide.write_tile_rows(0, t.x, t.y, t.width, t.height, wide.eigen_textures(), index);
+      }
+      w.commit();
+      w_wide.commit();
+    }
+    CHECK(bytes_of(out) == bytes_of(ref));
+    CHECK(bytes_of(out_wide) == bytes_of(ref));
+  }
+  SECTION("a non-finite source row, a row out of range and a wrong row count are refused; no file is left") {
+    const std::string out = btfx_test::data_path("gather_bad.btf");
+    std::filesystem::remove(out);
+    btfx::tsvd_btf<float>::matrix vs = g.sample.eigen_textures();
+    vs(3, 1) = std::numeric_limits<float>::quiet_NaN();
+    {
+      btfx::progressive_btf_writer w(btfx::fmf_layout(g.sample, 2, 1, {}, out), out);
+      CHECK_THROWS_WITH(w.write_tile_rows(0, 0, 0, 2, 1, vs, {0, 3}), Catch::Contains("source row 3 is not finite"));
+      CHECK_THROWS_WITH(w.write_tile_rows(0, 0, 0, 2, 1, vs, {0, vs.rows()}), Catch::Contains("source row"));
+      CHECK_THROWS_WITH(w.write_tile_rows(0, 0, 0, 2, 1, vs, {0}), Catch::Contains("tile needs 2 rows"));
+      w.write_tile_rows(0, 0, 0, 2, 1, vs, {0, 1});
+      btfx::fmf_write_options o16;
+      o16.scalar_size = 2;
+      btfx::progressive_btf_writer w16(btfx::fmf_layout(g.sample, 2, 1, o16, out), out);
+      CHECK_THROWS_WITH(w16.write_tile_rows(0, 0, 0, 2, 1, vs, {3, 0}), Catch::Contains("not finite"));
+    }
+    CHECK_FALSE(std::filesystem::exists(out));
+    CHECK(btfx_test::temporaries("gather_bad").empty());
+  }
 }
 
 TEST_CASE("the progressive writer refuses gaps and overlaps and leaves no file", "[extrap][tiles][io]") {

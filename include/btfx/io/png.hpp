@@ -100,7 +100,7 @@ inline image<float> decode_png(const std::vector<unsigned char>& bytes, const st
 
 /// What the libpng callbacks share. Trivially destructible: libpng longjmps across the frames that hold it.
 struct png_sink {
-  std::ostream* out;
+  atomic_file* out;
   char message[256];
 };
 
@@ -112,8 +112,13 @@ inline void png_sink_error(png_structp png, png_const_charp message) {
 inline void png_sink_warning(png_structp, png_const_charp) {}
 inline void png_sink_write(png_structp png, png_bytep data, std::size_t n) {
   auto* sink = static_cast<png_sink*>(png_get_io_ptr(png));
-  sink->out->write(reinterpret_cast<const char*>(data), std::streamsize(n));
-  if (!*sink->out) png_error(png, "writing failed (disk full?)");
+  bool written = true;
+  try {  // never unwind through libpng's C frames, and longjmp only outside the handler
+    sink->out->write(data, n);
+  } catch (const error&) {
+    written = false;
+  }
+  if (!written) png_error(png, "writing failed (disk full?)");
 }
 inline void png_sink_flush(png_structp) {}
 
@@ -166,7 +171,7 @@ void write_png_encoded(const image<float>& img, const std::string& path, int bit
   static const int colour_types[] = {PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB,
                                      PNG_COLOR_TYPE_RGB_ALPHA};
   atomic_file file(path);
-  png_sink sink{&file.stream(), {}};
+  png_sink sink{&file, {}};
   if (!png_encode(sink, png_uint_32(img.width()), png_uint_32(img.height()), bit_depth,
                   colour_types[img.channels() - 1], srgb, rows.data()))
     fail(errc::io, "cannot write '", path, "': libpng: ", sink.message);

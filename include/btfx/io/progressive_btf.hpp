@@ -15,13 +15,16 @@
 
 #include <btfx/btf/dfmf_btf.hpp>
 #include <btfx/core/atomic_file.hpp>
+#include <btfx/core/finite.hpp>
 #include <btfx/io/dfmf.hpp>
 #include <btfx/io/fmf.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 BTFX_BEGIN_NAMESPACE
@@ -110,26 +113,56 @@ btf_file_layout dfmf_layout(const dfmf_btf<Real>& sample, index_t width, index_t
 }
 
 namespace detail {
-/// Rows of a tile as file scalars (checked finite and in range, as the whole-file writers check them).
-template <class Derived>
-std::vector<std::uint8_t> encode_tile_rows(const btf_file_layout& l, index_t block, index_t x, index_t y, index_t w,
-                                           index_t h, const Eigen::MatrixBase<Derived>& rows, const std::string& name) {
+/// Checks that tile (x, y, w, h) of `block` lies in the output; the block's row size.
+inline std::uint64_t tile_row_bytes(const btf_file_layout& l, index_t block, index_t x, index_t y, index_t w, index_t h,
+                                    const std::string& name) {
   if (block < 0 || block >= index_t(l.blocks.size()))
     fail(errc::invalid_argument, name, ": eigen-texture block ", block, " of ", l.blocks.size());
   if (w < 1 || h < 1 || x < 0 || y < 0 || x > l.width - w || y > l.height - h)
     fail(errc::invalid_argument, name, ": tile at (", x, ", ", y, ") of ", w, "x", h, " is not a part of the ",
          l.width, "x", l.height, " output");
-  const auto& b = l.blocks[size_t(block)];
-  if (rows.rows() != w * h || std::uint64_t(rows.cols()) * std::uint64_t(l.scalar_size) != b.row_bytes)
+  return l.blocks[size_t(block)].row_bytes;
+}
+inline void require_row_shape(const btf_file_layout& l, std::uint64_t row_bytes, index_t w, index_t h, index_t rows,
+                              index_t cols, const std::string& name) {
+  if (rows != w * h || std::uint64_t(cols) * std::uint64_t(l.scalar_size) != row_bytes)
     fail(errc::invalid_argument, name, ": a ", w, "x", h, " tile needs ", w * h, " rows of ",
-         b.row_bytes / std::uint64_t(l.scalar_size), " components, got ", rows.rows(), "x", rows.cols());
-  struct out_bytes {
-    std::vector<std::uint8_t> v;
-    void put(const std::uint8_t* p, std::size_t n) { v.insert(v.end(), p, p + n); }
-  } out;
-  out.v.reserve(std::size_t(rows.rows()) * std::size_t(b.row_bytes));
-  encode_rows(out, rows.derived(), l.scalar_size, "SxV", name);
-  return std::move(out.v);
+         row_bytes / std::uint64_t(l.scalar_size), " components, got ", rows, "x", cols);
+}
+/// True when `M`'s rows are the file's scalars byte for byte: contiguous rows of float (f32) or double
+/// (f64) on a little-endian host, the Bonn files' byte order.
+template <class M>
+constexpr bool rows_are_file_bytes(int scalar_size) {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  using S = typename M::Scalar;
+  return bool(M::IsRowMajor) && (M::Flags & Eigen::DirectAccessBit) &&
+         ((std::is_same_v<S, float> && scalar_size == 4) || (std::is_same_v<S, double> && scalar_size == 8));
+#else
+  (void)scalar_size;
+  return false;
+#endif
+}
+/// Writes encoded scalars one after another from `p` (into memory sized beforehand).
+struct byte_cursor {
+  std::uint8_t* p;
+  void put(const std::uint8_t* b, std::size_t n) { p = std::copy(b, b + n, p); }
+};
+/// Rows of a tile as file scalars into `out` (reused: no fresh pages per tile), checked finite and in
+/// range as the whole-file writers check them.
+template <class Derived>
+void encode_tile_rows(const btf_file_layout& l, index_t block, index_t x, index_t y, index_t w, index_t h,
+                      const Eigen::MatrixBase<Derived>& rows, const std::string& name, std::vector<std::uint8_t>& out) {
+  const std::uint64_t row_bytes = tile_row_bytes(l, block, x, y, w, h, name);
+  require_row_shape(l, row_bytes, w, h, rows.rows(), rows.cols(), name);
+  out.resize(std::size_t(rows.rows()) * std::size_t(row_bytes));
+  byte_cursor cursor{out.data()};
+  if constexpr (rows_are_file_bytes<Derived>(4) || rows_are_file_bytes<Derived>(8)) {
+    if (rows_are_file_bytes<Derived>(l.scalar_size) && rows.derived().outerStride() == rows.cols() && all_finite(rows)) {
+      std::memcpy(out.data(), rows.derived().data(), out.size());
+      return;
+    }
+  }
+  encode_rows(cursor, rows.derived(), l.scalar_size, "SxV", name);  // also names a value it cannot write
 }
 
 /// One bit per texel and block: refuses a texel written twice, and says which is missing.
@@ -159,17 +192,16 @@ class coverage {
   std::vector<std::vector<bool>> done_;
 };
 
-inline void seek_write(atomic_file& f, std::uint64_t at, const std::uint8_t* p, std::size_t n) {
-  f.stream().seekp(std::streamoff(at));
-  f.write(p, n);
-}
 /// The rows of a tile from its encoded bytes to their places in block `b`, one image row at a time.
 inline void place_rows(atomic_file& f, const btf_file_layout& l, const btf_file_layout::block& b, index_t x, index_t y,
                        index_t w, index_t h, const std::uint8_t* bytes) {
   const std::size_t line = std::size_t(w) * std::size_t(b.row_bytes);
   for (index_t r = 0; r < h; ++r)
-    seek_write(f, b.offset + (std::uint64_t(x) + std::uint64_t(l.width) * std::uint64_t(y + r)) * b.row_bytes,
+    f.write_at(b.offset + (std::uint64_t(x) + std::uint64_t(l.width) * std::uint64_t(y + r)) * b.row_bytes,
                bytes + std::size_t(r) * line, line);
+}
+inline void write_frame(atomic_file& f, const btf_file_layout& l) {
+  for (const auto& s : l.frame) f.write_at(s.offset, s.bytes.data(), s.bytes.size());
 }
 }  // namespace detail
 
@@ -181,7 +213,7 @@ class progressive_btf_writer {
   progressive_btf_writer(btf_file_layout layout, const std::string& path)
       : layout_(std::move(layout)), file_(path),
         done_(layout_.width, layout_.height, layout_.blocks.size()) {
-    for (const auto& s : layout_.frame) detail::seek_write(file_, s.offset, s.bytes.data(), s.bytes.size());
+    detail::write_frame(file_, layout_);
   }
   const btf_file_layout& layout() const noexcept { return layout_; }
 
@@ -189,9 +221,45 @@ class progressive_btf_writer {
   /// w·h × K_c, raster order in the tile.
   template <class Derived>
   void write_tile(index_t block, index_t x, index_t y, index_t w, index_t h, const Eigen::MatrixBase<Derived>& rows) {
-    const std::vector<std::uint8_t> bytes = detail::encode_tile_rows(layout_, block, x, y, w, h, rows, file_.path());
+    detail::encode_tile_rows(layout_, block, x, y, w, h, rows, file_.path(), bytes_);
     done_.mark(block, x, y, w, h, file_.path());
-    detail::place_rows(file_, layout_, layout_.blocks[size_t(block)], x, y, w, h, bytes.data());
+    detail::place_rows(file_, layout_, layout_.blocks[size_t(block)], x, y, w, h, bytes_.data());
+  }
+  /// \brief Tile (x, y, w, h) of block `block` whose texel j (raster order in the tile) is row `index[j]` of
+  /// `source` — the extrapolation's copy of eigen-texture rows (Eq. 6), written without a copy of the tile:
+  /// where `source`'s rows are the file's scalars (f32 from float, f64 from double) the kernel gathers them
+  /// straight from `source` (each source row is checked finite once); otherwise they are encoded through
+  /// one reused buffer. The bytes are those of `write_tile` with the gathered rows.
+  template <class Derived>
+  void write_tile_rows(index_t block, index_t x, index_t y, index_t w, index_t h, const Eigen::MatrixBase<Derived>& source,
+                       const std::vector<index_t>& index) {
+    const std::uint64_t row_bytes = detail::tile_row_bytes(layout_, block, x, y, w, h, file_.path());
+    detail::require_row_shape(layout_, row_bytes, w, h, index_t(index.size()), source.cols(), file_.path());
+    for (index_t j : index)
+      if (j < 0 || j >= source.rows())
+        detail::fail(errc::invalid_argument, file_.path(), ": source row ", j, " of ", source.rows());
+    if constexpr (detail::rows_are_file_bytes<Derived>(4) || detail::rows_are_file_bytes<Derived>(8)) {
+      if (detail::rows_are_file_bytes<Derived>(layout_.scalar_size) && source.derived().outerStride() == source.cols()) {
+        check_source_rows(block, source, index);
+        done_.mark(block, x, y, w, h, file_.path());
+        gather_.resize(std::size_t(w));
+        const auto* base = reinterpret_cast<const std::uint8_t*>(source.derived().data());
+        const auto& b = layout_.blocks[size_t(block)];
+        for (index_t r = 0; r < h; ++r) {
+          for (index_t c = 0; c < w; ++c)
+            gather_[size_t(c)] = {const_cast<std::uint8_t*>(base + std::size_t(index[size_t(c + w * r)]) * row_bytes),
+                                  std::size_t(row_bytes)};
+          file_.write_gather_at(b.offset + (std::uint64_t(x) + std::uint64_t(layout_.width) * std::uint64_t(y + r)) * row_bytes,
+                                gather_.data(), gather_.size());
+        }
+        return;
+      }
+    }
+    bytes_.resize(index.size() * std::size_t(row_bytes));
+    detail::byte_cursor cursor{bytes_.data()};
+    for (index_t j : index) detail::encode_rows(cursor, source.row(j), layout_.scalar_size, "SxV", file_.path());
+    done_.mark(block, x, y, w, h, file_.path());
+    detail::place_rows(file_, layout_, layout_.blocks[size_t(block)], x, y, w, h, bytes_.data());
   }
   /// Renames the finished file onto its name. \throws btfx::error errc::invalid_input when a texel is missing.
   void commit() {
@@ -200,9 +268,33 @@ class progressive_btf_writer {
   }
 
  private:
+  /// Screens the rows of `source` that a gather uses, each once per block and source matrix.
+  template <class Derived>
+  void check_source_rows(index_t block, const Eigen::MatrixBase<Derived>& source, const std::vector<index_t>& index) {
+    checked& k = checked_.at(size_t(block));
+    const void* id = source.derived().data();
+    if (k.source != id || k.rows != source.rows() || k.cols != source.cols())
+      k = checked{id, source.rows(), source.cols(), std::vector<bool>(size_t(source.rows()))};
+    for (index_t j : index) {
+      if (k.done[size_t(j)]) continue;
+      if (!detail::all_finite(source.row(j)))
+        detail::fail(errc::invalid_input, file_.path(), ": cannot write field 'SxV': source row ", j,
+                     " is not finite (NaN or ±inf)");
+      k.done[size_t(j)] = true;
+    }
+  }
+  struct checked {
+    const void* source = nullptr;
+    index_t rows = 0, cols = 0;
+    std::vector<bool> done;
+  };
+
   btf_file_layout layout_;
   atomic_file file_;
   detail::coverage done_;
+  std::vector<std::uint8_t> bytes_;                   ///< one tile's encoded rows, reused
+  std::vector<::iovec> gather_;                       ///< one image row of a tile, as pieces of the source
+  std::vector<checked> checked_ = std::vector<checked>(layout_.blocks.size());
 };
 
 namespace detail {
@@ -250,11 +342,11 @@ class btf_part_writer {
   /// As `progressive_btf_writer::write_tile`.
   template <class Derived>
   void write_tile(index_t block, index_t x, index_t y, index_t w, index_t h, const Eigen::MatrixBase<Derived>& rows) {
-    const std::vector<std::uint8_t> bytes = detail::encode_tile_rows(layout_, block, x, y, w, h, rows, file_.path());
+    detail::encode_tile_rows(layout_, block, x, y, w, h, rows, file_.path(), bytes_);
     std::vector<std::uint8_t> r;
     for (index_t v : {block, x, y, w, h}) detail::put_u64(r, std::uint64_t(v));
     file_.write(r.data(), r.size());
-    file_.write(bytes.data(), bytes.size());
+    file_.write(bytes_.data(), bytes_.size());
     ++records_;
   }
   void commit() {
@@ -269,6 +361,7 @@ class btf_part_writer {
   btf_file_layout layout_;
   atomic_file file_;
   std::uint64_t records_ = 0;
+  std::vector<std::uint8_t> bytes_;  ///< one tile's encoded rows, reused
 };
 
 namespace detail {
@@ -391,7 +484,7 @@ inline void merge_btf_parts(const std::vector<std::string>& paths, const std::st
     for (const auto& r : p.records) done.mark(r.block, r.x, r.y, r.w, r.h, "merge: '" + p.path + "'");
   done.require_complete("merge", " by any part");
   atomic_file file(out);
-  for (const auto& s : l.frame) detail::seek_write(file, s.offset, s.bytes.data(), s.bytes.size());
+  detail::write_frame(file, l);
   for (const auto& p : parts)
     for (const auto& r : p.records) detail::place_rows(file, l, l.blocks[size_t(r.block)], r.x, r.y, r.w, r.h, r.rows);
   file.commit();
