@@ -15,7 +15,7 @@ endif()
 set(BTFX_EXAMPLES extrapolate_minimal custom_scan_device custom_feature custom_search renderer_integration simulate_scene)
 foreach(_example ${BTFX_EXAMPLES})
   add_executable(example_${_example} ${_example}/main.cpp)
-  target_link_libraries(example_${_example} PRIVATE btfx::btfx btfx_warnings)
+  target_link_libraries(example_${_example} PRIVATE btfx::btfx btfx_warnings btfx_native)
 endforeach()
 # Only these read or write image files.
 target_link_libraries(example_extrapolate_minimal PRIVATE btfx::image_io)
