@@ -15,6 +15,7 @@ option(BTFX_BUILD_EXAMPLES "Build the examples and the btfx program" ${BTFX_TOP_
 option(BTFX_BUILD_BENCHMARKS "Build the Catch2 benchmarks" ${BTFX_TOP_LEVEL})
 option(BTFX_NATIVE "Build examples and benchmarks for the local CPU (-march=native)" OFF)
 option(BTFX_WERROR "Treat warnings in btfx's own targets as errors (CI)" OFF)
+option(BTFX_HEADER_CHECK "Target btfx_header_check: every public header compiled alone in its own TU (CI)" OFF)
 # Our tests, the btfx program and the benchmarks compile in batches of sources (CMake unity build): most of a
 # TU's time is instantiating the same library templates, so batching halves the build. Turn it off for quick
 # edit-compile cycles on one file. It never affects the library targets a consumer links.
@@ -109,6 +110,15 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/btfxConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/btfxConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_DATADIR}/btfx/cmake)
 
+if(BTFX_HEADER_CHECK)
+  include(cmake/header_check.cmake)
+endif()
+# scripts/check-layering as a target too (it is also the ctest layering.module_graph).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_custom_target(check_layering COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-layering
+                    ${PROJECT_SOURCE_DIR} VERBATIM)
+endif()
 if(BTFX_BUILD_EXAMPLES AND BTFX_HAVE_IMAGE_IO)
   add_subdirectory(examples)
 endif()

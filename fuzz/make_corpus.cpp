@@ -1,10 +1,10 @@
 // Writes the fuzz seed corpus with btfx's own writers: small valid files of every format and variant.
 // Usage: make_corpus <fuzz/corpus>   (the output is committed; re-run only when the formats change)
 #include <btfx/btf/dfmf_btf.hpp>
+#include <btfx/core/json_writer.hpp>
 #include <btfx/io/dfmf.hpp>
 #include <btfx/io/fmf.hpp>
 #include <btfx/io/image_file.hpp>
-#include <btfx/io/report.hpp>
 
 #include <stb/stb_image_write.h>
 

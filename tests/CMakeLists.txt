@@ -77,6 +77,13 @@ add_test(NAME consumer.find_package
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_work -DCONSUMER=${CMAKE_CURRENT_SOURCE_DIR}/consumer
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 
+# The module graph of include/btfx (docs/architecture.md#module-graph): a forbidden include or a cycle fails.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME layering.module_graph
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-layering ${PROJECT_SOURCE_DIR})
+endif()
+
 # Concept checks give the documented static_assert message (compile-fail cases in tests/compile_fail/).
 get_target_property(_btfx_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 get_target_property(_btfx_nanoflann_inc nanoflann::nanoflann INTERFACE_INCLUDE_DIRECTORIES)

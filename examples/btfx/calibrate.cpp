@@ -3,7 +3,7 @@
 #include "calibration_file.hpp"
 #include "cli.hpp"
 
-#include <btfx/sim/colour_checker.hpp>
+#include <btfx/device/simulated_colour_checker.hpp>
 
 #include <cstdio>
 

@@ -1,9 +1,9 @@
 // calib.json: the colour correction `btfx calibrate` writes and `btfx extrapolate --calibration` reads.
 #pragma once
 
+#include <btfx/core/json_writer.hpp>
 #include <btfx/features/colour_calibration.hpp>
 #include <btfx/io/json_reader.hpp>
-#include <btfx/io/report.hpp>
 
 #include <string>
 #include <vector>

@@ -2,9 +2,9 @@
 #pragma once
 
 #include <btfx/btfx.hpp>
+#include <btfx/core/json_writer.hpp>
 #include <btfx/io/fmf.hpp>
 #include <btfx/io/image_io.hpp>
-#include <btfx/io/report.hpp>
 
 #include <functional>
 #include <map>

@@ -1,7 +1,7 @@
 // Fuzz target: the JSON reader. A parsed document, written back with json_writer, must parse to the same
 // structure (kinds, sizes, keys in order, strings and booleans equal, numbers to json_writer's 9 digits).
+#include <btfx/core/json_writer.hpp>
 #include <btfx/io/json_reader.hpp>
-#include <btfx/io/report.hpp>
 
 #include "fuzz_support.hpp"
 

@@ -7,4 +7,5 @@
 #include <btfx/device/four_orientation_scan.hpp>
 #include <btfx/device/scan_device.hpp>
 #include <btfx/device/scanner_effects.hpp>
+#include <btfx/device/simulated_colour_checker.hpp>
 #include <btfx/device/simulated_scanner.hpp>

@@ -3,6 +3,7 @@
 /// \brief Module header `btfx/extrap`: search policies and extrapolators.
 #include <btfx/extrap/brute_force_search.hpp>
 #include <btfx/extrap/default_search.hpp>
+#include <btfx/extrap/defocus_repair.hpp>
 #include <btfx/extrap/global_statistics.hpp>
 #include <btfx/extrap/kd_search.hpp>
 #include <btfx/extrap/naive_search.hpp>

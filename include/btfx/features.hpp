@@ -4,13 +4,11 @@
 #include <btfx/features/colour.hpp>
 #include <btfx/features/colour_calibration.hpp>
 #include <btfx/features/colour_checker_chart.hpp>
-#include <btfx/features/defocus_repair.hpp>
+#include <btfx/features/feature_figures.hpp>
 #include <btfx/features/feature_params.hpp>
-#include <btfx/features/fine_lightness.hpp>
 #include <btfx/features/features.hpp>
+#include <btfx/features/fine_lightness.hpp>
 #include <btfx/features/histogram_alignment.hpp>
-#include <btfx/features/image_set.hpp>
 #include <btfx/features/principal_components.hpp>
 #include <btfx/features/registration.hpp>
-#include <btfx/features/resample.hpp>
 #include <btfx/features/surface_descriptor.hpp>

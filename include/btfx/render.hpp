@@ -3,7 +3,6 @@
 /// \brief Module header `btfx/render`: pictures of a BTF — texture views, a small ray-casting renderer (cameras,
 /// shapes, lights, tone mapping), per-texel error and heat maps, and SSIM of renderings.
 #include <btfx/render/camera.hpp>
-#include <btfx/render/feature_figures.hpp>
 #include <btfx/render/heat_map.hpp>
 #include <btfx/render/light.hpp>
 #include <btfx/render/perceptual_error.hpp>

@@ -3,7 +3,6 @@
 /// \brief Module header `btfx/sim`: procedural material scenes, shading effects and the dome simulator.
 #include <btfx/sim/catalogue.hpp>
 #include <btfx/sim/cobblestones.hpp>
-#include <btfx/sim/colour_checker.hpp>
 #include <btfx/sim/dome_simulator.hpp>
 #include <btfx/sim/embossed_wallpaper.hpp>
 #include <btfx/sim/finished_wood.hpp>

@@ -1,5 +1,6 @@
 # Compiles each case (it must fail) and checks that the compiler output contains the concept check's
-# message, so a user who gets a policy wrong reads what to write, not a template backtrace.
+# message, so a user who gets a policy wrong reads what to write, not a template backtrace (search_temporary:
+# the deleted `build(const constraint_matrix&&)` a temporary would pick).
 # -DCXX=compiler -DFLAGS="include flags" -DDIR=this folder
 separate_arguments(flags UNIX_COMMAND "${FLAGS}")
 set(cases
@@ -7,7 +8,8 @@ set(cases
   "feature_extractor.cpp|is not a FeatureExtractor: it needs static name(), weight(const feature_params&), dimensions("
   "column_source.cpp|the type is not a ColumnSource: it needs `index_t rows() const`"
   "scene.cpp|not a Scene: it needs `surface_point at(double x, double y) const`"
-  "scan_device.cpp|btfx: not a ScanDevice: it needs the member `std::string name() const` (docs/concepts.md#scandevice)")
+  "scan_device.cpp|btfx: not a ScanDevice: it needs the member `std::string name() const` (docs/concepts.md#scandevice)"
+  "search_temporary.cpp|constraint_matrix&&)")
 foreach(c ${cases})
   string(FIND "${c}" "|" bar)
   string(SUBSTRING "${c}" 0 ${bar} file)

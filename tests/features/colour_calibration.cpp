@@ -1,6 +1,6 @@
 // Colour calibration (Sec. 3.2.1, Table 1): the fit recovers the simulated scanner's o, m, γ from a chart scan.
+#include <btfx/device/simulated_colour_checker.hpp>
 #include <btfx/features/colour_calibration.hpp>
-#include <btfx/sim/colour_checker.hpp>
 
 #include <catch2/catch.hpp>
 

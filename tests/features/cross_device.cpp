@@ -1,10 +1,10 @@
 // End to end across devices (Sec. 4.2): raw scans with gamma, noise, falloff, misplacement and defocus →
 // calibrate (ColorChecker) → register → repair the out-of-focus spot → extrapolate, against the ground-truth
 // setting (scans taken straight from the BTF) and random assignment, on the same texels. Both simulated devices
-// integrate the surface over the footprint of features/resample.hpp (sim/footprint.hpp): the dome at 4× per
+// integrate the surface over the footprint of core/resample.hpp (sim/footprint.hpp): the dome at 4× per
 // texel, the scanner at 1200 dpi, so a texel and a resampled scan pixel see the same surface.
 #include <btfx/btfx.hpp>
-#include <btfx/features/defocus_repair.hpp>
+#include <btfx/extrap/defocus_repair.hpp>
 
 #include <catch2/catch.hpp>
 

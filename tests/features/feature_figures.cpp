@@ -1,5 +1,5 @@
 // Fig. 2 / Fig. 3-style pictures: sizes, bars where the values are, descriptors as grey.
-#include <btfx/render/feature_figures.hpp>
+#include <btfx/features/feature_figures.hpp>
 
 #include <catch2/catch.hpp>
 

@@ -1,5 +1,5 @@
+#include <btfx/core/json_writer.hpp>
 #include <btfx/io/json_reader.hpp>
-#include <btfx/io/report.hpp>
 
 #include "../test_support.hpp"
 

@@ -1,7 +1,7 @@
 // The sensor footprint of the simulated devices (sim/footprint.hpp): supersampled measurement, identical
 // cut-outs, constants kept, and the scanner's footprint equal to resampling a finer scan.
+#include <btfx/core/resample.hpp>
 #include <btfx/device/simulated_scanner.hpp>
-#include <btfx/features/resample.hpp>
 #include <btfx/sim/footprint.hpp>
 #include <btfx/sim/ground_truth.hpp>
 #include <btfx/sim/leather.hpp>

@@ -2,9 +2,10 @@
 /// \file
 /// \brief Topview images I^B of a BTF (Sec. 3.2.2): topmost view, light ring nearest θ_i = 22° at φ_i = 0, 90, 180, 270°.
 
-#include <btfx/core/finite.hpp>
 #include <btfx/btf/tsvd_btf.hpp>
+#include <btfx/core/finite.hpp>
 #include <btfx/core/image.hpp>
+#include <btfx/core/scan_frame.hpp>
 
 #include <array>
 #include <limits>
@@ -19,9 +20,6 @@ struct topview_selection {
   std::array<index_t, 4> lights{};   ///< lights at φ_i = 0°, 90°, 180°, 270°
   double light_theta = 0;            ///< θ_i of that ring, radians
 };
-
-/// The four scan orientations, in the order used everywhere in btfx.
-inline constexpr std::array<double, 4> scan_orientations_deg{0.0, 90.0, 180.0, 270.0};
 
 /// \brief Finds the topview directions in any sampling: the ring of measured lights whose θ is nearest
 /// `theta_deg` among the rings that contain all four azimuths (φ may be stored as −180° and −90°).

@@ -6,8 +6,8 @@
 /// simulated scanner turns its virtual sample). See docs/concepts.md#scandevice.
 
 #include <btfx/btf/topview.hpp>
+#include <btfx/core/image_set.hpp>
 #include <btfx/device/scan_device.hpp>
-#include <btfx/features/image_set.hpp>
 
 #include <array>
 #include <string>

@@ -7,12 +7,12 @@
 #define BTFX_SANE_SCANNER_INCLUDED 1
 
 #include <btfx/core/image.hpp>
+#include <btfx/core/json_writer.hpp>
 #include <btfx/device/detail/sane_frame.hpp>
 #include <btfx/device/detail/sane_library.hpp>
 #include <btfx/device/detail/sane_option.hpp>
 #include <btfx/device/detail/sane_status.hpp>
 #include <btfx/device/scan_device.hpp>
-#include <btfx/io/report.hpp>
 
 #include <sane/sane.h>
 #include <sane/saneopts.h>

@@ -8,10 +8,10 @@
 /// the scanner applies the stages in the order of `scanner_stage` and, within a stage, in the order listed.
 
 #include <btfx/core/colour.hpp>
+#include <btfx/core/detail/separable_filter.hpp>
 #include <btfx/core/error.hpp>
 #include <btfx/core/image.hpp>
 #include <btfx/core/random.hpp>
-#include <btfx/sim/detail/separable_filter.hpp>
 
 #include <algorithm>
 #include <array>
@@ -131,8 +131,8 @@ struct defocus {
     double sigma_mm = 0.12;
   };
   static void apply(const params& p, const glass_frame& g, image<float>& img) {
-    sim::detail::planar_map blurred = img.planes();
-    sim::detail::separable_filter(blurred, img.width(), img.height(), sim::detail::gaussian_taps(p.sigma_mm / g.pitch_mm));
+    detail::planar_map blurred = img.planes();
+    detail::separable_filter(blurred, img.width(), img.height(), detail::gaussian_taps(p.sigma_mm / g.pitch_mm));
     for (index_t y = 0; y < img.height(); ++y)
       for (index_t x = 0; x < img.width(); ++x) {
         const double r = std::hypot(g.x0_mm + (double(x) + 0.5) * g.pitch_mm - p.centre_x_mm,

@@ -13,9 +13,10 @@
 #include <btfx/core/error.hpp>
 #include <btfx/core/image.hpp>
 #include <btfx/core/random.hpp>
+#include <btfx/core/resample.hpp>
+#include <btfx/core/scan_frame.hpp>
 #include <btfx/device/scan_device.hpp>
 #include <btfx/device/scanner_effects.hpp>
-#include <btfx/features/resample.hpp>
 #include <btfx/sim/dome_simulator.hpp>
 #include <btfx/sim/footprint.hpp>
 #include <btfx/sim/surface_map.hpp>
@@ -85,30 +86,6 @@ inline void exact_cos_sin(double deg, double& c, double& s) noexcept {
   }
 }
 }  // namespace detail
-
-/// The lamp's azimuth on the glass, in the frame of docs/conventions.md (light from the top of the image).
-inline constexpr double scanner_lamp_phi_deg = 90.0;
-
-/// \brief Rotates a scan taken at orientation α (degrees, a multiple of 90) from the glass into the sample's
-/// frame, losslessly: afterwards the scan is lit from φ = α.
-inline image<float> to_sample_frame(const image<float>& scan, double orientation_deg) {
-  const double q = (orientation_deg - scanner_lamp_phi_deg) / 90.0;  // counter-clockwise quarter turns
-  if (!std::isfinite(q) || q != std::round(q))
-    btfx::detail::fail(errc::invalid_argument, "to_sample_frame: orientation ", orientation_deg, "° is not a multiple of 90°");
-  const long long k = ((std::llround(q) % 4) + 4) % 4;
-  const index_t w = scan.width(), h = scan.height();
-  image<float> out(k % 2 ? h : w, k % 2 ? w : h, scan.channels());
-  for (index_t y = 0; y < h; ++y)
-    for (index_t x = 0; x < w; ++x) {
-      // Counter-clockwise (y up) by k quarter turns, in (column, row): (c, r) → (r, w−1−c) for one turn.
-      index_t ox = x, oy = y;
-      if (k == 1) ox = y, oy = w - 1 - x;
-      if (k == 2) ox = w - 1 - x, oy = h - 1 - y;
-      if (k == 3) ox = h - 1 - y, oy = x;
-      for (index_t c = 0; c < scan.channels(); ++c) out(ox, oy, c) = scan(x, y, c);
-    }
-  return out;
-}
 
 /// \brief A virtual flatbed scanner with the scanner effects `Effects...` (from scanner_effects.hpp); the
 /// rendering effects are those `Scene` declares (`Scene::effects`). An effect not listed is not compiled in

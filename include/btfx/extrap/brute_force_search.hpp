@@ -28,6 +28,8 @@ class brute_force_search {
   /// \param query_block queries per GEMM block; \param data_block sample texels per GEMM block
   brute_force_search(index_t query_block, index_t data_block) : query_block_(query_block), data_block_(data_block) {}
 
+  /// The index refers to `data` (see SearchPolicy in search.hpp): a temporary would leave it dangling.
+  void build(const constraint_matrix&&) = delete;
   void build(const constraint_matrix& data) {
     detail::check_data(data, "brute_force_search");
     data_ = &data;

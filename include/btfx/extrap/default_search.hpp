@@ -16,6 +16,8 @@ class default_search {
   /// Principal components of the certified screen: the measured optimum at R = 1 and R = 2.
   static constexpr index_t pca_components = 24;
 
+  /// The index refers to `data` (see SearchPolicy in search.hpp): a temporary would leave it dangling.
+  void build(const constraint_matrix&&) = delete;
   void build(const constraint_matrix& data) {
     use_kd_ = data.cols() <= kd_max_dimensions;
     if (use_kd_) {

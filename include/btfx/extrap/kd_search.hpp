@@ -21,8 +21,8 @@ BTFX_BEGIN_NAMESPACE
 /// of its principal axes (`principal_components`, double covariance). A rotation keeps every distance, but
 /// a tree's cells are axis-aligned: constraint vectors are strongly correlated (at R = 0 the twelve colour
 /// values of simulated leather have three large variances and nine below 1 % of them), and cells aligned with
-/// the data's own axes hold no empty corners, so fewer are visited (stock nanoflann, 262 144 queries against
-/// 16 384 vectors: 201 → 105 ms).
+/// the data's own axes hold no empty corners, so fewer are visited (about half the time of stock nanoflann at
+/// R = 0: docs/performance.md, "Eq. 6 search").
 ///
 /// nanoflann's float distances and its strict `dist < worst` leaf test would decide ties and near-ties by
 /// tree order. So the result set keeps every candidate within a small relative slack of the best float
@@ -42,6 +42,8 @@ class kd_search {
   kd_search() = default;
   explicit kd_search(std::size_t leaf_size) : leaf_size_(leaf_size) {}
 
+  /// The index refers to `data` (see SearchPolicy in search.hpp): a temporary would leave it dangling.
+  void build(const constraint_matrix&&) = delete;
   void build(const constraint_matrix& data) {
     detail::check_data(data, "kd_search");
     data_ = &data;

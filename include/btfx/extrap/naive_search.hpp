@@ -12,6 +12,8 @@ BTFX_BEGIN_NAMESPACE
 /// \brief O(#sample · #queries · d) exact search; ties go to the lower index. For tests and small jobs.
 class naive_search {
  public:
+  /// The index refers to `data` (see SearchPolicy in search.hpp): a temporary would leave it dangling.
+  void build(const constraint_matrix&&) = delete;
   void build(const constraint_matrix& data) { data_ = &data; }
   void query(const constraint_matrix& q, const search_params& p, match_result& out) const {
     if (!data_) detail::fail(errc::invalid_argument, "naive_search: query() before build()");

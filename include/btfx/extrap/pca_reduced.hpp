@@ -36,6 +36,8 @@ class pca_reduced {
   pca_reduced() = default;
   explicit pca_reduced(pca_reduction_params p, Search inner = {}) : p_(p), inner_(std::move(inner)) {}
 
+  /// The index refers to `data` (see SearchPolicy in search.hpp): a temporary would leave it dangling.
+  void build(const constraint_matrix&&) = delete;
   void build(const constraint_matrix& data) {
     if (p_.components < 0 || !(p_.variance > 0 && p_.variance <= 1))
       detail::fail(errc::invalid_argument, "pca_reduced: components = ", p_.components, " must be ≥ 0 and variance = ", p_.variance,

@@ -43,6 +43,8 @@ class pca_search {
   pca_search() = default;
   explicit pca_search(pca_params p) : params_(p) {}
 
+  /// The index refers to `data` (see SearchPolicy in search.hpp): a temporary would leave it dangling.
+  void build(const constraint_matrix&&) = delete;
   void build(const constraint_matrix& data) {
     detail::check_data(data, "pca_search");
     if (params_.components < 1 || params_.candidates < 1 || params_.query_block < 1 || params_.sample_block < 1)
@@ -218,8 +220,8 @@ class pca_search {
   }
 
   /// Whether any of v[0 … l) is below t, l ≤ N. With AVX2 or wider, a branch-free compare-and-or loop the
-  /// compiler vectorises is the fastest test (R = 2, 16 / 16: 3.1 → 2.9 s); with SSE2 only, the vectorised
-  /// minimum is (the loop was 4 % slower there).
+  /// compiler vectorises is the fastest test; with SSE2 only, the vectorised minimum is (docs/performance.md,
+  /// "Eq. 6 search", has the timings).
   template <index_t N>
   static bool any_below(const float* v, index_t l, float t) noexcept {
 #ifdef __AVX2__
@@ -276,8 +278,8 @@ class pca_search {
     return sum;
   }
 
-  /// Screen values per first test, then per second test within a chunk that passed (32 / 8 measured
-  /// best of 16…256 / 8…32 on the R = 2 workload).
+  /// Screen values per first test, then per second test within a chunk that passed (the best of 16…256 / 8…32
+  /// on the R = 2 workload: docs/performance.md, "Eq. 6 search").
   static constexpr index_t chunk = 32, group = 8;
   static constexpr double near_tie = 1e-9;
 

@@ -15,6 +15,8 @@ class random_search {
  public:
   random_search() = default;
   explicit random_search(std::uint64_t seed) : seed_(seed) {}
+  /// The index refers to `data` (see SearchPolicy in search.hpp): a temporary would leave it dangling.
+  void build(const constraint_matrix&&) = delete;
   void build(const constraint_matrix& data) { data_ = &data; }
   void query(const constraint_matrix& q, const search_params& p, match_result& out) const {
     detail::check_queries(*data_, q, "random_search");

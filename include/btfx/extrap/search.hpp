@@ -31,7 +31,9 @@ struct match_result {
 };
 
 /// \brief Requirements of a SearchPolicy `S` (docs/concepts.md#searchpolicy):
-/// - `void S::build(const constraint_matrix& data)` — index the sample's constraint vectors (kept by reference);
+/// - `void S::build(const constraint_matrix& data)` — index the sample's constraint vectors. A policy that keeps
+///   `data` by reference (all of btfx's) also declares `void build(const constraint_matrix&&) = delete;`, so
+///   building on a temporary does not compile; `data` must outlive the index (pixel_extrapolator shares it);
 /// - `void S::query(const constraint_matrix& queries, const search_params&, match_result& out) const` —
 ///   thread-safe; exact policies return the lowest index among equally near points.
 template <class S, class = void>

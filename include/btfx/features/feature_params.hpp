@@ -2,7 +2,7 @@
 /// \file
 /// \brief `feature_params` (weights of Eq. 5, radius R) and the FeatureExtractor concept.
 
-#include <btfx/features/image_set.hpp>
+#include <btfx/core/image_set.hpp>
 
 #include <Eigen/Core>
 

@@ -10,10 +10,10 @@
 /// fine L̃ is taken of the histogram-aligned scans (f_c of Eq. 2, which the caller measures on the texel
 /// images), so `surface_descriptor` sees it as it would see the L* of the aligned images.
 
-#include <btfx/device/simulated_scanner.hpp>
-#include <btfx/features/image_set.hpp>
+#include <btfx/core/image_set.hpp>
+#include <btfx/core/resample.hpp>
+#include <btfx/core/scan_frame.hpp>
 #include <btfx/features/registration.hpp>
-#include <btfx/features/resample.hpp>
 #include <btfx/features/surface_descriptor.hpp>
 
 #include <array>

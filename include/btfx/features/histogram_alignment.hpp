@@ -3,7 +3,7 @@
 /// \brief Histogram alignment (Eq. 1–2): scale each scan channel so its mean over all four scans equals
 /// the mean of the BTF's topview images, I^S = f_c · I^{S_cc} with f_c = μ(I^B, c) / μ(I^{S_cc}, c).
 
-#include <btfx/features/image_set.hpp>
+#include <btfx/core/image_set.hpp>
 
 #include <cmath>
 #include <limits>

@@ -17,10 +17,10 @@
 /// are blurred as a normalised convolution with that weight (docs/calibration.md#registration).
 
 #include <btfx/core/finite.hpp>
+#include <btfx/core/image_set.hpp>
 #include <btfx/core/parallel.hpp>
-#include <btfx/device/simulated_scanner.hpp>
-#include <btfx/features/image_set.hpp>
-#include <btfx/features/resample.hpp>
+#include <btfx/core/resample.hpp>
+#include <btfx/core/scan_frame.hpp>
 
 #include <Eigen/Dense>
 
@@ -104,7 +104,7 @@ inline feature_map registration_feature(const image<float>& img, double sigma, c
     f.planes()(t, 1) = float(wt * bb / n);
     if (weight) f.planes()(t, 2) = float(wt);
   }
-  sim::detail::separable_filter(f.planes(), w, h, sim::detail::gaussian_taps(sigma));
+  detail::separable_filter(f.planes(), w, h, detail::gaussian_taps(sigma));
   if (weight) {
     // Where no weight reaches, the feature is 0 (the mean after standardisation) rather than 0 / 0.
     const double floor_w = std::max(1e-30, 1e-3 * f.plane(2).template cast<double>().mean());

@@ -5,9 +5,9 @@
 
 #include <btfx/btf/column_source.hpp>
 #include <btfx/core/angular_sampling.hpp>
+#include <btfx/core/detail/separable_filter.hpp>
 #include <btfx/core/image.hpp>
 #include <btfx/core/parallel.hpp>
-#include <btfx/sim/detail/separable_filter.hpp>
 #include <btfx/sim/shading.hpp>
 #include <btfx/sim/surface_map.hpp>
 
@@ -24,7 +24,7 @@ namespace detail {
 /// What the neighbourhood effects leave for one light: visibility and the (transported) diffuse light.
 struct light_state {
   std::vector<float> visibility;  ///< per padded texel
-  planar_map diffuse;             ///< padded texels × 3
+  btfx::detail::planar_map diffuse;             ///< padded texels × 3
 };
 
 template <class E, class = void>
@@ -100,7 +100,7 @@ class neighbourhood_effects<shading<Effects...>> {
     else return {};
   }
   template <size_t I>
-  void transport(const surface_map& m, const effect_params& ep, planar_map& diffuse) const {
+  void transport(const surface_map& m, const effect_params& ep, btfx::detail::planar_map& diffuse) const {
     if constexpr (I < sizeof...(Effects)) {
       using E = std::tuple_element_t<I, std::tuple<Effects...>>;
       if constexpr (E::kind == effect_kind::diffuse_transport) E::transport(m, std::get<I>(map_states_), ep, diffuse);

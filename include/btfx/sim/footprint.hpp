@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// \brief The sensor footprint of the simulated devices: a texel (or scan pixel) integrates the surface over
-/// the low-pass footprint of features/resample.hpp, simulated by rendering `s` times finer and reducing.
+/// the low-pass footprint of core/resample.hpp, simulated by rendering `s` times finer and reducing.
 ///
 /// Why (docs/calibration.md#footprint): shading depends on the pitch a surface is rendered at — normals are
 /// central differences of the height field at that pitch, and the scenes have relief finer than a texel
@@ -11,7 +11,7 @@
 /// now integrate the same surface through the same footprint, as physical sensors do.
 
 #include <btfx/core/angular_sampling.hpp>
-#include <btfx/features/resample.hpp>
+#include <btfx/core/resample.hpp>
 #include <btfx/sim/dome_simulator.hpp>
 #include <btfx/sim/surface_map.hpp>
 
@@ -51,7 +51,7 @@ struct supersampled_scene {
 /// Output samples of margin around a window whose footprint (reduction by `s`) must not reach the render's border.
 inline index_t footprint_margin(index_t s, const resample_params& rp = {}) {
   if (s <= 1) return 0;
-  const index_t r = rp.sigma_per_factor > 0 ? index_t(detail::gaussian_taps(rp.sigma_per_factor * double(s)).size()) - 1 : 0;
+  const index_t r = rp.sigma_per_factor > 0 ? index_t(btfx::detail::gaussian_taps(rp.sigma_per_factor * double(s)).size()) - 1 : 0;
   return (r + 1 + s - 1) / s;  // the taps reach r + 1 fine pixels (the interpolation adds one) from a texel centre
 }
 

@@ -6,7 +6,7 @@
 
 #include <btfx/btf/randomized_svd.hpp>
 #include <btfx/btf/topview.hpp>
-#include <btfx/features/image_set.hpp>
+#include <btfx/core/image_set.hpp>
 #include <btfx/sim/dome_simulator.hpp>
 #include <btfx/sim/footprint.hpp>
 

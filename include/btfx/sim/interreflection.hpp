@@ -3,9 +3,9 @@
 /// \brief Effect `interreflection`: one diffuse bounce from the neighbours, weighted by how much of the
 /// hemisphere they fill (ambient occlusion).
 
+#include <btfx/core/detail/separable_filter.hpp>
 #include <btfx/core/parallel.hpp>
 #include <btfx/sim/detail/height_march.hpp>
-#include <btfx/sim/detail/separable_filter.hpp>
 #include <btfx/sim/shading.hpp>
 
 #include <algorithm>
@@ -57,9 +57,9 @@ struct interreflection {
   }
 
   /// Adds the bounce to `diffuse` (padded texels × 3, the reflected diffuse light of each texel).
-  static void transport(const surface_map& m, const map_state& st, const effect_params& p, detail::planar_map& diffuse) {
-    detail::planar_map gathered = diffuse;
-    detail::separable_filter(gathered, m.padded_width(), m.padded_height(), detail::box_taps(p.bounce_radius));
+  static void transport(const surface_map& m, const map_state& st, const effect_params& p, btfx::detail::planar_map& diffuse) {
+    btfx::detail::planar_map gathered = diffuse;
+    btfx::detail::separable_filter(gathered, m.padded_width(), m.padded_height(), btfx::detail::box_taps(p.bounce_radius));
     for (index_t t = 0; t < m.padded_texels(); ++t) {
       const double occluded = (1.0 - double(st.sky[size_t(t)])) * p.bounce_strength;
       const Eigen::Array3d& rho = m.padded_points[size_t(t)].albedo;

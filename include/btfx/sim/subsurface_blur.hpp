@@ -3,8 +3,9 @@
 /// \brief Effect `subsurface_blur`: light entering a translucent material leaves it nearby — a Gaussian blur
 /// of the diffuse term.
 
-#include <btfx/sim/detail/separable_filter.hpp>
+#include <btfx/core/detail/separable_filter.hpp>
 #include <btfx/sim/shading.hpp>
+#include <btfx/sim/surface_map.hpp>
 
 #include <cmath>
 
@@ -21,8 +22,8 @@ struct subsurface_blur {
 
   struct map_state {};
   static map_state prepare(const surface_map&, const effect_params&, unsigned) { return {}; }
-  static void transport(const surface_map& m, const map_state&, const effect_params& p, detail::planar_map& diffuse) {
-    detail::separable_filter(diffuse, m.padded_width(), m.padded_height(), detail::gaussian_taps(p.blur_sigma));
+  static void transport(const surface_map& m, const map_state&, const effect_params& p, btfx::detail::planar_map& diffuse) {
+    btfx::detail::separable_filter(diffuse, m.padded_width(), m.padded_height(), btfx::detail::gaussian_taps(p.blur_sigma));
   }
 };
 

@@ -5,8 +5,8 @@
 #error "include <btfx/device/sane_scanner.hpp>, not its detail headers"
 #endif
 
+#include <btfx/core/json_writer.hpp>
 #include <btfx/device/detail/sane_status.hpp>
-#include <btfx/io/report.hpp>
 
 #include <cmath>
 #include <cstring>

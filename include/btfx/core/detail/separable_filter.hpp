@@ -1,7 +1,8 @@
 #pragma once
 /// \file
 /// \brief Separable, border-renormalised filtering of a planar image (texels × channels), shared by the
-/// neighbourhood effects (bounce gather, subsurface blur) and the scanner's defocus.
+/// simulator's neighbourhood effects (bounce gather, subsurface blur), the scanner's defocus, resampling's
+/// low-pass and defocus detection.
 ///
 /// Every output texel is a direct weighted sum over its own window (no running sums), so a texel's value
 /// depends only on its neighbourhood: a cut-out with a wide enough halo gets bit-identical results.
@@ -15,7 +16,6 @@
 #include <vector>
 
 BTFX_BEGIN_NAMESPACE
-namespace sim {
 namespace detail {
 
 using planar_map = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic>;  ///< #texels × #channels
@@ -59,5 +59,4 @@ inline void separable_filter(planar_map& m, index_t width, index_t height, const
 }
 
 }  // namespace detail
-}  // namespace sim
 BTFX_END_NAMESPACE

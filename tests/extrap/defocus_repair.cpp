@@ -1,11 +1,11 @@
-// Out-of-focus spots in registered scans (features/defocus_repair.hpp): found where one scan has less detail than
+// Out-of-focus spots in registered scans (extrap/defocus_repair.hpp): found where one scan has less detail than
 // the others, and repaired from the sharp scans and the sample's topview images.
+#include <btfx/btf/relative_error.hpp>
 #include <btfx/btf/topview.hpp>
 #include <btfx/device/simulated_scanner.hpp>
-#include <btfx/btf/relative_error.hpp>
+#include <btfx/extrap/defocus_repair.hpp>
 #include <btfx/extrap/kd_search.hpp>
 #include <btfx/extrap/pixel_extrapolator.hpp>
-#include <btfx/features/defocus_repair.hpp>
 #include <btfx/sim/ground_truth.hpp>
 #include <btfx/sim/leather.hpp>
 

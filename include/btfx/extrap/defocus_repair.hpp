@@ -13,11 +13,11 @@
 /// `max_blurred` blurred scans are left as they are.
 
 #include <btfx/core/colour.hpp>
+#include <btfx/core/detail/separable_filter.hpp>
+#include <btfx/core/image_set.hpp>
 #include <btfx/extrap/search.hpp>
 #include <btfx/features/histogram_alignment.hpp>
-#include <btfx/features/image_set.hpp>
 #include <btfx/features/surface_descriptor.hpp>
-#include <btfx/sim/detail/separable_filter.hpp>
 
 #include <algorithm>
 #include <array>
@@ -55,14 +55,14 @@ inline defocus_map detect_defocus(const image_set& scans, const defocus_params& 
     detail::fail(errc::invalid_argument, "defocus: σ ", p.detail_sigma, " and ", p.window_sigma, " must be finite and positive, threshold ",
                  p.threshold, " in [0, 1), grow ", p.grow, " ≥ 0, max blurred ", p.max_blurred, " in 0 … 3");
   const index_t w = scans[0].width(), h = scans[0].height(), n = w * h;
-  sim::detail::planar_map energy(n, 4);
+  detail::planar_map energy(n, 4);
   for (size_t o = 0; o < 4; ++o) {
     const image<float>& im = scans[o];
-    const sim::detail::planar_map l = lightness_image(im).planes();
-    sim::detail::planar_map smooth = l;
-    sim::detail::separable_filter(smooth, w, h, sim::detail::gaussian_taps(p.detail_sigma));
-    sim::detail::planar_map e = (l - smooth).array().square().matrix();
-    sim::detail::separable_filter(e, w, h, sim::detail::gaussian_taps(p.window_sigma));
+    const detail::planar_map l = lightness_image(im).planes();
+    detail::planar_map smooth = l;
+    detail::separable_filter(smooth, w, h, detail::gaussian_taps(p.detail_sigma));
+    detail::planar_map e = (l - smooth).array().square().matrix();
+    detail::separable_filter(e, w, h, detail::gaussian_taps(p.window_sigma));
     std::vector<float> sorted(e.data(), e.data() + n);
     std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
     const double median = sorted[size_t(n / 2)];

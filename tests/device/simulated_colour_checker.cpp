@@ -1,5 +1,5 @@
 // The simulated ColorChecker scan: layout, Table 1a greys, the scanner's response.
-#include <btfx/sim/colour_checker.hpp>
+#include <btfx/device/simulated_colour_checker.hpp>
 
 #include <catch2/catch.hpp>
 

@@ -1,7 +1,7 @@
-// The resampling footprint (features/resample.hpp): the weights `resample` applies are the low-pass followed by
+// The resampling footprint (core/resample.hpp): the weights `resample` applies are the low-pass followed by
 // linear interpolation, and Keys' cubic interpolation registration warps with.
 #include <btfx/core/random.hpp>
-#include <btfx/features/resample.hpp>
+#include <btfx/core/resample.hpp>
 
 #include <catch2/catch.hpp>
 

@@ -10,9 +10,9 @@
 /// aliases more; border taps are renormalised, so a constant image stays constant). Output texel i covers
 /// input pixels [i f, (i + 1) f): its centre is input pixel (i + ½) f − ½.
 
+#include <btfx/core/detail/separable_filter.hpp>
 #include <btfx/core/error.hpp>
 #include <btfx/core/image.hpp>
-#include <btfx/sim/detail/separable_filter.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -72,7 +72,7 @@ inline image<float> low_pass(const image<float>& img, double factor, const resam
                  p.sigma_per_factor, " finite and ≥ 0");
   image<float> out = img;
   if (factor > 1 && p.sigma_per_factor > 0)
-    sim::detail::separable_filter(out.planes(), out.width(), out.height(), sim::detail::gaussian_taps(p.sigma_per_factor * factor));
+    detail::separable_filter(out.planes(), out.width(), out.height(), detail::gaussian_taps(p.sigma_per_factor * factor));
   return out;
 }
 
@@ -90,7 +90,7 @@ inline std::vector<resampling_taps> resampling_weights(index_t n_in, index_t n_o
   if (n_in < 1 || n_out < 1 || !std::isfinite(factor) || !(factor > 0) || !std::isfinite(p.sigma_per_factor) || p.sigma_per_factor < 0)
     detail::fail(errc::invalid_argument, "resampling_weights: ", n_in, " → ", n_out, " samples at factor ", factor, ", σ per factor ",
                  p.sigma_per_factor, ": the counts must be ≥ 1, the factor finite and positive, σ finite and ≥ 0");
-  const std::vector<double> g = factor > 1 && p.sigma_per_factor > 0 ? sim::detail::gaussian_taps(p.sigma_per_factor * factor)
+  const std::vector<double> g = factor > 1 && p.sigma_per_factor > 0 ? detail::gaussian_taps(p.sigma_per_factor * factor)
                                                                       : std::vector<double>{1.0};
   const index_t r = index_t(g.size()) - 1;
   auto norm = [&](index_t j) {

@@ -5,9 +5,9 @@
 /// surface descriptors n₁, n₂). Both return linear images in [0, 1] (white background), ready for
 /// `write_png_srgb8`.
 
-#include <btfx/features/image_set.hpp>
+#include <btfx/core/image_montage.hpp>
+#include <btfx/core/image_set.hpp>
 #include <btfx/features/surface_descriptor.hpp>
-#include <btfx/render/texture_view.hpp>
 
 #include <algorithm>
 #include <cmath>
