@@ -10,8 +10,11 @@
 #define BTFX_VERSION_PATCH 0
 
 // `inline namespace v0` keeps two btfx versions in one program from mixing (ODR).
+// One line each, as they read at the top and bottom of every header.
+// clang-format off
 #define BTFX_BEGIN_NAMESPACE namespace btfx { inline namespace v0 {
 #define BTFX_END_NAMESPACE } }
+// clang-format on
 
 BTFX_BEGIN_NAMESPACE
 /// Signed index for texels, rows and components (Eigen's convention).
