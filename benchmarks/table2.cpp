@@ -179,7 +179,7 @@ int main(int argc, char** argv) try {
     const double n = double(std::max<size_t>(1, cells[m].size()));
     std::snprintf(buf, sizeof buf, " %.2f | %.2f |\n", se / n, ss / n);
     md << buf;
-    pts.push_back({ss / n, se / n, int(m + 1)});
+    pts.push_back({ss / n, se / n, int(m + 1), ms[m].name});
   }
   // The paper's finding: texture optimisation has the lowest e except on wood. Count it here.
   int beats = 0;
@@ -187,9 +187,10 @@ int main(int argc, char** argv) try {
   md << "\nTexture optimisation (row 5) beats pixel-wise R = 0 (row 1) on e on " << beats << " of " << o.scenes.size()
      << " scenes.\n\nPareto-optimal over the means (no other row is both faster and more accurate):";
   for (size_t i : btfx_bench::pareto_front(pts)) md << " " << pts[i].label;
-  md << ". Plot: table2.png (x: mean time, log axis, ticks at 10^n s labelled n; y: mean e in %; red: Pareto front).\n";
+  md << ". Plot: table2.svg, table2.png (x: mean time in s, log axis; y: mean e in %; each row a numbered point named in\n"
+     << "the legend; the line: the Pareto front).\n";
   btfx_bench::write_pareto_plot(pts, (o.out / "table2.png").string());
-  std::fprintf(stderr, "wrote %s and %s\n", (o.out / "table2.md").c_str(), (o.out / "table2.png").c_str());
+  std::fprintf(stderr, "wrote %s, %s and table2.svg\n", (o.out / "table2.md").c_str(), (o.out / "table2.png").c_str());
   return 0;
 } catch (const std::exception& e) {
   std::fprintf(stderr, "btfx_table2: %s\n", e.what());

@@ -69,6 +69,8 @@ if(TARGET btfx_cli)
              COMMAND ${CMAKE_COMMAND} -DBTFX=$<TARGET_FILE:btfx_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_${_name}
                      -P ${_script})
   endforeach()
+  # cli.view needs a browser; without one it says so and counts as skipped, not passed.
+  set_tests_properties(cli.view PROPERTIES SKIP_REGULAR_EXPRESSION "BTFX_SKIPPED")
 endif()
 
 # A consumer project built against the *installed* tree with find_package(btfx).

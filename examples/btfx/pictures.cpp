@@ -48,10 +48,12 @@ std::vector<std::pair<std::string, std::string>> write_feature_figures(const std
   for (index_t c = 0; c < std::min<index_t>(3, scans[0].channels()); ++c) {
     btfx::histogram_figure_params hp;
     hp.channel = c;
-    const std::string name = "histograms_" + std::string(1, "rgb"[c]) + ".png";
-    btfx::write_png_srgb8(btfx::histogram_figure(topviews, scans, aligned, hp), dir + "/" + name);
-    written.emplace_back(name, std::string("Fig. 2, channel ") + "RGB"[c] +
-                                   ": histograms of the BTF's topview images | the scans before | after alignment (Eq. 1–2)");
+    const std::string stem = "histograms_" + std::string(1, "rgb"[c]);
+    const btfx::plot fig = btfx::histogram_plot(topviews, scans, aligned, hp);
+    btfx::write_png_srgb8(btfx::plot_image(fig), dir + "/" + stem + ".png");
+    write_text(dir + "/" + stem + ".svg", btfx::plot_svg(fig));
+    written.emplace_back(stem + ".svg", std::string("Fig. 2, channel ") + "RGB"[c] +
+                                            ": histograms of the BTF's topview images, the scans before and after alignment (Eq. 1–2)");
   }
   btfx::write_png_srgb8(btfx::descriptor_figure(aligned), dir + "/descriptors_scans.png");
   written.emplace_back("descriptors_scans.png", "Fig. 3, scans: I₀ | n₁ | n₂ (Eq. 3–4)");
@@ -136,6 +138,11 @@ comparison_summary write_comparison(const std::string& dir, const comparison_inp
     row("match distances", in.match_note);
   }
   html << "</table>\n";
+  viewer_input vin;
+  vin.a = &ref, vin.b = &test, vin.a_name = in.reference_name, vin.b_name = in.test_name, vin.error = &texel;
+  write_viewer(dir + "/viewer", vin);
+  html << "<p><a href=\"viewer/index.html\"><b>Open the interactive viewer</b></a>: drag the light over reference | "
+          "test, orbit the view, split or toggle them, overlay the per-texel error (WebGL2, works offline).</p>\n";
   for (const auto& [file, caption] : figures)
     html << "<figure><img src=\"" << html_escape(file) << "\" alt=\"" << html_escape(caption) << "\"><figcaption>"
          << html_escape(caption) << "</figcaption></figure>\n";

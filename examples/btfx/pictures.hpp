@@ -3,6 +3,8 @@
 
 #include "bonn_files.hpp"
 
+#include <btfx/render/viewer_data.hpp>
+
 #include <optional>
 #include <string>
 #include <utility>
@@ -20,6 +22,19 @@ void write_rendering(const btfx::image<float>& linear, const std::string& path, 
 /// Fig. 3 (descriptors_{scans,sample}.png: I₀ | n₁ | n₂) into `dir`; returns (file, caption) of each.
 std::vector<std::pair<std::string, std::string>> write_feature_figures(const std::string& dir, const btfx::image_set& topviews,
                                                                        const btfx::image_set& scans);
+
+/// What `write_viewer` shows: one BTF, or two (A | B) with the per-texel error of B against A.
+struct viewer_input {
+  const btfx::tsvd_btf<float>* a = nullptr;
+  const btfx::tsvd_btf<float>* b = nullptr;  ///< optional
+  std::string a_name, b_name;
+  const btfx::image<float>* error = nullptr;  ///< optional, A's size: texel_relative_error(A, B)
+  btfx::viewer_lod_params lod;
+};
+
+/// Writes the WebGL2 viewer into `dir` (index.html, btf_a.js, btf_b.js; docs/viewer.md); returns a one-line summary
+/// of the level of detail.
+std::string write_viewer(const std::string& dir, const viewer_input& in);
 
 /// What `write_comparison` shows.
 struct comparison_input {
@@ -41,7 +56,8 @@ struct comparison_summary {
 };
 
 /// Writes into `dir`: view_<i>.png (reference | test under the standard conditions), sphere.png and cylinder.png
-/// (reference | test under two lights), error_map.png, match_distance.png (when given) and index.html.
+/// (reference | test under two lights), error_map.png, match_distance.png (when given), the viewer of both in
+/// viewer/ (`write_viewer`) and index.html, which links it.
 comparison_summary write_comparison(const std::string& dir, const comparison_input& in);
 
 }  // namespace cli

@@ -55,6 +55,15 @@ endforeach()
 if(html MATCHES "http")
   message(FATAL_ERROR "index.html refers to an external resource")
 endif()
+# The interactive viewer of both (btfx view, tested in a browser by view.cmake) is written and linked.
+foreach(f viewer/index.html viewer/btf_a.js viewer/btf_b.js)
+  if(NOT EXISTS ${WORK}/cmp/${f})
+    message(FATAL_ERROR "compare did not write ${f}")
+  endif()
+endforeach()
+if(NOT html MATCHES "href=\"viewer/index.html\"")
+  message(FATAL_ERROR "index.html does not link the viewer")
+endif()
 
 # Per-texel distances in the report: the map is drawn.
 string(REPEAT "0.25," 2303 values)

@@ -3,15 +3,19 @@
 /// \brief Pictures of the constraint pipeline: `histogram_figure` (Fig. 2: one channel's histogram of the BTF
 /// images, of the scans before and after histogram alignment) and `descriptor_figure` (Fig. 3: a scan and its
 /// surface descriptors n₁, n₂). Both return linear images in [0, 1] (white background), ready for
-/// `write_png_srgb8`.
+/// `write_png_srgb8`. `histogram_plot` is Fig. 2 as a chart with titled axes and a legend (render/plot.hpp).
 
 #include <btfx/features/image_set.hpp>
 #include <btfx/features/surface_descriptor.hpp>
+#include <btfx/render/plot.hpp>
 #include <btfx/render/texture_view.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <initializer_list>
+#include <string>
+#include <utility>
 #include <vector>
 
 BTFX_BEGIN_NAMESPACE
@@ -38,15 +42,21 @@ inline double channel_quantile(std::initializer_list<const image<float>*> images
   return v[at];
 }
 
-inline image<float> histogram_panel(const image_set& s, const histogram_figure_params& p, double hi) {
-  std::vector<double> count(size_t(p.bins), 0.0);
+/// Pixels of channel `c` in each of `bins` equal bins over [0, hi] (non-finite, negative and larger values not counted).
+inline std::vector<double> histogram_counts(const image_set& s, index_t c, index_t bins, double hi) {
+  std::vector<double> count(size_t(bins), 0.0);
   for (const auto& im : s)
-    if (p.channel < im.channels())
+    if (c < im.channels())
       for (index_t t = 0; t < im.texels(); ++t) {
-        const double v = im.planes()(t, p.channel);
+        const double v = im.planes()(t, c);
         if (!std::isfinite(v) || v < 0 || v > hi) continue;
-        count[size_t(std::min<index_t>(p.bins - 1, index_t(v / hi * double(p.bins))))] += 1;
+        count[size_t(std::min<index_t>(bins - 1, index_t(v / hi * double(bins))))] += 1;
       }
+  return count;
+}
+
+inline image<float> histogram_panel(const image_set& s, const histogram_figure_params& p, double hi) {
+  const std::vector<double> count = histogram_counts(s, p.channel, p.bins, hi);
   const double peak = *std::max_element(count.begin(), count.end());
   image<float> panel(p.bins * p.bin_width, p.height, 3, 1.f);
   const float colour[3] = {p.channel == 0 ? 0.8f : 0.15f, p.channel == 1 ? 0.7f : 0.15f, p.channel == 2 ? 0.8f : 0.15f};
@@ -62,18 +72,57 @@ inline image<float> histogram_panel(const image_set& s, const histogram_figure_p
 }
 }  // namespace detail
 
+namespace detail {
+inline void check_histogram_params(const histogram_figure_params& p) {
+  if (p.channel < 0 || p.bins < 2 || p.bin_width < 1 || p.height < 8)
+    fail(errc::invalid_argument, "histogram_figure: channel ", p.channel, ", ", p.bins, " bins of ", p.bin_width,
+         " px, height ", p.height, " (channel ≥ 0, ≥ 2 bins, ≥ 1 px, height ≥ 8)");
+}
+/// The common value range of Fig. 2: [0, the largest 99.5 % quantile of the three sets] (1 when all are dark).
+inline double histogram_range(const image_set& a, const image_set& b, const image_set& c, index_t channel) {
+  double hi = 0;
+  for (const image_set* s : {&a, &b, &c}) hi = std::max(hi, channel_quantile({&(*s)[0], &(*s)[1], &(*s)[2], &(*s)[3]}, channel, 0.995));
+  return hi > 0 ? hi : 1;
+}
+}  // namespace detail
+
+/// \brief Fig. 2 as a chart to read: the histograms of channel `p.channel` of the BTF's topview images, the scans
+/// before and the scans after histogram alignment (Eq. 1–2) as outlines on one value axis, each bin's share of the
+/// set's pixels in %, titled axes and a legend. Write it with `plot_svg` and `plot_image` (render/plot.hpp).
+inline plot histogram_plot(const image_set& btf_images, const image_set& scans_before, const image_set& scans_after,
+                           const histogram_figure_params& p = {}) {
+  detail::check_histogram_params(p);
+  const double hi = detail::histogram_range(btf_images, scans_before, scans_after, p.channel);
+  const char name = p.channel < 3 ? "RGB"[p.channel] : '?';
+  plot out;
+  out.title = std::string("Fig. 2, channel ") + name + ": histogram alignment (Eq. 1-2)";
+  out.x.title = std::string("linear value of channel ") + name + " (reflectance units)";
+  out.y.title = "share of the pixels per bin (%)";
+  out.y.lo = 0;
+  const std::array<float, 3> tint{p.channel == 0 ? 0.8f : 0.15f, p.channel == 1 ? 0.6f : 0.15f, p.channel == 2 ? 0.8f : 0.15f};
+  const std::pair<const image_set*, const char*> sets[3] = {
+      {&btf_images, "BTF topview images"}, {&scans_before, "scans before alignment"}, {&scans_after, "scans after alignment"}};
+  const std::array<float, 3> colours[3] = {{0, 0, 0}, {0.6f, 0.6f, 0.6f}, tint};
+  for (int i = 0; i < 3; ++i) {
+    plot_series s;
+    s.name = sets[i].second, s.kind = plot_series::style::steps, s.colour = colours[i];
+    const std::vector<double> count = detail::histogram_counts(*sets[i].first, p.channel, p.bins, hi);
+    double total = 0;
+    for (const double c : count) total += c;
+    for (index_t b = 0; b <= p.bins; ++b) s.x.push_back(hi * double(b) / double(p.bins));
+    for (const double c : count) s.y.push_back(total > 0 ? 100 * c / total : 0.0);
+    out.series.push_back(std::move(s));
+  }
+  return out;
+}
+
 /// \brief Fig. 2: histograms of channel `p.channel` over the four BTF images, the scans before and the scans
 /// after histogram alignment (Eq. 1–2), side by side on one value axis [0, the largest 99.5 % quantile].
 /// Non-finite and negative values are not counted.
 inline image<float> histogram_figure(const image_set& btf_images, const image_set& scans_before, const image_set& scans_after,
                                      const histogram_figure_params& p = {}) {
-  if (p.channel < 0 || p.bins < 2 || p.bin_width < 1 || p.height < 8)
-    detail::fail(errc::invalid_argument, "histogram_figure: channel ", p.channel, ", ", p.bins, " bins of ", p.bin_width,
-                 " px, height ", p.height, " (channel ≥ 0, ≥ 2 bins, ≥ 1 px, height ≥ 8)");
-  double hi = 0;
-  for (const image_set* s : {&btf_images, &scans_before, &scans_after})
-    hi = std::max(hi, detail::channel_quantile({&(*s)[0], &(*s)[1], &(*s)[2], &(*s)[3]}, p.channel, 0.995));
-  if (!(hi > 0)) hi = 1;
+  detail::check_histogram_params(p);
+  const double hi = detail::histogram_range(btf_images, scans_before, scans_after, p.channel);
   return side_by_side({detail::histogram_panel(btf_images, p, hi), detail::histogram_panel(scans_before, p, hi),
                        detail::histogram_panel(scans_after, p, hi)},
                       8, 1.f);
