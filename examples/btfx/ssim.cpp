@@ -9,7 +9,7 @@ namespace cli {
 
 namespace {
 /// Luma Y' = 0.2126 R' + 0.7152 G' + 0.0722 B' of the 8-bit codes (grey images are taken as they are).
-btfx::image<float> luma_codes(const btfx::image<float>& img) {
+btfx::image<float> ssim_luma(const btfx::image<float>& img) {
   btfx::image<float> y(img.width(), img.height(), 1);
   for (index_t t = 0; t < img.texels(); ++t) {
     const auto& p = img.planes();
@@ -17,14 +17,14 @@ btfx::image<float> luma_codes(const btfx::image<float>& img) {
   }
   return y;
 }
-double mean(const btfx::image<float>& y) {
+double ssim_mean_luma(const btfx::image<float>& y) {
   double s = 0;
   for (index_t t = 0; t < y.texels(); ++t) s += y.planes()(t, 0);
   return y.texels() > 0 ? s / double(y.texels()) : 0.0;
 }
 
 /// The top-left w × h of `img` (a browser screenshot is the window; the picture sits in its corner).
-btfx::image<float> top_left(const btfx::image<float>& img, index_t w, index_t h, const std::string& name) {
+btfx::image<float> ssim_top_left(const btfx::image<float>& img, index_t w, index_t h, const std::string& name) {
   if (img.width() < w || img.height() < h)
     btfx::detail::fail(btfx::errc::invalid_argument, "--crop: '", name, "' is ", img.width(), "x", img.height(),
                        ", smaller than the other image's ", w, "x", h);
@@ -41,9 +41,9 @@ int ssim(const std::vector<std::string>& argv) {
   if (a.positional().size() != 2) btfx::detail::fail(btfx::errc::invalid_argument, "usage: btfx ssim A.png B.png [--crop]");
   auto ia = btfx::read_image(a.positional()[0]);
   const auto ib = btfx::read_image(a.positional()[1]);
-  if (a.has("crop")) ia = top_left(ia, ib.width(), ib.height(), a.positional()[0]);
-  const auto ya = luma_codes(ia), yb = luma_codes(ib);
-  std::printf("ssim: %.6f\nmean_luma_a: %.4f\nmean_luma_b: %.4f\n", btfx::ssim(ya, yb).mean, mean(ya), mean(yb));
+  if (a.has("crop")) ia = ssim_top_left(ia, ib.width(), ib.height(), a.positional()[0]);
+  const auto ya = ssim_luma(ia), yb = ssim_luma(ib);
+  std::printf("ssim: %.6f\nmean_luma_a: %.4f\nmean_luma_b: %.4f\n", btfx::ssim(ya, yb).mean, ssim_mean_luma(ya), ssim_mean_luma(yb));
   return 0;
 }
 

@@ -10,14 +10,14 @@
 namespace cli {
 
 namespace {
-const std::string data_marker = "<!--BTFX_DATA_SCRIPTS-->";
+const std::string viewer_data_marker = "<!--BTFX_DATA_SCRIPTS-->";
 }  // namespace
 
 std::string write_viewer(const std::string& dir, const viewer_input& in) {
   make_folder(dir);
   std::string html = viewer_html, scripts, summary;
-  const auto at = html.find(data_marker);
-  if (at == std::string::npos) btfx::detail::fail(btfx::errc::invalid_input, "the viewer template has no ", data_marker);
+  const auto at = html.find(viewer_data_marker);
+  if (at == std::string::npos) btfx::detail::fail(btfx::errc::invalid_input, "the viewer template has no ", viewer_data_marker);
   const std::vector<std::pair<const btfx::tsvd_btf<float>*, std::string>> btfs{{in.a, in.a_name}, {in.b, in.b_name}};
   for (size_t i = 0; i < btfs.size() && btfs[i].first; ++i) {
     btfx::viewer_data d = btfx::prepare_viewer_data(*btfs[i].first, in.lod);
@@ -31,7 +31,7 @@ std::string write_viewer(const std::string& dir, const viewer_input& in) {
                   (long long)d.height, d.texture_bytes() / (1 << 20));
     summary += buf;
   }
-  html.replace(at, data_marker.size(), scripts);
+  html.replace(at, viewer_data_marker.size(), scripts);
   write_text(dir + "/index.html", html);
   return summary;
 }
