@@ -14,6 +14,7 @@
 #include <btfx/core/image_set.hpp>
 #include <btfx/core/json_writer.hpp>
 #include <btfx/core/parallel.hpp>
+#include <btfx/core/plot.hpp>
 #include <btfx/core/random.hpp>
 #include <btfx/core/resample.hpp>
 #include <btfx/core/scan_frame.hpp>

@@ -1,7 +1,8 @@
 #pragma once
 /// \file
 /// \brief Module header `btfx/render`: pictures of a BTF — texture views, a small ray-casting renderer (cameras,
-/// shapes, lights, tone mapping), per-texel error and heat maps, and SSIM of renderings.
+/// shapes, lights, tone mapping), per-texel error and heat maps, SSIM of renderings, charts (plot) and the
+/// textures of the WebGL viewer (viewer_data).
 #include <btfx/render/camera.hpp>
 #include <btfx/render/heat_map.hpp>
 #include <btfx/render/light.hpp>
@@ -12,3 +13,4 @@
 #include <btfx/render/texel_error.hpp>
 #include <btfx/render/texture_view.hpp>
 #include <btfx/render/tone_mapping.hpp>
+#include <btfx/render/viewer_data.hpp>
