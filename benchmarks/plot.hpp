@@ -1,10 +1,10 @@
 #pragma once
 // Table 2's error–time plot: each method a numbered point in its own colour, named in the legend, the Pareto front
 // joined; axes titled with units (mean time in s on a log axis, mean relative error e in %). Written through the
-// render module's plot (render/plot.hpp) as SVG and as PNG beside it.
+// render module's plot (core/plot.hpp) as SVG and as PNG beside it.
 #include <btfx/core/atomic_file.hpp>
 #include <btfx/io/png.hpp>
-#include <btfx/render/plot.hpp>
+#include <btfx/core/plot.hpp>
 
 #include <algorithm>
 #include <array>

@@ -1,4 +1,4 @@
-// The viewer's textures (render/viewer_data.hpp) and the charts (render/plot.hpp).
+// The viewer's textures (render/viewer_data.hpp) and the charts (core/plot.hpp).
 #include <btfx/btfx.hpp>
 
 #include <catch2/catch.hpp>
