@@ -6,11 +6,16 @@
 #include <btfx/btfx.hpp>
 #include <btfx/features/defocus_repair.hpp>
 
+#include "true_placement.hpp"
+
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <map>
+#include <string>
+#include <utility>
 
 using btfx::index_t;
 
@@ -31,58 +36,70 @@ struct cross_device_errors {
   // With the surface descriptor (w_s = 1): its L̃ from the texels, from the scans before downsampling, and the
   // ground-truth setting's.
   double descriptor = 0, fine_descriptor = 0, descriptor_truth = 0;
+  double registration_texels = 0;  // largest distance of a scan corner from its true place, texels
   index_t width = 0;
   std::array<index_t, 4> blurred{};
+  std::array<bool, 4> hue{};
 };
 
+template <class Scene>
 struct scene_setup {
-  btfx::sim::leather scene;
+  Scene scene;
   btfx::sim::ground_truth_params gp;
   btfx::sim::ground_truth<float> truth;
 };
 
-// One ground truth per seed for every case (the supersampled dome is the slow part: ~2.5 CPU-s).
-const scene_setup& setup(std::uint64_t seed) {
-  static std::map<std::uint64_t, scene_setup> cache;
-  auto it = cache.find(seed);
+// One ground truth per material and seed for every case (the supersampled dome is the slow part: ~2.5 CPU-s).
+template <class Scene>
+const scene_setup<Scene>& setup(const Scene& base, const std::string& label, std::uint64_t seed) {
+  static std::map<std::pair<std::string, std::uint64_t>, scene_setup<Scene>> cache;
+  auto it = cache.find({label, seed});
   if (it != cache.end()) return it->second;
-  scene_setup& r = cache[seed];
-  {
-    r.scene.seed = seed;
-    r.gp.size = 64;
-    r.gp.sample_size = 24;
-    r.gp.sample_x = r.gp.sample_y = 20;
-    r.gp.compression.components = 8;
-    r.gp.supersampling = 4;
-    r.truth = btfx::sim::simulate_ground_truth(r.scene, r.gp);
-  }
+  scene_setup<Scene>& r = cache[{label, seed}];
+  r.scene = base;
+  r.scene.seed = seed;
+  r.gp.size = 64;
+  r.gp.sample_size = 24;
+  r.gp.sample_x = r.gp.sample_y = 20;
+  r.gp.compression.components = 8;
+  r.gp.supersampling = 4;
+  r.truth = btfx::sim::simulate_ground_truth(r.scene, r.gp);
   return r;
 }
 
-cross_device_errors run_cross_device(double scan_dpi, std::uint64_t seed = 1) {
-  const scene_setup& S = setup(seed);
-  const auto& scene = S.scene;
+// The materials of issue 18: the built-in leather and woven cloth, and their low-chroma variants.
+btfx::sim::leather grey_leather() {
+  btfx::sim::leather l;
+  l.chroma = 0.05;
+  return l;
+}
+btfx::sim::woven_cloth greige_cloth() {
+  btfx::sim::woven_cloth c;
+  c.chroma = 0.1;
+  return c;
+}
+
+template <class Scene>
+cross_device_errors run_cross_device(const Scene& base, const std::string& label, double scan_dpi, std::uint64_t seed = 1,
+                                     bool descriptors = false) {
+  const scene_setup<Scene>& S = setup(base, label, seed);
   const auto& gp = S.gp;
   const auto& truth = S.truth;
 
-  // The scanner: Table 1b response, noise, falloff, defocus, 16 bits; every turn misplaced but the first,
-  // which defines the output frame (placed exactly, so the result can be compared texel by texel).
+  // The scanner: Table 1b response, noise, falloff, defocus, 16 bits; every turn misplaced, the first too.
   btfx::simulated_scanner_params sp;
   sp.size = gp.size;
   sp.seed = seed;
   sp.render_dpi = 1200;  // the footprint of the dome's 4× supersampling at 300 dpi
-  btfx::simulated_scanner<btfx::sim::leather, btfx::illumination_falloff, btfx::defocus, btfx::sensor_noise,
-                          btfx::colour_response, btfx::quantisation>
-      first(scene, sp);
-  btfx::realistic_scanner<btfx::sim::leather> others(scene, sp);
+  btfx::realistic_scanner<Scene> scanner(S.scene, sp);
   btfx::scan_request req;
   req.dpi = scan_dpi;
   btfx::image_set raw;
-  first.place(0);
-  raw[0] = first.acquire(req);
-  for (size_t o = 1; o < 4; ++o) {
-    others.place(btfx::scan_orientations_deg[o]);
-    raw[o] = others.acquire(req);
+  std::array<btfx::sample_placement, 4> placed;
+  for (size_t o = 0; o < 4; ++o) {
+    scanner.place(btfx::scan_orientations_deg[o]);
+    placed[o] = scanner.placement();
+    raw[o] = scanner.acquire(req);
   }
 
   // The chart at 120 px per patch (a ColorChecker Classic patch is ~40 mm, 470 px at 300 dpi): its noise
@@ -93,14 +110,45 @@ cross_device_errors run_cross_device(double scan_dpi, std::uint64_t seed = 1) {
   chart.gap_px = 24;
   const auto cal = btfx::calibrate_colour(btfx::sim::colour_checker_scan(chart));
   for (auto& s : raw) cal.correction.apply(s);
-  auto reg = btfx::register_scans(raw, req.dpi, sp.texel_dpi);
+  const auto found = btfx::register_scans(raw, req.dpi, sp.texel_dpi);
+
+  // The output frame is the misplaced 0° scan's; the ground truth's is that of a scan placed exactly. Express the
+  // registration in the ground truth's frame through the known placement of the 0° scan (A: exact → scan 0) and
+  // resample there, so e compares the same texels; the registration error is scan o's corners against the truth.
+  btfx::image_set s;
+  for (size_t o = 0; o < 4; ++o) s[o] = btfx::to_sample_frame(raw[o], btfx::scan_orientations_deg[o]);
+  const double pitch = 25.4 / req.dpi, f = found.factor;
+  const Eigen::Vector2d c(0.5 * double(s[0].width() - 1), 0.5 * double(s[0].height() - 1));
+  cross_device_errors e;
+  e.hue = found.hue;
+  for (size_t o = 1; o < 4; ++o)
+    for (double x : {0.0, double(s[0].width() - 1)})
+      for (double y : {0.0, double(s[0].height() - 1)}) {
+        const Eigen::Vector2d q(x, y);
+        e.registration_texels = std::max(
+            e.registration_texels, (found.transforms[o].apply(q, c) - btfx_test::expected_position(placed[0], placed[o], q, c, pitch)).norm() / f);
+      }
+  btfx::registration_result reg = found;
+  const btfx::rigid_transform to_scan0 = btfx_test::true_transform(placed[0], c, pitch);
+  for (size_t o = 0; o < 4; ++o) reg.transforms[o] = btfx_test::compose(found.transforms[o], to_scan0);
+  auto inside = [&](index_t m) {  // texels [m, size − m) land inside every scan
+    for (size_t o = 0; o < 4; ++o)
+      for (index_t i : {m, gp.size - 1 - m})
+        for (index_t j : {m, gp.size - 1 - m}) {
+          const Eigen::Vector2d q = reg.transforms[o].apply({(double(i) + 0.5) * f - 0.5, (double(j) + 0.5) * f - 0.5}, c);
+          if (q.x() < 0 || q.y() < 0 || q.x() > double(s[o].width() - 1) || q.y() > double(s[o].height() - 1)) return false;
+        }
+    return true;
+  };
+  index_t m = 0;
+  while (2 * m < gp.size && !inside(m)) ++m;
+  reg.crop_x = reg.crop_y = m;
+  reg.width = reg.height = gp.size - 2 * m;
+  for (size_t o = 0; o < 4; ++o) reg.images[o] = btfx::resample_registered(s[o], o, reg);
+
   const btfx::image_set unrepaired = reg.images;
   const auto sample_topviews = btfx::topview_images(truth.sample, btfx::find_topview(truth.sample.sampling()));
   const auto defocus = btfx::repair_defocus<btfx::kd_search>(reg.images, sample_topviews);
-  btfx::image_set fine = reg.images;
-  const auto f = btfx::histogram_alignment_factors(sample_topviews, fine);
-  fine.lightness = btfx::fine_lightness(raw, reg, f);
-  btfx::repair_lightness(fine, defocus, f);
   const index_t w = reg.images[0].width(), h = reg.images[0].height();
 
   // The reference and the ground-truth scans on the registered texels.
@@ -113,7 +161,6 @@ cross_device_errors run_cross_device(double scan_dpi, std::uint64_t seed = 1) {
   for (size_t o = 0; o < 4; ++o) straight[o] = crop(truth.scans[o], reg.crop_x, reg.crop_y, w, h);
 
   const btfx::extrapolation_params p;  // R = 0, w_s = 0, w_c = 1: the paper's setting for Sec. 4.2
-  cross_device_errors e;
   e.width = w;
   e.blurred = defocus.blurred;
   e.unrepaired = btfx::relative_error(reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, unrepaired, p).btf).percent;
@@ -123,34 +170,42 @@ cross_device_errors run_cross_device(double scan_dpi, std::uint64_t seed = 1) {
                                                  .run(truth.sample, reg.images, p)
                                                  .btf)
                  .percent;
-  btfx::extrapolation_params pd;
-  pd.features.w_s = 1;
-  e.descriptor = btfx::relative_error(reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, reg.images, pd).btf).percent;
-  e.fine_descriptor = btfx::relative_error(reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, fine, pd).btf).percent;
-  e.descriptor_truth = btfx::relative_error(reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, straight, pd).btf).percent;
-  std::printf("  with w_s = 1: e = %.2f %%, L* before downsampling %.2f %%, ground truth %.2f %%\n", e.descriptor, e.fine_descriptor,
-              e.descriptor_truth);
-  std::printf("cross-device at %.0f dpi, seed %llu: %lldx%lld texels, e = %.2f %% (without defocus repair %.2f %%; ground truth %.2f %%, "
-              "random %.2f %%)\n",
-              scan_dpi, (unsigned long long)seed, (long long)w, (long long)h, e.cross, e.unrepaired, e.truth, e.random);
+  if (descriptors) {
+    btfx::image_set fine = reg.images;
+    const auto fa = btfx::histogram_alignment_factors(sample_topviews, fine);
+    fine.lightness = btfx::fine_lightness(raw, reg, fa);
+    btfx::repair_lightness(fine, defocus, fa);
+    btfx::extrapolation_params pd;
+    pd.features.w_s = 1;
+    e.descriptor = btfx::relative_error(reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, reg.images, pd).btf).percent;
+    e.fine_descriptor = btfx::relative_error(reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, fine, pd).btf).percent;
+    e.descriptor_truth = btfx::relative_error(reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, straight, pd).btf).percent;
+    std::printf("  with w_s = 1: e = %.2f %%, L* before downsampling %.2f %%, ground truth %.2f %%\n", e.descriptor, e.fine_descriptor,
+                e.descriptor_truth);
+  }
+  std::printf("cross-device %s at %.0f dpi, seed %llu: %lldx%lld texels, e = %.2f %% (without defocus repair %.2f %%; ground truth "
+              "%.2f %%, random %.2f %%), ratio %.3f, registration error %.3f texel, hue %d%d%d\n",
+              label.c_str(), scan_dpi, (unsigned long long)seed, (long long)w, (long long)h, e.cross, e.unrepaired, e.truth, e.random,
+              e.cross / e.truth, e.registration_texels, int(e.hue[1]), int(e.hue[2]), int(e.hue[3]));
   return e;
 }
 }  // namespace
 
-// Measured (docs/calibration.md#cross-device): at 1200 → 300 dpi e = 11.8 % against 10.4 % for the ground-truth
-// setting (1.14×) and 68.8 % for random assignment (0.17×), without the defocus repair 19.2 %; seed 3 1.14×.
-// Over seeds 1–8 1.12–1.23× (with perfect registration 1.12–1.14× on seeds 1–6). Before the weighted
-// registration pass seed 3 gave 2.18× and seed 7 1.60×.
+// Measured (docs/calibration.md#cross-device), every scan misplaced, the 0° one too: at 1200 → 300 dpi
+// e = 12.0 % against 10.4 % for the ground-truth setting (1.16×) and 68.8 % for random assignment, without the
+// defocus repair 19.6 %; seed 3 1.17×; seeds 1–6 1.14–1.17× (median 1.155×). With the 0° scan exact, seeds 1–8
+// gave 1.12–1.23×; before the weighted registration pass seed 3 gave 2.18× and seed 7 1.60×.
 TEST_CASE("raw 1200 dpi scans → calibrate → register → extrapolate: ≤ 1.25× the ground-truth setting, ≤ 0.6× random",
           "[features][cross_device]") {
   // Seed 3 is the case where noisy hue in dark creases put the 180° scan's rotation off by 0.86° before the
   // weighted pass.
   const std::uint64_t seed = GENERATE(1u, 3u);
-  const auto e = run_cross_device(1200, seed);
+  const auto e = run_cross_device(btfx::sim::leather{}, "leather", 1200, seed, true);
   CAPTURE(seed, e.cross, e.unrepaired, e.truth, e.random);
   CHECK(e.width >= 48);
   CHECK(e.cross <= 0.6 * e.random);
-  CHECK(e.cross <= 1.25 * e.truth);  // the target of issue 6 (Sec. 4.2)
+  CHECK(e.cross <= 1.25 * e.truth);  // the target of issues 6 and 18 (Sec. 4.2), every scan misplaced
+  CHECK(e.registration_texels <= 0.15);  // issue 18: measured 0.08–0.13 on seeds 1–6
   // The defocus spot is in every scan and the repair is what meets the bound.
   for (index_t b : e.blurred) CHECK(b > 200);
   CHECK(e.unrepaired > 1.5 * e.truth);
@@ -163,12 +218,34 @@ TEST_CASE("raw 1200 dpi scans → calibrate → register → extrapolate: ≤ 1.
 }
 
 // At 300 dpi the registration warps on the texel grid itself (a sub-texel shift interpolates between texels,
-// a low-pass the sample's texels do not have): e = 25.6 % against 10.4 % (2.47×; 2.35× with one registration
-// pass), 14.6 % with misplacement alone.
+// a low-pass the sample's texels do not have): e = 25.3 % against 10.4 % (2.44×; with the 0° scan exact 25.6 %,
+// 2.35× with one registration pass), 14.6 % with misplacement alone.
 TEST_CASE("raw 300 dpi scans → calibrate → register → extrapolate: ≤ 0.6× random assignment", "[features][cross_device]") {
-  const auto e = run_cross_device(300);
+  const auto e = run_cross_device(btfx::sim::leather{}, "leather", 300);
   CAPTURE(e.cross, e.unrepaired, e.truth, e.random);
   CHECK(e.width >= 48);
   CHECK(e.cross <= 0.6 * e.random);
-  CHECK(e.cross <= 2.6 * e.truth);  // regression guard at the measured 2.47×
+  CHECK(e.cross <= 2.6 * e.truth);  // regression guard at the measured 2.44× (2.47× with the 0° scan exact)
+}
+
+// The table of docs/calibration.md#same-light (seeds 1–6, ~20 s each): ./btfx_tests "[.cross_device_table]"
+TEST_CASE("cross-device table: leather, woven cloth, grey leather, greige cloth, seeds 1–6", "[.cross_device_table]") {
+  auto table = [](const auto& scene, const char* label) {
+    std::vector<double> ratios;
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+      const auto e = run_cross_device(scene, label, 1200, seed);
+      ratios.push_back(e.cross / e.truth);
+      CAPTURE(label, seed, e.cross, e.truth, e.registration_texels);
+      CHECK(e.cross <= 1.25 * e.truth);
+      CHECK(e.registration_texels <= 0.15);
+    }
+    std::sort(ratios.begin(), ratios.end());
+    const double median = 0.5 * (ratios[2] + ratios[3]);
+    std::printf("%s: median ratio %.3f\n", label, median);
+    CHECK(median <= 1.15);
+  };
+  table(btfx::sim::leather{}, "leather");
+  table(btfx::sim::woven_cloth{}, "woven cloth");
+  table(grey_leather(), "grey leather");
+  table(greige_cloth(), "greige cloth");
 }

@@ -8,28 +8,17 @@
 #include <catch2/catch.hpp>
 
 #include "../test_support.hpp"
+#include "true_placement.hpp"
 
 #include <limits>
 
 using btfx::index_t;
 
 namespace {
-constexpr double deg = 3.14159265358979323846 / 180;
-
-Eigen::Vector2d rotate(double a_deg, const Eigen::Vector2d& v) {
-  const double c = std::cos(a_deg * deg), s = std::sin(a_deg * deg);
-  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
-}
-
-// Where reference pixel q of scan 0 lies in scan o, from the scanner's placements: in the sample frame
-// (mm about the centre, y up) a scan pixel p shows the sample point u = R(−δ) p − d, so p_o = R(δ_o)(R(−δ_0) p_0 − d_0 + d_o).
+// Where reference pixel q of scan 0 lies in scan o, from the scanner's placements.
 Eigen::Vector2d expected(const btfx::sample_placement& p0, const btfx::sample_placement& po, const Eigen::Vector2d& q,
                          const Eigen::Vector2d& centre, double pitch_mm) {
-  const Eigen::Vector2d p(( q.x() - centre.x()) * pitch_mm, -(q.y() - centre.y()) * pitch_mm);
-  const Eigen::Vector2d d0(p0.dx_mm, p0.dy_mm), d1(po.dx_mm, po.dy_mm);
-  const Eigen::Vector2d u = rotate(-p0.rotation_deg, p) - d0;
-  const Eigen::Vector2d pk = rotate(po.rotation_deg, u + d1);
-  return {centre.x() + pk.x() / pitch_mm, centre.y() - pk.y() / pitch_mm};
+  return btfx_test::expected_position(p0, po, q, centre, pitch_mm);
 }
 
 // Leather's relief under a uniform grey albedo: no hue to register on.
@@ -45,13 +34,28 @@ struct grey_leather {
   }
 };
 
-/// Four misplaced, noisy 1200 dpi scans of `scene` and where the scanner placed them.
+// Neither hue nor relief: a uniformly grey, flat sheet.
+struct flat_sheet {
+  using effects = btfx::sim::leather::effects;
+  static std::string name() { return "flat_sheet"; }
+  btfx::sim::effect_params effect_settings() const noexcept { return {}; }
+  btfx::sim::surface_point at(double, double) const noexcept {
+    btfx::sim::surface_point p;
+    p.albedo = Eigen::Array3d::Constant(0.3);
+    p.specular = 0.04;
+    return p;
+  }
+};
+
+/// Four misplaced (unless `misplaced` is false), noisy 1200 dpi scans of `scene` and where the scanner placed them.
 template <class Scene>
-btfx::image_set placed_scans(const Scene& scene, std::uint64_t seed, index_t texels, std::array<btfx::sample_placement, 4>& placed) {
+btfx::image_set placed_scans(const Scene& scene, std::uint64_t seed, index_t texels, std::array<btfx::sample_placement, 4>& placed,
+                             bool misplaced = true) {
   btfx::simulated_scanner_params sp;
   sp.size = texels;
   sp.seed = seed;
   btfx::simulated_scanner<Scene, btfx::misplacement, btfx::illumination_falloff, btfx::sensor_noise> scanner(scene, sp);
+  if (!misplaced) scanner.template effect_params<btfx::misplacement>() = {0, 0};
   btfx::scan_request req;
   req.dpi = 1200;
   btfx::image_set raw;
@@ -150,15 +154,36 @@ TEST_CASE("a periodic weave registers at the smallest of its equally good shifts
   CHECK(worst_locked > 20);  // one period is 32 px
 }
 
-// A known limit (docs/calibration.md#registration): shading-based cues move with the light (on this grey leather
-// blurred log-luminance moves by 2.2 px · (l_φ − l_0°) at 1200 dpi), so hue is the only cue, and a grey material
-// is refused with the clear error rather than registered with a bias of up to 1.2 texels.
-TEST_CASE("a uniformly grey material is refused as not matching", "[features][registration][hard]") {
+// Relief under one grey albedo has no hue: the hue pass finds nothing (NCC ~0.05), and the same-light pass
+// (docs/calibration.md#same-light) registers it from a luminance start, which alone is biased by 2.2–2.4 px ·
+// (l_φ − l_0°). Measured (48 texels at 1200 dpi, noise and falloff on, seeds 1–3): without misplacement
+// 0.05–0.09 px (the residual bias: ≤ 0.023 texel), with every scan misplaced 0.02–0.09 px.
+TEST_CASE("a uniformly grey material registers on the same-light cue", "[features][registration]") {
+  const std::uint64_t seed = GENERATE(1u, 2u);
+  const bool misplaced = GENERATE(false, true);
+  std::array<btfx::sample_placement, 4> placed;
+  const btfx::image_set raw = placed_scans(grey_leather{}, seed, 48, placed, misplaced);
+  const auto r = btfx::register_scans(raw, 1200, 300);
+  for (size_t o = 1; o < 4; ++o) {
+    const double worst = worst_error(r, placed, raw[0], o);
+    CAPTURE(seed, misplaced, o, worst, r.transforms[o].dx, r.transforms[o].dy, r.transforms[o].rotation_deg, r.correlation[o]);
+    CHECK_FALSE(r.hue[o]);
+    CHECK(worst <= (misplaced ? 0.15 : 0.1) * r.factor);  // the issue's targets: 0.15 texel, a bias of 0.1 texel
+    CHECK(r.correlation[o] > 0.9);
+  }
+  // Hue alone refuses it with the clear message.
+  btfx::registration_params hue_only;
+  hue_only.same_light = btfx::registration_params::same_light_use::never;
+  CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300, hue_only), Catch::Contains("hue correlation") && Catch::Contains("do not overlap"));
+}
+
+// Neither hue nor relief: nothing to register on, refused rather than registered anywhere.
+TEST_CASE("a flat uniform sheet is refused as not matching", "[features][registration][hard]") {
   btfx::simulated_scanner_params sp;
   sp.size = 48;
-  btfx::simulated_scanner<grey_leather, btfx::sensor_noise> a(grey_leather{}, sp);
+  btfx::simulated_scanner<flat_sheet, btfx::illumination_falloff, btfx::sensor_noise> a(flat_sheet{}, sp);
   btfx::image_set raw = scans_at_1200_dpi(a);
-  CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300), Catch::Contains("do not overlap"));
+  CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300), Catch::Contains("same-light correlation") && Catch::Contains("do not overlap"));
 }
 
 TEST_CASE("registration refuses scans that do not show the same area", "[features][registration][hard]") {

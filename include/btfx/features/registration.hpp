@@ -14,7 +14,10 @@
 /// every level, accumulated in double; then a second, weighted pass from that estimate: the hue of a pixel
 /// with little chroma is mostly noise, so each pixel of the pair counts by the smaller of its two chromas
 /// (the same weight in both scans, so the weighting cannot move the estimate with the light) and the features
-/// are blurred as a normalised convolution with that weight (docs/calibration.md#registration).
+/// are blurred as a normalised convolution with that weight (docs/calibration.md#registration). A material without
+/// hue (grey leather, greige cloth) is registered by the same-light pass: each scan against the prediction of
+/// itself under its own light by photometric stereo on the other three, which is exact for Lambertian shading at
+/// the true placement, so the light cannot bias it (docs/calibration.md#same-light).
 
 #include <btfx/core/finite.hpp>
 #include <btfx/core/parallel.hpp>
@@ -27,6 +30,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 BTFX_BEGIN_NAMESPACE
@@ -63,6 +67,13 @@ struct registration_params {
   /// Peaks of the exhaustive search within this NCC of the best count as equally good; the one with the smallest
   /// shift wins (a periodic weave matches one period off about as well: docs/calibration.md#periodic).
   double peak_tolerance = 0.02;
+  /// When the same-light pass runs (docs/calibration.md#same-light): every scan registered against the prediction
+  /// of itself under its own light from the other three. `without_hue`: when some scan has no hue to match on
+  /// (on scans with a defocus spot it is less accurate than hue where hue works); `never`: hue only, a material
+  /// without hue is refused.
+  enum class same_light_use { never, without_hue, always };
+  same_light_use same_light = same_light_use::without_hue;
+  int same_light_levels = 2;        ///< the same-light pass runs on this many of the finest pyramid levels
   unsigned threads = 0;             ///< for the Gauss–Newton sums; 0 = all hardware threads (results do not depend on it)
   resample_params resampling;
 };
@@ -71,7 +82,8 @@ struct registration_params {
 struct registration_result {
   image_set images;                           ///< registered, cropped, at the texel pitch
   std::array<rigid_transform, 4> transforms;  ///< scan o's residual misplacement against scan 0, scan pixels
-  std::array<double, 4> correlation{1, 0, 0, 0};  ///< NCC of the aligned feature images
+  std::array<double, 4> correlation{1, 0, 0, 0};  ///< NCC of the aligned feature images (of the last pass)
+  std::array<bool, 4> hue{true, false, false, false};  ///< the hue pass found scan o (else it started from luminance)
   index_t crop_x = 0, crop_y = 0;             ///< first texel of the crop in scan 0's texel grid
   index_t width = 0, height = 0;              ///< the registered grid, texels
   double factor = 1;                          ///< scan pixels per texel
@@ -174,14 +186,16 @@ inline std::array<image<float>, 2> pair_weights(const image<float>& reference, c
 }
 
 /// NCC of f0(q) and f1(T q) over the pixels of f0 inside `margin` whose image lies inside f1.
-inline double aligned_correlation(const feature_map& f0, const feature_map& f1, const rigid_transform& t, index_t margin) {
+inline double aligned_correlation(const feature_map& f0, const feature_map& f1, const rigid_transform& t, index_t margin, index_t nc = 2) {
+  const bool weighted = f0.channels() > nc;
   const Eigen::Vector2d c = centre_of(f0);
   double n = 0, sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
   for (index_t y = margin; y < f0.height() - margin; ++y)
     for (index_t x = margin; x < f0.width() - margin; ++x) {
       const Eigen::Vector2d q = t.apply({double(x), double(y)}, c);
       if (q.x() < 0 || q.y() < 0 || q.x() > double(f1.width() - 1) || q.y() > double(f1.height() - 1)) continue;
-      for (index_t ch = 0; ch < 2; ++ch) {  // the hue channels, not the weight
+      if (weighted && !(f0(x, y, nc) > 0)) continue;
+      for (index_t ch = 0; ch < nc; ++ch) {  // the cue's channels, not the weight
         const double a = f0(x, y, ch), b = bilinear(f1, q.x(), q.y(), ch);
         n += 1, sa += a, sb += b, saa += a * a, sbb += b * b, sab += a * b;
       }
@@ -255,20 +269,20 @@ inline rigid_transform coarse_search(const feature_map& f0, const feature_map& f
 
 /// Gauss–Newton on (θ, t, gain, bias) minimising Σ ω(q) (g f1(T q) + b − f0(q))² over f0's interior, ω f0's
 /// weight channel if it has one, else 1.
-inline rigid_transform refine(const feature_map& f0, const feature_map& f1, rigid_transform t, const registration_params& p) {
+inline rigid_transform refine(const feature_map& f0, const feature_map& f1, rigid_transform t, const registration_params& p, index_t nc = 2) {
   const index_t w = f0.width(), h = f0.height();
-  const index_t nc = 2;
-  const bool weighted = f0.channels() > 2;
-  // f1 and its central differences interleaved per pixel (v₀, v₁, ∂x₀, ∂x₁, ∂y₀, ∂y₁): one bilinear
-  // lookup serves all six.
-  std::vector<float> s(size_t(6 * w * h));
+  if (nc < 1 || nc > 3) fail(errc::invalid_argument, "registration: ", nc, " feature channels (1 … 3)");
+  const bool weighted = f0.channels() > nc;
+  const index_t stride = 3 * nc;
+  // f1 and its central differences interleaved per pixel (v…, ∂x…, ∂y…): one bilinear lookup serves all.
+  std::vector<float> s(size_t(stride * w * h));
   for (index_t y = 0; y < h; ++y)
     for (index_t x = 0; x < w; ++x) {
-      float* px = &s[size_t(6 * (x + w * y))];
+      float* px = &s[size_t(stride * (x + w * y))];
       for (index_t ch = 0; ch < nc; ++ch) {
         px[ch] = f1(x, y, ch);
-        px[2 + ch] = 0.5f * (f1(std::min(x + 1, w - 1), y, ch) - f1(std::max<index_t>(x - 1, 0), y, ch));
-        px[4 + ch] = 0.5f * (f1(x, std::min(y + 1, h - 1), ch) - f1(x, std::max<index_t>(y - 1, 0), ch));
+        px[nc + ch] = 0.5f * (f1(std::min(x + 1, w - 1), y, ch) - f1(std::max<index_t>(x - 1, 0), y, ch));
+        px[2 * nc + ch] = 0.5f * (f1(x, std::min(y + 1, h - 1), ch) - f1(x, std::max<index_t>(y - 1, 0), ch));
       }
     }
   const Eigen::Vector2d c = centre_of(f0);
@@ -290,14 +304,15 @@ inline rigid_transform refine(const feature_map& f0, const feature_map& f1, rigi
           const index_t x0 = index_t(qx), y0 = index_t(qy);
           const double fx = qx - double(x0), fy = qy - double(y0);
           const double w00 = (1 - fx) * (1 - fy), w10 = fx * (1 - fy), w01 = (1 - fx) * fy, w11 = fx * fy;
-          const float* p00 = &s[size_t(6 * (x0 + w * y0))];
-          const float *p10 = p00 + 6, *p01 = p00 + 6 * w, *p11 = p01 + 6;
-          double val[6];
-          for (int k = 0; k < 6; ++k) val[k] = w00 * double(p00[k]) + w10 * double(p10[k]) + w01 * double(p01[k]) + w11 * double(p11[k]);
-          const double omega = weighted ? double(f0(x, y, 2)) : 1.0;
+          const float* p00 = &s[size_t(stride * (x0 + w * y0))];
+          const float *p10 = p00 + stride, *p01 = p00 + stride * w, *p11 = p01 + stride;
+          double val[9];
+          for (index_t k = 0; k < stride; ++k) val[k] = w00 * double(p00[k]) + w10 * double(p10[k]) + w01 * double(p01[k]) + w11 * double(p11[k]);
+          const double omega = weighted ? double(f0(x, y, nc)) : 1.0;
+          if (!(omega > 0)) continue;
           const double du = -sn * u0 - cs * v0, dv = cs * u0 - sn * v0;  // ∂q/∂θ
           for (index_t ch = 0; ch < nc; ++ch) {
-            const double v = val[ch], ix = gain * val[2 + ch], iy = gain * val[4 + ch];
+            const double v = val[ch], ix = gain * val[nc + ch], iy = gain * val[2 * nc + ch];
             const double j[5] = {ix * du + iy * dv, ix, iy, v, 1.0};
             const double r = gain * v + bias - double(f0(x, y, ch));
             for (int i = 0, k = 0; i < 5; ++i) {
@@ -327,28 +342,298 @@ inline rigid_transform refine(const feature_map& f0, const feature_map& f1, rigi
   }
   return t;
 }
-/// \brief Coarse to fine over the pyramids `l0`, `l1` (finest first): from `start`, given at the finest level,
-/// or from an exhaustive search on the coarsest when there is none; `w0`, `w1` (pyramids alike) weight the features.
-inline rigid_transform coarse_to_fine(const std::vector<image<float>>& l0, const std::vector<image<float>>& l1,
-                                      const std::vector<image<float>>* w0, const std::vector<image<float>>* w1,
-                                      const rigid_transform* start, const registration_params& p, double& correlation) {
+/// \brief Blurred log-luminance, standardised: the start for a material without hue (`register_scans`). It moves
+/// with the light by up to ~2.4 px at 1200 dpi (docs/calibration.md#registration), well inside the basin of the
+/// same-light pass that follows.
+inline feature_map luminance_feature(const image<float>& img, double sigma, const image<float>* = nullptr) {
+  const index_t w = img.width(), h = img.height();
+  feature_map f(w, h, 1);
+  double mean = 0;
+  for (index_t t = 0; t < img.texels(); ++t) mean += double(img.planes().row(t).template cast<double>().sum());
+  const double eps = std::max(1e-12, 1e-3 * mean / double(std::max<index_t>(1, img.texels())));
+  for (index_t t = 0; t < img.texels(); ++t)
+    f.planes()(t, 0) = float(std::log(std::max(0.0, double(img.planes().row(t).template cast<double>().sum())) + eps));
+  sim::detail::separable_filter(f.planes(), w, h, sim::detail::gaussian_taps(sigma));
+  const double mu = f.plane(0).template cast<double>().mean();
+  const double sd = std::sqrt((f.plane(0).template cast<double>().array() - mu).square().mean());
+  f.plane(0) = ((f.plane(0).template cast<double>().array() - mu) / (sd > 1e-12 ? sd : 1.0)).template cast<float>().matrix();
+  return f;
+}
+
+/// \brief Coarse to fine over the pyramids `l0`, `l1` (finest first) on the cue `feature(image, σ, weight)` of
+/// `nc` channels: from `start`, given at the finest level, or from an exhaustive search on the coarsest when
+/// there is none; `w0`, `w1` (pyramids alike) weight the features.
+template <class Feature>
+rigid_transform coarse_to_fine(const std::vector<image<float>>& l0, const std::vector<image<float>>& l1,
+                               const std::vector<image<float>>* w0, const std::vector<image<float>>* w1, const rigid_transform* start,
+                               const registration_params& p, double& correlation, const Feature& feature, index_t nc) {
   rigid_transform t;
   const double coarsest = double(index_t(1) << (l0.size() - 1));
   if (start) t = *start, t.dx /= coarsest, t.dy /= coarsest;
   for (size_t lvl = l0.size(); lvl-- > 0;) {
     const double sigma = std::max(1.0, p.feature_sigma / double(index_t(1) << lvl));
-    const auto f0 = registration_feature(l0[lvl], sigma, w0 ? &(*w0)[lvl] : nullptr);
-    const auto f1 = registration_feature(l1[lvl], sigma, w1 ? &(*w1)[lvl] : nullptr);
+    const auto f0 = feature(l0[lvl], sigma, w0 ? &(*w0)[lvl] : nullptr);
+    const auto f1 = feature(l1[lvl], sigma, w1 ? &(*w1)[lvl] : nullptr);
     if (lvl + 1 != l0.size()) {
       t.dx *= 2, t.dy *= 2;
     } else if (!start) {
       double ncc;
       t = coarse_search(f0, f1, p, ncc);
     }
-    t = refine(f0, f1, t, p);
-    if (lvl == 0) correlation = aligned_correlation(f0, f1, t, std::max<index_t>(2, f0.width() / 32));
+    t = refine(f0, f1, t, p, nc);
+    if (lvl == 0) correlation = aligned_correlation(f0, f1, t, std::max<index_t>(2, f0.width() / 32), nc);
   }
   return t;
+}
+
+/// 2× pyramid of `finest` down to about `registration_params::coarse_size` pixels (finest first).
+inline std::vector<image<float>> pyramid(const image<float>& finest, index_t coarse_size) {
+  std::vector<image<float>> l{finest};
+  while (std::min(l.back().width(), l.back().height()) >= 2 * coarse_size) l.push_back(halve(l.back()));
+  return l;
+}
+
+/// \brief Gauss–Newton on the three transforms at once (t[0] the identity), per-scan gains g_k (g_0 = 1) and a
+/// bias b, minimising Σ_q Σ_ch (Σ_k v_k g_k f_k(T_k q) + b)², v = (1, −1, 1, −1): the residual of every scan
+/// against its same-light prediction at once (`same_light_pass`). Scan by scan would crawl: on relief of one
+/// albedo a shift of the 90° and 270° scans across their light trades against a shift of the 180° scan along
+/// the other axis to first order (all three only move h_XY), so the sum is flat along joint moves.
+inline void refine_jointly(const std::array<feature_map, 4>& f, const image<float>& sharp, std::array<rigid_transform, 4>& t,
+                           const registration_params& p) {
+  constexpr int np = 13;  // (θ, t_x, t_y, g) for k = 1, 2, 3, then b
+  constexpr int nt = np * (np + 1) / 2;
+  const index_t w = f[0].width(), h = f[0].height(), nc = f[0].channels(), stride = 3 * nc;
+  std::array<std::vector<float>, 4> s;  // value and central differences interleaved per pixel, as in `refine`
+  for (size_t k = 0; k < 4; ++k) {
+    s[k].resize(size_t(stride * w * h));
+    for (index_t y = 0; y < h; ++y)
+      for (index_t x = 0; x < w; ++x) {
+        float* px = &s[k][size_t(stride * (x + w * y))];
+        for (index_t ch = 0; ch < nc; ++ch) {
+          px[ch] = f[k](x, y, ch);
+          px[nc + ch] = 0.5f * (f[k](std::min(x + 1, w - 1), y, ch) - f[k](std::max<index_t>(x - 1, 0), y, ch));
+          px[2 * nc + ch] = 0.5f * (f[k](x, std::min(y + 1, h - 1), ch) - f[k](x, std::max<index_t>(y - 1, 0), ch));
+        }
+      }
+  }
+  const Eigen::Vector2d c = centre_of(f[0]);
+  const index_t margin = std::max<index_t>(2, std::min(w, h) / 32);
+  const double v[4] = {1, -1, 1, -1};
+  struct state {
+    std::array<rigid_transform, 4> t;
+    std::array<double, 4> gain{1, 1, 1, 1};
+    double bias = 0;
+  };
+  // The normal equations at `x` and its mean robust cost: Cauchy's k² log(1 + r²/k²) (plain r² for k² = 0), each
+  // residual weighted by 1 / (1 + r²/k²) (iteratively reweighted least squares), so where the model does not hold
+  // (a defocus spot blurs one scan, a cast shadow) does not pull the fit. A pixel some scan does not cover costs as
+  // much as a residual of 2k: a fit cannot pay for itself by turning the bad part out of view.
+  const index_t counted = (w - 2 * margin) * (h - 2 * margin) * nc;
+  auto normal_equations = [&](const state& x, Eigen::Matrix<double, np, np>& jtj, Eigen::Matrix<double, np, 1>& jtr, double k2) {
+    std::vector<std::array<double, nt + np + 2>> rows(static_cast<size_t>(h));
+    std::array<double, 4> cs{1, 1, 1, 1}, sn{0, 0, 0, 0};
+    for (size_t k = 1; k < 4; ++k) {
+      const double a = x.t[k].rotation_deg * 3.14159265358979323846 / 180;
+      cs[k] = std::cos(a), sn[k] = std::sin(a);
+    }
+    parallel_for(h - 2 * margin, p.threads, [&](index_t r0, index_t r1) {
+      for (index_t y = margin + r0; y < margin + r1; ++y) {
+        auto& acc = rows[size_t(y)];
+        acc.fill(0);
+        for (index_t px = margin; px < w - margin; ++px) {
+          const double u0 = double(px) - c.x(), v0 = double(y) - c.y();
+          double val[4][9];
+          double dth[4][2];
+          bool inside = true;
+          for (size_t k = 0; k < 4 && inside; ++k) {
+            const double qx = c.x() + cs[k] * u0 - sn[k] * v0 + x.t[k].dx, qy = c.y() + sn[k] * u0 + cs[k] * v0 + x.t[k].dy;
+            if (qx < 1 || qy < 1 || qx > double(w - 2) || qy > double(h - 2)) {
+              inside = false;
+              break;
+            }
+            const index_t x0 = index_t(qx), y0 = index_t(qy);
+            const double fx = qx - double(x0), fy = qy - double(y0);
+            const double w00 = (1 - fx) * (1 - fy), w10 = fx * (1 - fy), w01 = (1 - fx) * fy, w11 = fx * fy;
+            const float* p00 = &s[k][size_t(stride * (x0 + w * y0))];
+            const float *p10 = p00 + stride, *p01 = p00 + stride * w, *p11 = p01 + stride;
+            for (index_t i = 0; i < stride; ++i)
+              val[k][i] = w00 * double(p00[i]) + w10 * double(p10[i]) + w01 * double(p01[i]) + w11 * double(p11[i]);
+            dth[k][0] = -sn[k] * u0 - cs[k] * v0, dth[k][1] = cs[k] * u0 - sn[k] * v0;  // ∂q/∂θ
+          }
+          if (!inside) continue;
+          acc[nt + np + 1] += double(nc);
+          for (index_t ch = 0; ch < nc; ++ch) {
+            double j[np];
+            double r = x.bias;
+            for (size_t k = 0; k < 4; ++k) r += v[k] * x.gain[k] * val[k][ch];
+            for (size_t k = 1; k < 4; ++k) {
+              const double a = v[k] * x.gain[k], ix = a * val[k][nc + ch], iy = a * val[k][2 * nc + ch];
+              double* jk = j + 4 * (k - 1);
+              jk[0] = ix * dth[k][0] + iy * dth[k][1], jk[1] = ix, jk[2] = iy, jk[3] = v[k] * val[k][ch];
+            }
+            j[12] = 1;
+            const double wr = double(sharp(px, y, 0)) * (k2 > 0 ? 1 / (1 + r * r / k2) : 1.0);
+            for (int i = 0, m = 0; i < np; ++i) {
+              acc[size_t(nt + i)] += wr * j[i] * r;
+              for (int l = i; l < np; ++l) acc[size_t(m++)] += wr * j[i] * j[l];
+            }
+            acc[nt + np] += k2 > 0 ? k2 * std::log1p(r * r / k2) : r * r;
+          }
+        }
+      }
+    });
+    std::array<double, nt + np + 2> sum{};
+    for (index_t y = margin; y < h - margin; ++y)
+      for (size_t i = 0; i < sum.size(); ++i) sum[i] += rows[size_t(y)][i];
+    for (int i = 0, m = 0; i < np; ++i) {
+      jtr(i) = sum[size_t(nt + i)];
+      for (int l = i; l < np; ++l, ++m) jtj(i, l) = jtj(l, i) = sum[size_t(m)];
+    }
+    // Too few covered pixels counts as no fit at all.
+    const double covered = sum[nt + np + 1];
+    if (!(covered > 0.05 * double(counted))) return std::numeric_limits<double>::infinity();
+    return (sum[nt + np] + (double(counted) - covered) * k2 * std::log1p(4.0)) / double(counted);
+  };
+  // Levenberg–Marquardt: the valley above is long and flat, where a plain Gauss–Newton step overshoots.
+  state x;
+  x.t = t;
+  Eigen::Matrix<double, np, np> jtj;
+  Eigen::Matrix<double, np, 1> jtr;
+  const double k2 = normal_equations(x, jtj, jtr, 0);  // the Cauchy scale: the start's RMS residual
+  if (!std::isfinite(k2) || !(k2 > 0)) return;
+  double cost = normal_equations(x, jtj, jtr, k2), lambda = 1e-3;
+  for (int it = 0; it < 4 * p.iterations; ++it) {
+    Eigen::Matrix<double, np, np> a = jtj;
+    a.diagonal().array() += lambda * jtj.diagonal().array() + 1e-12 * jtj.trace();
+    const Eigen::Matrix<double, np, 1> step = a.ldlt().solve(-jtr);
+    if (!detail::all_finite(step)) break;
+    state y = x;
+    double moved = 0;
+    for (size_t k = 1; k < 4; ++k) {
+      const double* d = step.data() + 4 * (k - 1);
+      y.t[k].rotation_deg += d[0] * 180 / 3.14159265358979323846;
+      y.t[k].dx += d[1], y.t[k].dy += d[2], y.gain[k] += d[3];
+      moved = std::max({moved, std::abs(d[1]), std::abs(d[2]), std::abs(d[0]) * double(std::max(w, h))});
+    }
+    y.bias += step(12);
+    Eigen::Matrix<double, np, np> jtj_y;
+    Eigen::Matrix<double, np, 1> jtr_y;
+    const double cost_y = normal_equations(y, jtj_y, jtr_y, k2);
+    if (cost_y <= cost) {
+      x = y, cost = cost_y, jtj = jtj_y, jtr = jtr_y, lambda = std::max(1e-7, lambda / 3);
+      if (moved < 1e-3) break;  // no corner moves by 0.001 px
+    } else {
+      lambda *= 10;
+      if (lambda > 1e6) break;
+    }
+  }
+  t = x.t;
+}
+
+/// \brief Per pixel of scan 0 at pyramid level `lvl`, how sharp all four scans are there through `t` (that level's
+/// transforms): e_k, the high-pass energy (luminance minus its blur with σ = 1, squared, blurred with σ = 3) of
+/// scan k, against the median of the four: ω = Π_k min(1, e_k / (½ median))². A defocus spot blurs a different
+/// part of the sample in each turned scan, and a prediction from a blurred scan is not the sharp scan's under
+/// its light. The weight multiplies a residual that vanishes at the true placement whatever the weight, so it
+/// cannot move the estimate with the light.
+inline image<float> sharpness_weight(const std::array<std::vector<image<float>>, 4>& levels, size_t lvl, const std::array<rigid_transform, 4>& t) {
+  const index_t w = levels[0][lvl].width(), h = levels[0][lvl].height();
+  const Eigen::Vector2d c = centre_of(levels[0][lvl]);
+  std::array<image<float>, 4> e;
+  for (size_t k = 0; k < 4; ++k) {
+    const image<float>& img = levels[k][lvl];
+    image<float> lum(w, h, 1), blurred;
+    for (index_t i = 0; i < img.texels(); ++i) lum.planes()(i, 0) = img.planes().row(i).sum();
+    blurred = lum;
+    sim::detail::separable_filter(blurred.planes(), w, h, sim::detail::gaussian_taps(1.0));
+    for (index_t i = 0; i < img.texels(); ++i) {
+      const float d = lum.planes()(i, 0) - blurred.planes()(i, 0);
+      lum.planes()(i, 0) = d * d;
+    }
+    sim::detail::separable_filter(lum.planes(), w, h, sim::detail::gaussian_taps(3.0));
+    e[k] = std::move(lum);
+  }
+  image<float> omega(w, h, 1, 0.f);
+  for (index_t y = 0; y < h; ++y)
+    for (index_t x = 0; x < w; ++x) {
+      std::array<double, 4> v{};
+      bool inside = true;
+      for (size_t k = 0; k < 4 && inside; ++k) {
+        const Eigen::Vector2d q = t[k].apply({double(x), double(y)}, c);
+        inside = q.x() >= 0 && q.y() >= 0 && q.x() <= double(w - 1) && q.y() <= double(h - 1);
+        if (inside) v[k] = bilinear(e[k], q.x(), q.y(), 0);
+      }
+      if (!inside) continue;
+      std::array<double, 4> sorted = v;
+      std::sort(sorted.begin(), sorted.end());
+      const double half_median = 0.25 * (sorted[1] + sorted[2]);
+      double wt = 1;
+      for (size_t k = 0; k < 4; ++k) wt *= half_median > 0 ? std::pow(std::min(1.0, v[k] / half_median), 2) : 1.0;
+      omega(x, y, 0) = float(wt);
+    }
+  return omega;
+}
+
+/// \brief The same-light pass (docs/calibration.md#same-light). Under the four lamps of one elevation at azimuths
+/// 0, 90, 180, 270° a Lambertian pixel's four values I_o = ρ l_o · n satisfy I_0 − I_90 + I_180 − I_270 = 0
+/// (l_0 + l_180 = l_90 + l_270), so photometric stereo on the other three predicts scan o under its own light
+/// exactly: P_o = I_{o+90} + I_{o−90} − I_{o+180}, whatever the albedo and the relief. The scans are registered
+/// against their predictions all at once (`refine_jointly`, on the linear colour blurred by σ) on the finest
+/// `same_light_levels` pyramid levels (coarsest first). Transforms are scan pixels of scan 0 → scan o (t[0] the identity);
+/// `correlation[o]` receives the NCC of scan o and its prediction on the finest level.
+inline void same_light_pass(const image_set& s, std::array<rigid_transform, 4>& t, const registration_params& p,
+                            std::array<double, 4>& correlation) {
+  std::array<std::vector<image<float>>, 4> levels;
+  for (size_t o = 0; o < 4; ++o) levels[o] = pyramid(s[o], p.coarse_size);
+  double mean = 0;  // one scale for every scan keeps their relative brightness (the prediction's weights are ±1)
+  for (index_t i = 0; i < s[0].texels(); ++i) mean += double(s[0].planes().row(i).template cast<double>().sum());
+  mean /= 3 * double(std::max<index_t>(1, s[0].texels()));
+  const double scale = mean > 1e-12 ? 1 / mean : 1.0;
+  const size_t top = std::min(levels[0].size(), size_t(std::max(1, p.same_light_levels)));
+  for (size_t lvl = top; lvl-- > 0;) {
+    const double to_level = 1.0 / double(index_t(1) << lvl);
+    const double sigma = std::max(1.0, p.feature_sigma * to_level);
+    std::array<feature_map, 4> f;
+    for (size_t o = 0; o < 4; ++o) {
+      f[o] = levels[o][lvl];
+      f[o].planes() *= float(scale);
+      sim::detail::separable_filter(f[o].planes(), f[o].width(), f[o].height(), sim::detail::gaussian_taps(sigma));
+    }
+    const index_t w = f[0].width(), h = f[0].height(), nc = f[0].channels();
+    if (nc > 3) fail(errc::invalid_input, "registration: the scans have ", nc, " channels; the same-light pass takes up to 3");
+    const Eigen::Vector2d c = centre_of(f[0]);
+    std::array<rigid_transform, 4> tl = t;
+    for (auto& x : tl) x.dx *= to_level, x.dy *= to_level;
+    feature_map prediction(w, h, nc + 1);
+    // Builds P_o and its coverage (the weight channel: 1 where every scan of the prediction covers the pixel).
+    auto predict = [&](size_t o) {
+      prediction.planes().setZero();
+      for (index_t y = 0; y < h; ++y)
+        for (index_t x = 0; x < w; ++x) {
+          bool inside = true;
+          for (size_t k = 0; k < 4 && inside; ++k) {
+            if (k == o) continue;
+            const Eigen::Vector2d q = tl[k].apply({double(x), double(y)}, c);
+            if (q.x() < 0 || q.y() < 0 || q.x() > double(w - 1) || q.y() > double(h - 1)) {
+              inside = false;
+              break;
+            }
+            const double sign = (k + 2) % 4 == o ? -1.0 : 1.0;  // the opposite light enters with −1
+            for (index_t ch = 0; ch < nc; ++ch) prediction(x, y, ch) += float(sign * bilinear(f[k], q.x(), q.y(), ch));
+          }
+          if (!inside)
+            for (index_t ch = 0; ch < nc; ++ch) prediction(x, y, ch) = 0;
+          prediction(x, y, nc) = inside ? 1.f : 0.f;
+        }
+    };
+    refine_jointly(f, sharpness_weight(levels, lvl, tl), tl, p);
+    for (size_t o = 1; o < 4; ++o) t[o] = {tl[o].rotation_deg, tl[o].dx / to_level, tl[o].dy / to_level};
+    if (lvl == 0)
+      for (size_t o = 1; o < 4; ++o) {
+        predict(o);
+        correlation[o] = aligned_correlation(prediction, f[o], tl[o], std::max<index_t>(2, w / 32), nc);
+      }
+  }
 }
 }  // namespace detail
 
@@ -377,17 +662,13 @@ inline rigid_transform estimate_rigid_transform(const image<float>& reference, c
   if (reference.width() != moving.width() || reference.height() != moving.height())
     detail::fail(errc::invalid_input, "registration: scans of ", reference.width(), "x", reference.height(), " and ", moving.width(),
                  "x", moving.height(), " pixels; the four scans must have one size (the same scan area)");
-  auto pyramid = [&](const image<float>& finest) {
-    std::vector<image<float>> l{finest};
-    while (std::min(l.back().width(), l.back().height()) >= 2 * p.coarse_size) l.push_back(detail::halve(l.back()));
-    return l;
-  };
-  const std::vector<image<float>> l0 = pyramid(reference), l1 = pyramid(moving);
-  rigid_transform t = detail::coarse_to_fine(l0, l1, nullptr, nullptr, nullptr, p, correlation);
+  const std::vector<image<float>> l0 = detail::pyramid(reference, p.coarse_size), l1 = detail::pyramid(moving, p.coarse_size);
+  auto hue = [](const image<float>& img, double sigma, const image<float>* w) { return detail::registration_feature(img, sigma, w); };
+  rigid_transform t = detail::coarse_to_fine(l0, l1, nullptr, nullptr, nullptr, p, correlation, hue, 2);
   if (p.chroma_knee > 0 && correlation >= p.min_correlation) {
     const auto w = detail::pair_weights(reference, moving, t, p.chroma_knee);
-    const std::vector<image<float>> w0 = pyramid(w[0]), w1 = pyramid(w[1]);
-    t = detail::coarse_to_fine(l0, l1, &w0, &w1, &t, p, correlation);
+    const std::vector<image<float>> w0 = detail::pyramid(w[0], p.coarse_size), w1 = detail::pyramid(w[1], p.coarse_size);
+    t = detail::coarse_to_fine(l0, l1, &w0, &w1, &t, p, correlation, hue, 2);
   }
   return t;
 }
@@ -403,10 +684,12 @@ inline registration_result register_scans(const image_set& scans, double scan_dp
     detail::fail(errc::invalid_argument, "registration: scan ", scan_dpi, " dpi and texel pitch ", texel_dpi,
                  " dpi must be finite and positive, the scan at least as fine as the texels");
   if (!(p.max_shift > 0 && p.max_shift < 0.5) || !(p.max_rotation_deg >= 0 && p.max_rotation_deg <= 20) || p.coarse_size < 16 ||
-      p.iterations < 1 || !(p.chroma_knee >= 0 && p.chroma_knee <= 100) || !(p.peak_tolerance >= 0 && p.peak_tolerance <= 1))
+      p.iterations < 1 || !(p.chroma_knee >= 0 && p.chroma_knee <= 100) || !(p.peak_tolerance >= 0 && p.peak_tolerance <= 1) ||
+      p.same_light_levels < 1)
     detail::fail(errc::invalid_argument, "registration: max shift ", p.max_shift, " (0 … 0.5), max rotation ", p.max_rotation_deg,
                  "° (0 … 20), coarse size ", p.coarse_size, " (≥ 16), ", p.iterations, " iterations (≥ 1), chroma knee ",
-                 p.chroma_knee, " (0 … 100), peak tolerance ", p.peak_tolerance, " (0 … 1)");
+                 p.chroma_knee, " (0 … 100), peak tolerance ", p.peak_tolerance, " (0 … 1), same-light pass on ",
+                 p.same_light_levels, " levels (≥ 1)");
   image_set s;
   for (size_t o = 0; o < 4; ++o) {
     require_finite(scans[o], "scan " + std::to_string(o * 90) + "°");
@@ -414,12 +697,24 @@ inline registration_result register_scans(const image_set& scans, double scan_dp
   }
   validate_image_set(s, "scan");
   registration_result r;
+  auto refuse = [&](size_t o, const char* cue) {
+    detail::fail(errc::invalid_input, "registration: scan ", o * 90, "° does not match scan 0° (", cue, " correlation ", r.correlation[o],
+                 " < ", p.min_correlation, "): the scans do not show the same area or do not overlap");
+  };
   for (size_t o = 1; o < 4; ++o) {
     r.transforms[o] = estimate_rigid_transform(s[0], s[o], p, r.correlation[o]);
-    if (!(r.correlation[o] >= p.min_correlation))
-      detail::fail(errc::invalid_input, "registration: scan ", o * 90, "° does not match scan 0° (feature correlation ",
-                   r.correlation[o], " < ", p.min_correlation, "): the scans do not show the same area or do not overlap");
+    r.hue[o] = r.correlation[o] >= p.min_correlation;
+    if (r.hue[o]) continue;
+    if (p.same_light == registration_params::same_light_use::never) refuse(o, "hue");
+    // No hue to match on: start from luminance, biased by the light but inside the same-light pass's basin.
+    const auto l0 = detail::pyramid(s[0], p.coarse_size), l1 = detail::pyramid(s[o], p.coarse_size);
+    r.transforms[o] = detail::coarse_to_fine(l0, l1, nullptr, nullptr, nullptr, p, r.correlation[o], [](const image<float>& img, double sigma, const image<float>*) { return detail::luminance_feature(img, sigma); }, 1);
   }
+  const bool same_light = p.same_light == registration_params::same_light_use::always ||
+                          (p.same_light == registration_params::same_light_use::without_hue && !(r.hue[1] && r.hue[2] && r.hue[3]));
+  if (same_light) detail::same_light_pass(s, r.transforms, p, r.correlation);
+  for (size_t o = 1; o < 4; ++o)
+    if (!(r.correlation[o] >= p.min_correlation)) refuse(o, same_light ? "same-light" : "hue");
   // The common area: shrink the first scan's frame until its corners land inside every scan.
   const index_t w = s[0].width(), h = s[0].height();
   const Eigen::Vector2d c = detail::centre_of(s[0]);

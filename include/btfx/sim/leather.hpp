@@ -18,6 +18,9 @@ struct leather {
   std::uint64_t seed = 1;
   double grain = 6.0;
   double relief = 2.5;  ///< crease depth in texels
+  /// How much of the albedo's colour is kept around its luminance (1: tan hide; 0.05: a grey hide whose hue
+  /// barely varies, the case registration cannot match on hue, docs/calibration.md#same-light).
+  double chroma = 1.0;
 
   using effects = shading<lambert, ggx_specular, self_shadowing>;
   static std::string name() { return "leather"; }
@@ -39,6 +42,7 @@ struct leather {
     const Eigen::Array3d base(0.42, 0.22, 0.11), dark(0.12, 0.06, 0.035), tan(0.62, 0.40, 0.22);
     const Eigen::Array3d top = base + (tan - base) * (0.8 * stain + 0.3 * cell - 0.1);
     p.albedo = (dark + (top - dark) * (0.25 + 0.75 * bump)).max(0.01).min(0.95);
+    if (chroma != 1.0) p.albedo = desaturate(p.albedo, chroma);
     p.specular = 0.04;
     p.roughness = 0.35 + 0.25 * (1 - bump);
     return p;

@@ -21,6 +21,13 @@ struct surface_point {
   double roughness = 0.5;                       ///< GGX α
 };
 
+/// \brief `albedo` with its colour scaled by `chroma` about its luminance (Rec. 709 weights): 1 keeps it, 0 is
+/// grey. The luminance stays, so shading and contrast do not change with the scene's hue.
+inline Eigen::Array3d desaturate(const Eigen::Array3d& albedo, double chroma) noexcept {
+  const double y = 0.2126 * albedo[0] + 0.7152 * albedo[1] + 0.0722 * albedo[2];
+  return (y + chroma * (albedo - y)).max(0.0).min(1.0);
+}
+
 /// \brief Requirements of a Scene `S` (docs/concepts.md#scene):
 /// - `surface_point S::at(double x, double y) const` — the surface at texel position (x, y), x to the
 ///   right, y down the image rows, defined for any position so that any window is the same material;

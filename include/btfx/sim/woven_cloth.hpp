@@ -23,6 +23,9 @@ struct woven_cloth {
   double pitch = 8.0;
   double thread_radius = 1.6;  ///< crown height of a thread above its centre line, texels
   double undulation = 0.8;     ///< how far a thread dips under its crossing threads, texels
+  /// How much of the threads' colour is kept around its luminance (1: blue warp, beige weft; 0.1: a greige
+  /// cloth whose threads differ mostly in lightness).
+  double chroma = 1.0;
 
   using effects = shading<lambert, ggx_specular, self_shadowing, masking, subsurface_blur>;
   static std::string name() { return "woven_cloth"; }
@@ -60,6 +63,7 @@ struct woven_cloth {
     const Eigen::Array3d base = on_warp ? warp_colour : weft_colour;
     p.height = (on_warp ? warp_z : weft_z) + 0.25 * (fibre - 0.5);
     p.albedo = (base * (0.75 + 0.5 * fibre) * (0.9 + 0.2 * dye)).min(0.95);
+    if (chroma != 1.0) p.albedo = desaturate(p.albedo, chroma);
     p.roughness = 0.28 + 0.2 * (1 - fibre);  // crowns of polished fibres give the highlights
     return p;
   }
