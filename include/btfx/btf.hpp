@@ -10,6 +10,7 @@
 #include <btfx/btf/metadata.hpp>
 #include <btfx/btf/randomized_svd.hpp>
 #include <btfx/btf/relative_error.hpp>
+#include <btfx/btf/sampling.hpp>
 #include <btfx/btf/svd_factors.hpp>
 #include <btfx/btf/topview.hpp>
 #include <btfx/btf/tsvd_btf.hpp>

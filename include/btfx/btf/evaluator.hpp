@@ -279,6 +279,25 @@ class btf_evaluator {
     return {float(acc[0]), float(acc[1]), float(acc[2])};
   }
 
+  /// \brief f·cos θ_i, the quantity a renderer integrates against incident radiance (Mitsuba's `eval`, pbrt's
+  /// `f · |cos θ_i|`): `eval` as is when the BTF's values include the cosine (the FMF cosine flag,
+  /// `btf_metadata::cosine_included`, set in btfx's files), `eval` · cos θ_i when the flag is clear; 0 when ω_i
+  /// or ω_o is at or below the horizon (a one-sided surface: a renderer mirrors the frame for the back side).
+  Eigen::Array3f eval_cos(double u, double v, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) const noexcept {
+    if (!(wi.z() > 0) || !(wo.z() > 0)) return {0, 0, 0};  // also NaN
+    const Eigen::Array3f f = eval(u, v, wi, wo);
+    return btf_->metadata().cosine_included ? f : Eigen::Array3f(f * float(detail::upper_unit(wi).z()));
+  }
+
+  /// The value for an eigen-texture row given as k values of `Real` (e.g. the texture-mean row, for the
+  /// sampler's tables): `eval` with the spatial lookup replaced by `row`.
+  Eigen::Array3f eval_row(const direction_pairs& d, const Real* row) const noexcept {
+    const index_t k = btf_->components(), nc = std::min<index_t>(btf_->channels(), 3);
+    std::array<Real, 3> acc{0, 0, 0};
+    for (int p = 0; p < d.count; ++p) detail::accumulate_dots(d.rows[size_t(p)], k, nc, row, k, d.w[size_t(p)], acc);
+    return {float(acc[0]), float(acc[1]), float(acc[2])};
+  }
+
   /// `out[i] = eval(samples[i])` for n samples; consecutive samples with the same ω_i, ω_o share one
   /// direction lookup.
   void eval_batch(const eval_sample* samples, std::size_t n, Eigen::Array3f* out) const noexcept {
