@@ -5,9 +5,11 @@
 #include <btfx/btf/column_source.hpp>
 #include <btfx/btf/decoded_error.hpp>
 #include <btfx/btf/dfmf_btf.hpp>
+#include <btfx/btf/dfmf_evaluator.hpp>
 #include <btfx/btf/evaluator.hpp>
 #include <btfx/btf/exact_svd.hpp>
 #include <btfx/btf/metadata.hpp>
+#include <btfx/btf/mip_pyramid.hpp>
 #include <btfx/btf/randomized_svd.hpp>
 #include <btfx/btf/relative_error.hpp>
 #include <btfx/btf/sampling.hpp>

@@ -3,8 +3,10 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <random>
+#include <string>
 #include <vector>
 
 using btfx::index_t;
@@ -266,10 +268,13 @@ TEST_CASE("barycentric interpolation is continuous, also across the hull boundar
   INFO("azimuth sweep " << az << " vs nearest " << az_nn << "; elevation sweep " << el << " vs nearest " << el_nn);
   CHECK(az < 0.05f * az_nn);
   CHECK(el < 0.05f * el_nn);
-  // Beyond the hull (θ > 67.5° on the coarse sampling) the value is that of the hull boundary point.
+  // Beyond the hull (θ > 67.5° on the coarse sampling) the value is that of the hull boundary point, faded
+  // by cos θ_i / cos 67.5° (the values include the cosine), down to 0 on the horizon.
   const auto rim = ev.eval(0.3, 0.6, btfx::direction::from_degrees(89, 0).vector(), wo);
   const auto edge = ev.eval(0.3, 0.6, btfx::direction::from_degrees(67.5, 0).vector(), wo);
-  CHECK((rim - edge).abs().maxCoeff() < 1e-5f);
+  const float fade = float(std::cos(89 * btfx::pi / 180) / std::cos(67.5 * btfx::pi / 180));
+  CHECK((rim - edge * fade).abs().maxCoeff() < 1e-5f);
+  CHECK((ev.eval(0.3, 0.6, Eigen::Vector3d(1, 0, 0), wo) == 0.f).all());
 }
 
 TEST_CASE("half storage evaluates like its float copy", "[btf][eval][half]") {
@@ -304,4 +309,41 @@ TEST_CASE("half storage evaluates like its float copy", "[btf][eval][half]") {
     CHECK((copy.eval(u, v, wi, wo) - nf.eval(u, v, wi, wo)).abs().maxCoeff() < 1e-5f);
     CHECK((copy.eval(d, u, v) == copy.eval(u, v, wi, wo)).all());
   }
+}
+
+TEST_CASE("grazing light: a Lambertian BTF stays albedo · cos θ_i beyond the lowest ring, continuously", "[btf][eval][grazing]") {
+  // A flat Lambertian sample on the coarse sampling (lowest ring 67.5°): every measured value is a · cos θ_l.
+  struct flat {
+    btfx::sim::surface_point at(double, double) const {
+      btfx::sim::surface_point p;
+      p.albedo = Eigen::Array3d(0.6, 0.5, 0.4);
+      return p;
+    }
+    static std::string name() { return "flat"; }
+  };
+  const auto map = btfx::sim::surface_map::of(flat{}, 0, 0, 2, 2);
+  const btfx::sim::dome_simulator<btfx::sim::shading<btfx::sim::lambert>> dome(map, btfx::angular_sampling::coarse());
+  btfx::compression_params p;
+  p.components = 2;
+  const auto btf = btfx::make_tsvd_btf<float>(btfx::exact_svd::compress(dome, p), dome.sampling(), 2, 2);
+  REQUIRE(btf.metadata().cosine_included);
+  const btfx::btf_evaluator<float, btfx::barycentric_directions> bary(btf);
+  const btfx::btf_evaluator<float, btfx::nearest_direction> nearest(btf);
+  const Eigen::Vector3d wo = btfx::direction::from_degrees(20, 100).vector();
+  for (double theta : {70.0, 75.0, 80.0, 85.0, 89.5}) {
+    const double expect = 0.6 * std::cos(theta * btfx::pi / 180);
+    INFO("θ_i = " << theta);
+    CHECK(bary.eval(0.5, 0.5, btfx::direction::from_degrees(theta, 0).vector(), wo)(0) == Approx(expect).epsilon(1e-4));
+    CHECK(nearest.eval(0.5, 0.5, btfx::direction::from_degrees(theta, 45).vector(), wo)(0) == Approx(expect).epsilon(1e-4));
+  }
+  // A sweep across the lowest ring and on to the horizon, between two ring lights (φ = 20°): steps as small
+  // as the cosine's own (0.6 · sin θ · Δθ ≤ 1.1e-4 per 0.01°), no jump where the clamp begins.
+  float worst = 0, prev = 0;
+  for (int i = 0; i <= 4000; ++i) {
+    const float val = bary.eval(0.5, 0.5, btfx::direction::from_degrees(50 + 0.01 * i, 20).vector(), wo)(0);
+    if (i > 0) worst = std::max(worst, std::abs(val - prev));
+    prev = val;
+  }
+  CHECK(worst < 2e-4f);
+  CHECK(prev == Approx(0).margin(1e-6));
 }

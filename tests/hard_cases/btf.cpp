@@ -184,3 +184,43 @@ TEST_CASE("hard: float and double BTFs give the same matches on well-separated d
   CHECK(rd.matches.index == perm);
   CHECK(btfx::relative_error(rd.btf, d.with_eigen_textures(btfx::copy_eigen_texture_rows<double>(d.eigen_textures(), rd.matches), 9, 7)).percent == 0.0);
 }
+
+TEST_CASE("hard: bad directions and coordinates for eval, eval_cos, sample and pdf", "[hard][btf][sampling]") {
+  // Under the suite's FP traps: no input below may raise FE_INVALID, FE_DIVBYZERO or FE_OVERFLOW inside btfx.
+  const auto b = hard::random_btf(4, 3, 5, 31);
+  const btfx::btf_evaluator<float, btfx::barycentric_directions> ev(b);
+  const btfx::btf_sampler<decltype(ev)> s(ev);
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d good = btfx::direction::from_degrees(30, 40).vector(), normal(0, 0, 1);
+  const std::vector<Eigen::Vector3d> bad{{nan, 0, 1}, {0, 0, nan}, {inf, 0, 1}, {0, 0, inf}, {0, 0, 0},
+                                         {0.3, 0.2, -0.5}, {1, 0, 0}, {0, 0, -inf}};
+  for (const Eigen::Vector3d& w : bad) {
+    INFO("direction " << w.transpose());
+    CHECK(ev.eval(0.3, 0.4, w, good).allFinite());  // eval: the normal's value for non-finite or zero ω
+    CHECK(ev.eval(0.3, 0.4, good, w).allFinite());
+    CHECK((ev.eval_cos(0.3, 0.4, w, good) == 0.f).all());  // eval_cos: 0 for anything not strictly above
+    CHECK((ev.eval_cos(0.3, 0.4, good, w) == 0.f).all());
+    CHECK(s.pdf(0.3, 0.4, w, good) == 0);
+    CHECK(s.pdf(0.3, 0.4, good, w) == 0);
+    const auto r = s.sample(0.3, 0.4, w, 0.5, 0.5);
+    CHECK(r.pdf == 0);
+    CHECK((r.weight == 0.f).all());
+    CHECK(r.wi == normal);
+  }
+  // A zero-length or huge ω above the horizon is a direction like any other (normalised).
+  CHECK(s.pdf(0.3, 0.4, good * 1e-300, good) == Approx(s.pdf(0.3, 0.4, good, good)));
+  CHECK(s.pdf(0.3, 0.4, good * 1e200, good) == Approx(s.pdf(0.3, 0.4, good, good)));
+  // Non-finite (u, v) read as (0, 0); ξ outside [0, 1) is clamped, NaN ξ reads as 0. Those land on the
+  // square's edge, which both maps send to the horizon: no sample (a measure-zero event), never a NaN.
+  CHECK((ev.eval(nan, inf, good, good) == ev.eval(0, 0, good, good)).all());
+  for (double xi : {nan, -inf, -1.0, 1.0, 2.0, inf}) {
+    INFO("ξ = " << xi);
+    for (double xi2 : {xi, 0.5}) {
+      const auto r = s.sample(nan, 0.2, good, xi, xi2);
+      CHECK(s.sample(nan, 0.2, good, 0.5, xi2).weight.allFinite());
+      CHECK(r.pdf >= 0);
+      CHECK(r.weight.allFinite());
+      CHECK((r.pdf > 0 ? r.wi.z() > 0 : (r.weight == 0.f).all()));
+    }
+  }
+}

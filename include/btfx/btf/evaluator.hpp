@@ -141,7 +141,8 @@ struct knn_directions {
 ///
 /// Exact at measured directions, continuous everywhere (neighbouring triangles share their edge's
 /// weights). Outside the hull of the measured directions (e.g. beyond Dome I's 75° ring) ω is clamped to
-/// the nearest point of the hull boundary. The walk that finds the triangle starts at the nearest measured
+/// the nearest point of the hull boundary (the evaluator then fades a light below the lowest ring:
+/// `btf_evaluator::grazing_fade`). The walk that finds the triangle starts at the nearest measured
 /// direction (from the O(1) lookup grid), so it takes a step or two.
 struct barycentric_directions {
   static constexpr int count = 3;
@@ -217,35 +218,49 @@ class btf_evaluator {
     int count = 0;
   };
 
-  explicit btf_evaluator(const btf_type& btf)
-      : btf_(&btf), lights_(btf.sampling().lights), views_(btf.sampling().views) {
+  explicit btf_evaluator(const btf_type& btf) : btf_evaluator(btf, btf.metadata().cosine_included) {}
+  /// With the cosine flag given instead of read from the BTF (the channel planes of a DFMF carry no flag).
+  btf_evaluator(const btf_type& btf, bool cosine_included)
+      : btf_(&btf), lights_(btf.sampling().lights), views_(btf.sampling().views),
+        cosine_included_(cosine_included), fade_below_(grazing_limit(btf, cosine_included)) {
     if (btf.texels() < 1 || btf.components() < 1) detail::fail(errc::invalid_argument, "btf_evaluator: the BTF is empty");
     if (btf.channels() > 4) detail::fail(errc::invalid_argument, "btf_evaluator: at most 4 channels, got ", btf.channels());
     // Once here, so eval() stays branch-free and its outputs finite (one pass over the factors).
     require_finite(btf.eigen_abrdfs(), "U (eigen-ABRDFs)", "measurement row");
     require_finite(btf.eigen_textures(), "VΣ (eigen-textures)", "texel");
     if constexpr (!std::is_same_v<Storage, Real>) widened_u_ = btf.eigen_abrdfs().template cast<Real>();
+    Eigen::VectorXd mean = Eigen::VectorXd::Zero(btf.components());
+    for (index_t t = 0; t < btf.texels(); ++t) mean += btf.eigen_textures().row(t).transpose().template cast<double>();
+    mean_row_ = (mean / double(btf.texels())).template cast<Real>();
   }
   /// The BTF is kept by reference: a temporary would dangle.
   explicit btf_evaluator(const btf_type&&) = delete;
 
-  /// The measured (light, view) pairs and weights the angular policy picks for ω_i, ω_o.
+  /// The measured (light, view) pairs and weights the angular policy picks for ω_i, ω_o, times the grazing
+  /// fade (see `grazing_fade`).
   direction_pairs directions(const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) const noexcept {
+    return angular_pairs(wi, wo, Real(grazing_fade(wi)));
+  }
+  /// The pairs of `directions` with their weights times `scale` (1: without the fade, for non-linear decoding).
+  direction_pairs angular_pairs(const Eigen::Vector3d& wi, const Eigen::Vector3d& wo, Real scale = 1) const noexcept {
     const auto lw = lights_.weigh(wi);
     const auto vw = views_.weigh(wo);
+    const Real fade = scale;
     direction_pairs d;
     const index_t k = btf_->components();
     const Real* u = u_data();
     for (int a = 0; a < lw.used; ++a)
       for (int b = 0; b < vw.used; ++b, ++d.count) {
-        d.w[size_t(d.count)] = Real(lw.w[size_t(a)]) * Real(vw.w[size_t(b)]);
+        d.w[size_t(d.count)] = Real(lw.w[size_t(a)]) * Real(vw.w[size_t(b)]) * fade;
         d.rows[size_t(d.count)] = u + btf_->row(0, lw.idx[size_t(a)], vw.idx[size_t(b)]) * k;
       }
     return d;
   }
 
-  /// Linear RGB (first three channels; missing ones are 0) at (u, v) for light ω_i and view ω_o.
-  /// Non-finite inputs give the value at (0, 0) and the normal.
+  /// \brief Linear RGB (first three channels; missing ones are 0) at (u, v) for light ω_i and view ω_o: the
+  /// BTF's own quantity, i.e. ABRDF · cos θ_i when the FMF cosine flag is set (btfx's files, Bonn data), the
+  /// ABRDF alone when it is clear (`eval_cos` gives f·cos either way). Non-finite inputs give the value at
+  /// (0, 0) and the normal.
   Eigen::Array3f eval(double u, double v, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) const noexcept {
     return eval(directions(wi, wo), u, v);
   }
@@ -284,13 +299,37 @@ class btf_evaluator {
   /// `btf_metadata::cosine_included`, set in btfx's files), `eval` · cos θ_i when the flag is clear; 0 when ω_i
   /// or ω_o is at or below the horizon (a one-sided surface: a renderer mirrors the frame for the back side).
   Eigen::Array3f eval_cos(double u, double v, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) const noexcept {
-    if (!(wi.z() > 0) || !(wo.z() > 0)) return {0, 0, 0};  // also NaN
+    if (!detail::above_horizon(wi) || !detail::above_horizon(wo)) return {0, 0, 0};
     const Eigen::Array3f f = eval(u, v, wi, wo);
-    return btf_->metadata().cosine_included ? f : Eigen::Array3f(f * float(detail::upper_unit(wi).z()));
+    return cosine_included_ ? f : Eigen::Array3f(f * float(detail::upper_unit(wi).z()));
   }
 
-  /// The value for an eigen-texture row given as k values of `Real` (e.g. the texture-mean row, for the
-  /// sampler's tables): `eval` with the spatial lookup replaced by `row`.
+  /// \brief The factor on a light below every measured light: cos θ_i / cos θ_lowest when the values include
+  /// the cosine (flag set), the BTF has at least 3 lights and θ_i is lower than the lowest of them, else 1.
+  ///
+  /// Beyond the measured lights the policies extrapolate by clamping (the hull boundary, or the nearest
+  /// lights), which keeps the measured cos θ_lowest inside the value: a lit sphere showed a bright rim and a
+  /// line where the clamp began. Dividing that cosine out and multiplying the true one in keeps the ABRDF
+  /// clamped and fades f·cos to 0 at the horizon, continuously (the factor is 1 at θ_lowest). Values that
+  /// exclude the cosine need no fade: `eval_cos` multiplies cos θ_i in.
+  double grazing_fade(const Eigen::Vector3d& wi) const noexcept {
+    const double z = detail::upper_unit(wi).z();
+    return z < fade_below_ ? z / fade_below_ : 1.0;
+  }
+  /// Whether `eval` includes cos θ_i (the BTF's cosine flag, read at construction).
+  bool cosine_included() const noexcept { return cosine_included_; }
+
+  /// The texture-mean value (the mean over texels, exact for the linear TSVD: U · column means of VΣ) for
+  /// ω_i, ω_o, faded like `eval`: the sampler's proposal.
+  Eigen::Array3f eval_mean(const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) const noexcept {
+    return eval_row(directions(wi, wo), mean_row_.data());
+  }
+
+  /// The column means of VΣ (k values).
+  const Real* mean_row() const noexcept { return mean_row_.data(); }
+
+  /// The value for an eigen-texture row given as k values of `Real` (e.g. the texture-mean row):
+  /// `eval` with the spatial lookup replaced by `row`.
   Eigen::Array3f eval_row(const direction_pairs& d, const Real* row) const noexcept {
     const index_t k = btf_->components(), nc = std::min<index_t>(btf_->channels(), 3);
     std::array<Real, 3> acc{0, 0, 0};
@@ -309,11 +348,46 @@ class btf_evaluator {
     }
   }
 
+  /// Texel indices and weights of the spatial policy at (u, v), wrapping (nearest: one texel of weight 1,
+  /// the other three the same texel with weight 0). Non-finite (u, v) read as (0, 0).
+  struct texel_taps {
+    std::array<index_t, 4> texel{};
+    std::array<Real, 4> w{};
+  };
+  texel_taps taps(double u, double v) const noexcept {
+    const index_t w = btf_->width(), h = btf_->height();
+    texel_taps r;
+    if (!std::isfinite(u) || !std::isfinite(v)) u = v = 0;
+    const double fu = u - std::floor(u), fv = v - std::floor(v);  // [0, 1)
+    if constexpr (std::is_same_v<Spatial, nearest_texel>) {
+      const index_t x = std::min<index_t>(w - 1, index_t(fu * double(w))), y = std::min<index_t>(h - 1, index_t(fv * double(h)));
+      r.texel = {x + w * y, x + w * y, x + w * y, x + w * y}, r.w = {1, 0, 0, 0};
+    } else {
+      const double x = fu * double(w) - 0.5, y = fv * double(h) - 0.5;  // in [−½, n − ½]
+      const double x0 = std::floor(x), y0 = std::floor(y);
+      const Real ax = Real(x - x0), ay = Real(y - y0);
+      const index_t xi = x0 < 0 ? w - 1 : std::min(index_t(x0), w - 1), yi = y0 < 0 ? h - 1 : std::min(index_t(y0), h - 1);
+      const index_t xj = xi + 1 == w ? 0 : xi + 1, yj = yi + 1 == h ? 0 : yi + 1;
+      r.texel = {xi + w * yi, xj + w * yi, xi + w * yj, xj + w * yj};
+      r.w = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
+    }
+    return r;
+  }
+
   const btf_type& btf() const noexcept { return *btf_; }
   const typename Angular::table& light_table() const noexcept { return lights_; }
   const typename Angular::table& view_table() const noexcept { return views_; }
 
  private:
+  /// cos θ of the lowest measured light when the fade applies (flag set, at least 3 lights so there is a hull
+  /// to extrapolate beyond, lowest light above the horizon), else 0. With 1 or 2 lights every query is
+  /// extrapolation and keeps the measured value, as documented for 1-direction BTFs.
+  static double grazing_limit(const btf_type& btf, bool cosine_included) noexcept {
+    if (!cosine_included || btf.sampling().lights.size() < 3) return 0;
+    double lowest = 1;
+    for (const direction& l : btf.sampling().lights) lowest = std::min(lowest, detail::upper_unit(l.vector()).z());
+    return lowest > 1e-6 ? lowest : 0;
+  }
   static void require_finite(const typename btf_type::matrix& m, const char* what, const char* row_name) {
     for (index_t r = 0; r < m.rows(); ++r)
       for (index_t j = 0; j < m.cols(); ++j)
@@ -328,26 +402,16 @@ class btf_evaluator {
   }
   /// Texel rows and weights of the spatial policy at (u, v), wrapping.
   void spatial_taps(double u, double v, std::array<const Storage*, 4>& tex, std::array<Real, 4>& tw) const noexcept {
-    const index_t w = btf_->width(), h = btf_->height(), k = btf_->components();
-    const Storage* vs = btf_->eigen_textures().data();
-    if (!std::isfinite(u) || !std::isfinite(v)) u = v = 0;
-    const double fu = u - std::floor(u), fv = v - std::floor(v);  // [0, 1)
-    if constexpr (std::is_same_v<Spatial, nearest_texel>) {
-      const index_t x = std::min<index_t>(w - 1, index_t(fu * double(w))), y = std::min<index_t>(h - 1, index_t(fv * double(h)));
-      tex[0] = vs + (x + w * y) * k, tw[0] = 1;
-    } else {
-      const double x = fu * double(w) - 0.5, y = fv * double(h) - 0.5;  // in [−½, n − ½]
-      const double x0 = std::floor(x), y0 = std::floor(y);
-      const Real ax = Real(x - x0), ay = Real(y - y0);
-      const index_t xi = x0 < 0 ? w - 1 : std::min(index_t(x0), w - 1), yi = y0 < 0 ? h - 1 : std::min(index_t(y0), h - 1);
-      const index_t xj = xi + 1 == w ? 0 : xi + 1, yj = yi + 1 == h ? 0 : yi + 1;
-      tex = {vs + (xi + w * yi) * k, vs + (xj + w * yi) * k, vs + (xi + w * yj) * k, vs + (xj + w * yj) * k};
-      tw = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
-    }
+    const texel_taps t = taps(u, v);
+    for (size_t i = 0; i < 4; ++i) tex[i] = btf_->eigen_textures().data() + t.texel[i] * btf_->components();
+    tw = t.w;
   }
 
   const btf_type* btf_;
   typename Angular::table lights_, views_;
+  Eigen::Matrix<Real, Eigen::Dynamic, 1> mean_row_;  ///< column means of VΣ (`eval_mean`)
+  bool cosine_included_;
+  double fade_below_;  ///< cos θ of the lowest measured light, or 0 (no fade)
   /// U widened to Real (half storage only; empty otherwise).
   Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> widened_u_;
 };

@@ -43,7 +43,9 @@ struct bsdf_sample {
   double pdf = 0;                    ///< solid-angle density of ω_i; 0 = no sample (weight 0)
 };
 
-/// \brief Importance sampling for a `btf_evaluator` (kept by reference: it must outlive the sampler).
+/// \brief Importance sampling for a `btf_evaluator` or `dfmf_evaluator` (kept by reference: it must outlive
+/// the sampler). For a DFMF with a non-linear colour model the proposal decodes the mean of the stored
+/// values (not the mean of the linear ones): still a valid proposal, only a less exact one.
 ///
 /// Construction evaluates n² · 4 directions per measured view on the texture-mean row (~0.3 s for Dome I at
 /// k = 100) and keeps (2n² + 2n + 1) floats per view (1.3 MB for Dome I at n = 32). `sample` and `pdf` are
@@ -64,7 +66,7 @@ class btf_sampler {
   /// Solid-angle density of sampling ω_i for the view ω_o (any length; 0 when either is at or below the
   /// horizon or not finite).
   double pdf(double /*u*/, double /*v*/, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) const noexcept {
-    if (!(wi.z() > 0) || !(wo.z() > 0)) return 0;
+    if (!detail::above_horizon(wi) || !detail::above_horizon(wo)) return 0;
     return pdf_of(detail::upper_unit(wi), ev_->view_table().weigh(wo));
   }
 
@@ -72,7 +74,7 @@ class btf_sampler {
   /// ξ₁ picks the strategy (cosine, or view v of the blend) and is reused, rescaled, for the table's row.
   bsdf_sample sample(double u, double v, const Eigen::Vector3d& wo, double xi1, double xi2) const noexcept {
     bsdf_sample r;
-    if (!(wo.z() > 0)) return r;
+    if (!detail::above_horizon(wo)) return r;
     xi1 = std::isfinite(xi1) ? std::clamp(xi1, 0.0, 0x1.fffffffffffffp-1) : 0.0;  // [0, 1)
     xi2 = std::isfinite(xi2) ? std::clamp(xi2, 0.0, 1.0) : 0.0;
     const auto vw = ev_->view_table().weigh(wo);
@@ -113,24 +115,13 @@ class btf_sampler {
     return c * wi.z() / pi + (1 - c) * tab / (2 * pi);
   }
 
-  /// Per measured view, the mean over texels of f·cos (sum of the first three channels, negatives as 0)
+  /// Per measured view, the texture-mean f·cos (`eval_mean`, sum of the first three channels, negatives as 0)
   /// on 2 × 2 points per cell.
   void build_tables() {
-    const auto& btf = ev_->btf();
-    using Real = typename Evaluator::btf_type::scalar;
-    const index_t k = btf.components();
-    const auto& vs = btf.eigen_textures();
-    Eigen::VectorXd mean = Eigen::VectorXd::Zero(k);
-    for (index_t t = 0; t < vs.rows(); ++t) mean += vs.row(t).transpose().template cast<double>();
-    const std::vector<Real> row = [&] {
-      std::vector<Real> m(static_cast<size_t>(k));
-      for (index_t j = 0; j < k; ++j) m[size_t(j)] = Real(mean(j) / double(vs.rows()));
-      return m;
-    }();
-    const bool times_cos = !btf.metadata().cosine_included;
+    const bool times_cos = !ev_->cosine_included();
     const int n = p_.resolution;
     std::vector<double> cells(static_cast<size_t>(n * n));
-    for (const direction& view : btf.sampling().views) {
+    for (const direction& view : ev_->btf().sampling().views) {
       const Eigen::Vector3d wo = view.vector();
       for (int t = 0; t < n; ++t)
         for (int s = 0; s < n; ++s) {
@@ -138,8 +129,7 @@ class btf_sampler {
           for (int j = 0; j < 2; ++j)
             for (int i = 0; i < 2; ++i) {
               const Eigen::Vector3d wi = detail::square_to_hemisphere((s + 0.25 + 0.5 * i) / n, (t + 0.25 + 0.5 * j) / n);
-              const Eigen::Array3f f = ev_->eval_row(ev_->directions(wi, wo), row.data());
-              sum += std::max(0.0, double(f.sum())) * (times_cos ? wi.z() : 1.0);
+              sum += std::max(0.0, double(ev_->eval_mean(wi, wo).sum())) * (times_cos ? wi.z() : 1.0);
             }
           cells[size_t(t * n + s)] = sum;
         }

@@ -23,9 +23,29 @@
 #include <algorithm>
 #include <functional>
 #include <mutex>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 BTFX_BEGIN_NAMESPACE
+
+namespace detail {
+template <class B, class = void>
+struct has_planes : std::false_type {};
+template <class B>
+struct has_planes<B, std::void_t<decltype(std::declval<const B&>().planes())>> : std::true_type {};
+/// Whether every factor of a `tsvd_btf`, or of each channel plane of a `dfmf_btf`, is finite.
+template <class Btf>
+bool factors_finite(const Btf& btf) {
+  if constexpr (has_planes<Btf>::value) {
+    for (const auto& p : btf.planes())
+      if (!factors_finite(p)) return false;
+    return true;
+  } else {
+    return all_finite(btf.eigen_abrdfs()) && all_finite(btf.eigen_textures());
+  }
+}
+}  // namespace detail
 
 /// \brief Image size, sampling, texture scale, background, threads and progress of a rendering.
 struct render_params {
@@ -41,7 +61,8 @@ struct render_params {
 
 /// \brief Renders `shape` seen by `camera` under `lights` with the BTF behind `material` (a `btf_evaluator`).
 /// \tparam Evaluator has `Eigen::Array3f eval(double u, double v, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo)
-/// const noexcept` and `btf()` (for the cosine flag, the texture aspect and a finiteness check)
+/// const noexcept` and `btf()` (for the cosine flag, the texture aspect and a finiteness check): `btf_evaluator`
+/// or `dfmf_evaluator`
 /// \tparam Camera `orthographic_camera`, `perspective_camera` or anything with `ray generate(sx, sy, w, h) const`
 /// \tparam Shape has `bool intersect(const ray&, surface_hit&) const` (`plane`, `sphere`, `cylinder`)
 /// \return linear RGB, width × height
@@ -60,7 +81,7 @@ image<float> render(const Evaluator& material, const Camera& camera, const Shape
     detail::fail(errc::invalid_argument, "render: tile width ", p.tile_width, " must be finite and positive");
   if (!detail::all_finite(p.background)) detail::fail(errc::invalid_argument, "render: the background is not finite");
   const auto& btf = material.btf();
-  if (!detail::all_finite(btf.eigen_abrdfs()) || !detail::all_finite(btf.eigen_textures()))
+  if (!detail::factors_finite(btf))
     detail::fail(errc::invalid_input, "render: the BTF has non-finite factors");
   const std::vector<scene_light> scene = checked_lights(lights);
   const bool multiply_cosine = !btf.metadata().cosine_included;

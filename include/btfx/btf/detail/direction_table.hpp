@@ -26,13 +26,21 @@ inline Eigen::Vector3d from_parabolic(Eigen::Vector2d p) noexcept {
   return Eigen::Vector3d(2 * p.x(), 2 * p.y(), 1 - s) / (1 + s);
 }
 
+/// Whether w is a usable direction strictly above the horizon: finite (tested first, so no comparison
+/// with NaN raises FE_INVALID) and z > 0.
+inline bool above_horizon(const Eigen::Vector3d& w) noexcept {
+  return std::isfinite(w.x()) && std::isfinite(w.y()) && std::isfinite(w.z()) && w.z() > 0;
+}
+
 /// Any direction as a unit vector on or above the horizon: z < 0 is clamped to 0, non-finite or zero
-/// vectors become the normal. Deterministic, so a measured direction maps to the same bits every time.
+/// vectors become the normal, any finite length works (no overflow). Deterministic, so a measured direction maps to the same bits every time.
 inline Eigen::Vector3d upper_unit(const Eigen::Vector3d& w_in) noexcept {
   if (!std::isfinite(w_in.x()) || !std::isfinite(w_in.y()) || !std::isfinite(w_in.z())) return {0, 0, 1};
   Eigen::Vector3d w(w_in.x(), w_in.y(), std::max(w_in.z(), 0.0));
-  const double len = w.norm();
-  return len > 1e-300 ? Eigen::Vector3d(w * (1 / len)) : Eigen::Vector3d(0, 0, 1);
+  const double m = w.cwiseAbs().maxCoeff();  // scaled first: |w|² of 1e±200 would over- or underflow
+  if (!(m > 0)) return {0, 0, 1};
+  w /= m;
+  return w / w.norm();
 }
 
 /// \brief The measured directions and, per cell of a grid over the parabolic disk, every direction that can

@@ -6,6 +6,7 @@
 #include <btfx/core/error.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 BTFX_BEGIN_NAMESPACE
@@ -22,7 +23,7 @@ class piecewise_constant_2d {
     std::vector<double> v(values);
     double total = 0;
     for (double& x : v) {
-      if (!(x > 0) || !(x < 1e300)) x = 0;  // negative, NaN or Inf: no mass
+      if (!std::isfinite(x) || !(x > 0)) x = 0;  // negative, NaN or Inf: no mass
       total += x;
     }
     if (!(total > 0)) std::fill(v.begin(), v.end(), 1.0), total = double(v.size());

@@ -1,0 +1,111 @@
+#pragma once
+/// \file
+/// \brief `dfmf_evaluator`: per-sample evaluation of a DFMF BTF (one truncated SVD per colour channel, any
+/// colour model) for renderers, without converting it to a TSVD first: eval(u, v, ω_i, ω_o) → linear RGB.
+///
+/// The value is that of the decoded BTF under the same angular and spatial policies ("decode, then
+/// interpolate"): with the linear colour model (rgb) interpolation commutes with decoding, so each channel
+/// plane is evaluated as a one-channel TSVD; with a non-linear model (e.g. 11, Ylog U/Y V/Y) every measured
+/// (light, view) pair of every texel tap is decoded first and the linear values are blended, 3 · pairs · taps
+/// dot products of K_c (≤ 3 · 9 · 4 for barycentric + bilinear).
+
+#include <btfx/btf/dfmf_btf.hpp>
+#include <btfx/btf/evaluator.hpp>
+
+#include <Eigen/Core>
+
+#include <array>
+#include <type_traits>
+#include <vector>
+
+BTFX_BEGIN_NAMESPACE
+
+/// \brief Renderer-facing evaluation of a `dfmf_btf` (kept by reference: it must outlive the evaluator),
+/// with the interface of `btf_evaluator` (`eval`, `eval_cos`, `eval_mean`, `grazing_fade`, tables), so
+/// `render` and `btf_sampler` take either.
+///
+/// The cosine flag is the DFMF's (`dfmf_btf::metadata().cosine_included`). The constructor throws like
+/// `btf_evaluator`'s, per channel plane, and `errc::invalid_argument` for more than three channels.
+template <class Real = float, class Angular = nearest_direction, class Spatial = bilinear_texels>
+class dfmf_evaluator {
+  using plane_evaluator = btf_evaluator<Real, Angular, Spatial>;
+  using pairs = typename plane_evaluator::direction_pairs;
+
+ public:
+  using btf_type = dfmf_btf<Real>;
+
+  explicit dfmf_evaluator(const btf_type& btf) : btf_(&btf), linear_(btf.colour().model == colour_model::rgb) {
+    if (btf.channels() > 3) detail::fail(errc::invalid_argument, "dfmf_evaluator: at most 3 channels, got ", btf.channels());
+    for (index_t c = 0; c < btf.channels(); ++c) planes_.emplace_back(btf.channel(c), btf.metadata().cosine_included);
+  }
+  explicit dfmf_evaluator(const btf_type&&) = delete;
+
+  /// Linear RGB at (u, v) for light ω_i and view ω_o (the BTF's quantity: with cos θ_i when the flag is set).
+  Eigen::Array3f eval(double u, double v, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) const noexcept {
+    Eigen::Array3f out(0, 0, 0);
+    if (linear_) {
+      for (size_t c = 0; c < planes_.size(); ++c) out(Eigen::Index(c)) = planes_[c].eval(u, v, wi, wo)(0);
+      return out;
+    }
+    std::array<pairs, 3> d;
+    for (size_t c = 0; c < 3; ++c) d[c] = planes_[c].angular_pairs(wi, wo);
+    const auto taps = planes_[0].taps(u, v);  // the same texel grid in every plane
+    Eigen::Array3d sum(0, 0, 0);
+    constexpr size_t tap_count = std::is_same_v<Spatial, nearest_texel> ? 1 : 4;
+    for (size_t t = 0; t < tap_count; ++t)
+      for (int p = 0; p < d[0].count; ++p) {
+        std::array<double, 3> stored{};
+        for (size_t c = 0; c < 3; ++c) stored[c] = stored_value(c, d[c], p, taps.texel[t]);
+        const auto rgb = decode_colour(btf_->colour(), stored);
+        sum += double(taps.w[t]) * double(d[0].w[size_t(p)]) * Eigen::Array3d(rgb[0], rgb[1], rgb[2]);
+      }
+    return (sum * planes_[0].grazing_fade(wi)).template cast<float>();
+  }
+
+  /// f·cos θ_i (see `btf_evaluator::eval_cos`).
+  Eigen::Array3f eval_cos(double u, double v, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) const noexcept {
+    if (!detail::above_horizon(wi) || !detail::above_horizon(wo)) return {0, 0, 0};
+    const Eigen::Array3f f = eval(u, v, wi, wo);
+    return cosine_included() ? f : Eigen::Array3f(f * float(detail::upper_unit(wi).z()));
+  }
+
+  /// The decoded texture-mean stored values (exactly the texture-mean value for rgb), faded: the sampler's
+  /// proposal.
+  Eigen::Array3f eval_mean(const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) const noexcept {
+    Eigen::Array3f out(0, 0, 0);
+    if (linear_) {
+      for (size_t c = 0; c < planes_.size(); ++c) out(Eigen::Index(c)) = planes_[c].eval_mean(wi, wo)(0);
+      return out;
+    }
+    std::array<double, 3> stored{};
+    for (size_t c = 0; c < 3; ++c) stored[c] = double(planes_[c].eval_row(planes_[c].angular_pairs(wi, wo), mean_row(c))(0));
+    const auto rgb = decode_colour(btf_->colour(), stored);
+    return (Eigen::Array3d(rgb[0], rgb[1], rgb[2]) * planes_[0].grazing_fade(wi)).template cast<float>();
+  }
+
+  double grazing_fade(const Eigen::Vector3d& wi) const noexcept { return planes_[0].grazing_fade(wi); }
+  bool cosine_included() const noexcept { return planes_[0].cosine_included(); }
+  const btf_type& btf() const noexcept { return *btf_; }
+  const typename Angular::table& light_table() const noexcept { return planes_[0].light_table(); }
+  const typename Angular::table& view_table() const noexcept { return planes_[0].view_table(); }
+  /// The evaluator of channel plane c (stored values, one channel).
+  const plane_evaluator& plane(index_t c) const noexcept { return planes_[size_t(c)]; }
+
+ private:
+  /// Channel c's stored value of pair p at texel t: U_c row · VΣ_c row.
+  double stored_value(size_t c, const pairs& d, int p, index_t texel) const noexcept {
+    const auto& pl = btf_->channel(index_t(c));
+    const index_t k = pl.components();
+    const Real* row = pl.eigen_textures().data() + texel * k;
+    pairs one;
+    one.rows[0] = d.rows[size_t(p)], one.w[0] = 1, one.count = 1;
+    return double(planes_[c].eval_row(one, row)(0));
+  }
+  const Real* mean_row(size_t c) const noexcept { return planes_[c].mean_row(); }
+
+  const btf_type* btf_;
+  bool linear_;
+  std::vector<plane_evaluator> planes_;
+};
+
+BTFX_END_NAMESPACE
