@@ -1,7 +1,10 @@
 // btfx render: a picture of a .btf on a plane, sphere or draped cylinder, through the render module.
 #include "pictures.hpp"
 
+#include <btfx/btf/dfmf_evaluator.hpp>
+
 #include <cstdio>
+#include <type_traits>
 
 namespace cli {
 
@@ -66,9 +69,12 @@ btfx::image<float> render_shape(const Evaluator& ev, const Shape& shape, const s
                       shape, s.lights, s.params);
 }
 
-template <class Angular>
-btfx::image<float> render_with(const btfx::tsvd_btf<float>& btf, scene_setup s, double repeat) {
-  const btfx::btf_evaluator<float, Angular> ev(btf);
+/// A TSVD through `btf_evaluator`, a DFMF through `dfmf_evaluator` (no re-compression).
+template <class Angular, class Btf>
+btfx::image<float> render_with(const Btf& btf, scene_setup s, double repeat) {
+  const std::conditional_t<std::is_same_v<Btf, btfx::dfmf_btf<float>>, btfx::dfmf_evaluator<float, Angular>,
+                           btfx::btf_evaluator<float, Angular>>
+      ev(btf);
   const double w = double(btf.width()), h = double(btf.height());
   if (s.shape == "plane") {  // the tile itself, w × h world units (one per texel), repeated `repeat` times across
     s.params.tile_width = w / repeat;
@@ -116,9 +122,10 @@ int render(const std::vector<std::string>& argv) {
     btfx::detail::fail(btfx::errc::invalid_argument, "--angular must be nearest or knn, got '", angular, "'");
 
   const any_btf in = read_any_btf(a.positional()[0]);
-  const auto btf = as_tsvd(in);
+  const bool dfmf = in.kind == "dfmf";
+  const index_t tex_w = dfmf ? in.dfmf.width() : in.tsvd.width(), tex_h = dfmf ? in.dfmf.height() : in.tsvd.height();
   // Size: a plane seen from above gets one pixel per texel by default, the curved shapes 384².
-  const std::string size = a.get("size", s.shape == "plane" ? std::to_string(btf.width()) + "x" + std::to_string(btf.height()) : "384");
+  const std::string size = a.get("size", s.shape == "plane" ? std::to_string(tex_w) + "x" + std::to_string(tex_h) : "384");
   const auto wh = split(size, 'x');
   if (wh.size() > 2) btfx::detail::fail(btfx::errc::invalid_argument, "--size must be N or WxH, got '", size, "'");
   s.params.width = index_t(args::parse_integer(wh[0], "--size", 1, 16384));
@@ -130,8 +137,11 @@ int render(const std::vector<std::string>& argv) {
       std::printf("render: %lld of %lld rows\n", (long long)done, (long long)rows);
       std::fflush(stdout);
     };
-  const btfx::image<float> img = angular == "knn" ? render_with<btfx::knn_directions<3>>(btf, s, repeat)
-                                                  : render_with<btfx::nearest_direction>(btf, s, repeat);
+  const btfx::image<float> img =
+      dfmf ? (angular == "knn" ? render_with<btfx::knn_directions<3>>(in.dfmf, s, repeat)
+                               : render_with<btfx::nearest_direction>(in.dfmf, s, repeat))
+           : (angular == "knn" ? render_with<btfx::knn_directions<3>>(in.tsvd, s, repeat)
+                               : render_with<btfx::nearest_direction>(in.tsvd, s, repeat));
   if (exposure == "auto") tone.exposure = btfx::auto_exposure(img);
   write_rendering(img, out, tone);
   std::printf("rendered %s as a %s (%s camera, %zu light(s), %s directions, exposure %g) %lldx%lld -> %s\n",
