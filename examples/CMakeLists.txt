@@ -12,11 +12,13 @@ if(TARGET btfx::sane)
 endif()
 
 # The teaching examples (docs/examples.md): one program each, our warnings, smoke-run by tests/CMakeLists.txt.
-set(BTFX_EXAMPLES extrapolate_minimal custom_scan_device custom_feature custom_search renderer_integration simulate_scene)
+set(BTFX_EXAMPLES extrapolate_minimal extrapolate_pipeline custom_scan_device custom_feature custom_search renderer_integration simulate_scene)
 foreach(_example ${BTFX_EXAMPLES})
   add_executable(example_${_example} ${_example}/main.cpp)
   target_link_libraries(example_${_example} PRIVATE btfx::btfx btfx_warnings)
 endforeach()
 # Only these read or write image files.
 target_link_libraries(example_extrapolate_minimal PRIVATE btfx::image_io)
+# The CLI's flags, so its output can be compared byte for byte with `btfx extrapolate`'s.
+target_link_libraries(example_extrapolate_pipeline PRIVATE btfx::image_io btfx_native)
 target_link_libraries(example_renderer_integration PRIVATE btfx::image_io)

@@ -7,7 +7,7 @@ file(GLOB BTFX_CORE_TESTS CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/features/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/extrap/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/device/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/hard_cases/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/hard_cases/*.cpp)
 
 # For quick development builds: -DBTFX_TEST_FILTER=<regex> compiles only the matching test files.
 set(BTFX_TEST_FILTER "" CACHE STRING "regex: build only the test sources that match (development)")
@@ -90,7 +90,8 @@ add_test(NAME compile_fail.concept_messages
 
 # Examples, smoke-run: each teaching example (examples/, docs/examples.md) runs on small data and checks its output.
 if(TARGET btfx_cli AND TARGET example_extrapolate_minimal)
-  foreach(_example extrapolate_minimal renderer_integration)  # these run on `btfx simulate` output
+  # these run on `btfx simulate` output (extrapolate_pipeline: the same bytes as `btfx extrapolate`)
+  foreach(_example extrapolate_minimal extrapolate_pipeline renderer_integration)
     add_test(NAME example.${_example}
              COMMAND ${CMAKE_COMMAND} -DBTFX=$<TARGET_FILE:btfx_cli> -DEXAMPLE=$<TARGET_FILE:example_${_example}>
                      -DWORK=${CMAKE_CURRENT_BINARY_DIR}/example_${_example}

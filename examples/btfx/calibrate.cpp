@@ -15,6 +15,7 @@ int calibrate(const std::vector<std::string>& argv) {
   const std::string scan_path = a.required("scan"), out = a.required("out");
   btfx::colour_calibration_params p;
   p.find.window = a.real("window", p.find.window);
+  btfx::require_not_an_input(out, {scan_path});
   const btfx::image<float> scan = btfx::read_image(scan_path);
   const btfx::colour_calibration cal = btfx::calibrate_colour(scan, p);
   write_text(out, calibration_json(cal, scan_path));
@@ -31,7 +32,7 @@ int calibrate(const std::vector<std::string>& argv) {
 // default scanner response, sensor noise and 16-bit quantisation.
 opened_device open_chart(const std::string& name) {
   if (name != "sim:colour_checker")
-    btfx::detail::fail(btfx::errc::invalid_argument, "device '", name, "': the simulated chart is sim:colour_checker");
+    btfx::fail(btfx::errc::invalid_argument, "device '", name, "': the simulated chart is sim:colour_checker");
   opened_device d;
   d.name = name;
   d.acquire = [](const btfx::scan_request& r) {

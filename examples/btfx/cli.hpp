@@ -34,19 +34,19 @@ class args {
         const size_t n = contains(multi, name) ? 4 : 1;
         std::vector<std::string> v;
         for (size_t k = 0; k < n; ++k) {
-          if (i + 1 >= argv.size()) btfx::detail::fail(btfx::errc::invalid_argument, "option ", a, " needs ", n, " value(s)");
+          if (i + 1 >= argv.size()) btfx::fail(btfx::errc::invalid_argument, "option ", a, " needs ", n, " value(s)");
           v.push_back(argv[++i]);
         }
         values_[name] = v;
       } else {
-        btfx::detail::fail(btfx::errc::invalid_argument, "unknown option ", a, " (see btfx help)");
+        btfx::fail(btfx::errc::invalid_argument, "unknown option ", a, " (see btfx help)");
       }
     }
   }
   bool has(const std::string& n) const { return values_.count(n) > 0; }
   std::string get(const std::string& n, const std::string& fallback) const { return has(n) ? values_.at(n)[0] : fallback; }
   std::string required(const std::string& n) const {
-    if (!has(n)) btfx::detail::fail(btfx::errc::invalid_argument, "missing --", n);
+    if (!has(n)) btfx::fail(btfx::errc::invalid_argument, "missing --", n);
     return values_.at(n)[0];
   }
   const std::vector<std::string>& list(const std::string& n) const { return values_.at(n); }
@@ -69,7 +69,7 @@ class args {
       used = 0;
     }
     if (used != s.size() || s.empty() || v < lo || v > hi)
-      btfx::detail::fail(btfx::errc::invalid_argument, what, " must be an integer in [", lo, ", ", hi, "], got '", s, "'");
+      btfx::fail(btfx::errc::invalid_argument, what, " must be an integer in [", lo, ", ", hi, "], got '", s, "'");
     return v;
   }
   static double parse_real(const std::string& s, const std::string& what) {
@@ -81,16 +81,16 @@ class args {
       used = 0;
     }
     if (used != s.size() || s.empty() || !std::isfinite(v))
-      btfx::detail::fail(btfx::errc::invalid_argument, what, " must be a finite number, got '", s, "'");
+      btfx::fail(btfx::errc::invalid_argument, what, " must be a finite number, got '", s, "'");
     return v;
   }
   /// "THETA,PHI" in degrees.
   static btfx::direction parse_direction(const std::string& s, const std::string& what) {
     const auto comma = s.find(',');
     if (comma == std::string::npos)
-      btfx::detail::fail(btfx::errc::invalid_argument, what, " must be THETA,PHI in degrees, got '", s, "'");
+      btfx::fail(btfx::errc::invalid_argument, what, " must be THETA,PHI in degrees, got '", s, "'");
     const double t = parse_real(s.substr(0, comma), what + " θ"), p = parse_real(s.substr(comma + 1), what + " φ");
-    if (t < 0 || t > 90) btfx::detail::fail(btfx::errc::invalid_argument, what, " θ must be in [0, 90]°, got ", t);
+    if (t < 0 || t > 90) btfx::fail(btfx::errc::invalid_argument, what, " θ must be in [0, 90]°, got ", t);
     return btfx::direction::from_degrees(t, p);
   }
 

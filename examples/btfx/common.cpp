@@ -25,7 +25,7 @@ opened_device open_device(const std::string& name) {
   if (!best) {
     std::string known;
     for (const auto& o : device_openers()) known += (known.empty() ? "" : ", ") + (o.prefix.empty() ? std::string("<SANE name>") : o.prefix + "NAME");
-    btfx::detail::fail(btfx::errc::device, "no scan device '", name, "': this btfx knows ", known.empty() ? std::string("no devices") : known);
+    btfx::fail(btfx::errc::device, "no scan device '", name, "': this btfx knows ", known.empty() ? std::string("no devices") : known);
   }
   return best->open(name);
 }
@@ -35,13 +35,13 @@ void make_folder(const std::string& dir) {
   for (size_t i = 0; i <= dir.size(); ++i) {
     if (i == dir.size() || dir[i] == '/') {
       if (!partial.empty() && ::mkdir(partial.c_str(), 0777) != 0 && errno != EEXIST)
-        btfx::detail::fail(btfx::errc::io, "cannot create folder '", partial, "': ", std::strerror(errno));
+        btfx::fail(btfx::errc::io, "cannot create folder '", partial, "': ", std::strerror(errno));
     }
     if (i < dir.size()) partial += dir[i];
   }
   struct stat st {};
   if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
-    btfx::detail::fail(btfx::errc::io, "'", dir, "' is not a folder");
+    btfx::fail(btfx::errc::io, "'", dir, "' is not a folder");
 }
 
 void write_text(const std::string& path, const std::string& text) {

@@ -3,6 +3,7 @@
 #include "pictures.hpp"
 
 #include <btfx/io/json_reader.hpp>
+#include <btfx/pipeline/extrapolation_report.hpp>
 
 #include <cstdio>
 #include <filesystem>
@@ -19,16 +20,16 @@ std::optional<btfx::image<float>> match_distances(const std::string& report, ind
   const std::filesystem::path folder = std::filesystem::path(report).parent_path();
   auto checked = [&](btfx::image<float> img, const std::string& from) {
     if (img.width() != w || img.height() != h)
-      btfx::detail::fail(btfx::errc::invalid_input, "'", from, "': match distances are ", img.width(), "x", img.height(),
-                         " but the test BTF is ", w, "x", h);
+      btfx::fail(btfx::errc::invalid_input, "'", from, "': match distances are ", img.width(), "x", img.height(),
+                 " but the test BTF is ", w, "x", h);
     btfx::require_finite(img, from);
     return img;
   };
   if (md && md->is_object()) {
     if (const btfx::json_value* per = md->find("per_texel")) {
       if (per->size() != size_t(w * h))
-        btfx::detail::fail(btfx::errc::invalid_input, "'", report, "': match_distance.per_texel has ", per->size(),
-                           " values, the test BTF ", w * h, " texels");
+        btfx::fail(btfx::errc::invalid_input, "'", report, "': match_distance.per_texel has ", per->size(),
+                   " values, the test BTF ", w * h, " texels");
       btfx::image<float> img(w, h, 1);
       for (index_t t = 0; t < w * h; ++t) img.planes()(t, 0) = float((*per)[size_t(t)].as_number());
       return checked(std::move(img), report);
@@ -38,8 +39,7 @@ std::optional<btfx::image<float>> match_distances(const std::string& report, ind
       return checked(btfx::read_image(path), path);
     }
   }
-  std::filesystem::path side(report);
-  side.replace_extension(".match_distance.pfm");
+  const std::filesystem::path side = btfx::match_distance_file(report);
   if (std::filesystem::exists(side)) return checked(btfx::read_image(side.string()), side.string());
   note = "not shown: the report has only match-distance statistics; per-texel distances need match_distance.per_texel "
          "or match_distance.map in it, or a side file " + side.filename().string();
@@ -50,13 +50,13 @@ std::optional<btfx::image<float>> match_distances(const std::string& report, ind
 int compare(const std::vector<std::string>& argv) {
   const args a(argv, {"out", "report", "threads"});
   if (a.positional().size() != 2)
-    btfx::detail::fail(btfx::errc::invalid_argument, "usage: btfx compare REF.btf TEST.btf --out DIR [--report R.json]");
+    btfx::fail(btfx::errc::invalid_argument, "usage: btfx compare REF.btf TEST.btf --out DIR [--report R.json]");
   const std::string dir = a.required("out");
-  const auto ref = as_tsvd(read_any_btf(a.positional()[0]));
-  const auto test = as_tsvd(read_any_btf(a.positional()[1]));
+  const auto ref = btfx::btf_file::read(a.positional()[0]).to_tsvd();
+  const auto test = btfx::btf_file::read(a.positional()[1]).to_tsvd();
   if (ref.width() != test.width() || ref.height() != test.height() || ref.rows() != test.rows())
-    btfx::detail::fail(btfx::errc::invalid_argument, "btfx compare: the BTFs differ in layout (", ref.width(), "x",
-                       ref.height(), ", ", ref.rows(), " rows vs ", test.width(), "x", test.height(), ", ", test.rows(), " rows)");
+    btfx::fail(btfx::errc::invalid_argument, "btfx compare: the BTFs differ in layout (", ref.width(), "x",
+               ref.height(), ", ", ref.rows(), " rows vs ", test.width(), "x", test.height(), ", ", test.rows(), " rows)");
   comparison_input in;
   in.reference = &ref, in.test = &test;
   in.reference_name = a.positional()[0], in.test_name = a.positional()[1];

@@ -13,8 +13,8 @@ int import_images(const std::vector<std::string>& argv) {
   const auto start = std::chrono::steady_clock::now();
   const args a(argv, {"sampling", "out", "k", "format", "precision", "scratch", "power-iterations"});
   if (a.positional().size() != 1)
-    btfx::detail::fail(btfx::errc::invalid_argument,
-                       "usage: btfx import-images DIR --sampling ubo2003|dome1|coarse|FILE --out OUT.btf [--k K]");
+    btfx::fail(btfx::errc::invalid_argument,
+               "usage: btfx import-images DIR --sampling ubo2003|dome1|coarse|FILE --out OUT.btf [--k K]");
   const std::string dir = a.positional()[0], sampling = a.required("sampling"), out = a.required("out");
   // A sampling that names an existing file is a sampling list; otherwise a built-in sampling with UBO2003 names.
   const btfx::image_folder folder = std::filesystem::is_regular_file(sampling)
@@ -25,14 +25,18 @@ int import_images(const std::vector<std::string>& argv) {
   p.power_iterations = int(a.integer("power-iterations", 2, 0, 16));
   btfx::btf_metadata meta;
   meta.measurement_setup = "imported from " + std::filesystem::path(dir).filename().string();
-  any_btf b;
-  b.kind = "fmf";
-  b.tsvd = btfx::import_image_folder<float>(folder, p, meta, a.get("scratch", ""));
-  write_any_btf(b, out, a.get("format", "fmf"), parse_precision(a.get("precision", "f32")));
+  std::vector<std::string> inputs = folder.paths;
+  if (std::filesystem::is_regular_file(sampling)) inputs.push_back(sampling);
+  btfx::require_not_an_input(out, inputs);
+  btfx::btf_write_options o;
+  o.format = parse_format(a).value_or(btfx::btf_kind::fmf);
+  o.scalar_size = parse_precision(a.get("precision", "f32"));
+  const btfx::btf_file b(btfx::import_image_folder<float>(folder, p, meta, a.get("scratch", "")));
+  b.write(out, o);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("imported %zu images (%lld lights x %lld views, %lldx%lld) with k = %lld in %.3f s -> %s\n",
               folder.paths.size(), (long long)folder.sampling.light_count(), (long long)folder.sampling.view_count(),
-              (long long)b.tsvd.width(), (long long)b.tsvd.height(), (long long)b.tsvd.components(), s, out.c_str());
+              (long long)b.fmf().width(), (long long)b.fmf().height(), (long long)b.fmf().components(), s, out.c_str());
   return 0;
 }
 

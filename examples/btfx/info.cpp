@@ -32,9 +32,9 @@ void print_common(const std::string& path, const std::string& signature, std::ui
 
 int info(const std::vector<std::string>& argv) {
   const args a(argv, {});
-  if (a.positional().size() != 1) btfx::detail::fail(btfx::errc::invalid_argument, "usage: btfx info IN.btf");
+  if (a.positional().size() != 1) btfx::fail(btfx::errc::invalid_argument, "usage: btfx info IN.btf");
   const std::string path = a.positional()[0];
-  if (btfx::bonn_file_kind(path) == "dfmf") {
+  if (btfx::btf_file::kind_of(path) == btfx::btf_kind::dfmf) {
     const btfx::dfmf_info h = btfx::read_dfmf_info(path);
     std::printf("format: dfmf\nfile_size: %llu\n", (unsigned long long)h.file_size);
     print_common(path, h.signature, h.meta_size, h.version, h.meta, h.sampling, h.width, h.height);

@@ -8,8 +8,6 @@
 
 namespace cli {
 
-btfx::tsvd_btf<float> as_tsvd(const any_btf& b) { return b.kind == "dfmf" ? btfx::to_tsvd(b.dfmf) : b.tsvd; }
-
 void write_rendering(const btfx::image<float>& linear, const std::string& path, const btfx::tone_mapping_params& tone) {
   btfx::write_png_srgb8(btfx::tone_map(linear, tone), path);
 }

@@ -10,9 +10,6 @@
 
 namespace cli {
 
-/// The TSVD form of a .btf as read (a DFMF file is converted: exact for RGB, a re-compression otherwise).
-btfx::tsvd_btf<float> as_tsvd(const any_btf& b);
-
 /// Tone-maps a linear rendering and writes it as an 8-bit sRGB PNG.
 void write_rendering(const btfx::image<float>& linear, const std::string& path, const btfx::tone_mapping_params& tone);
 

@@ -21,7 +21,7 @@ std::vector<double> numbers(const std::string& s, const std::string& what, size_
   std::vector<double> v;
   for (const auto& p : split(s, ',')) v.push_back(args::parse_real(p, what));
   if (v.size() < least || v.size() > most)
-    btfx::detail::fail(btfx::errc::invalid_argument, what, " needs ", least, " to ", most, " comma-separated numbers, got '", s, "'");
+    btfx::fail(btfx::errc::invalid_argument, what, " needs ", least, " to ", most, " comma-separated numbers, got '", s, "'");
   return v;
 }
 /// --light THETA,PHI[,I][+...] and --point-light X,Y,Z[,I][+...] ('+' joins lights: ';' would need quoting in shells and CMake).
@@ -30,15 +30,15 @@ std::vector<btfx::scene_light> parse_lights(const args& a) {
   if (a.has("light") || !a.has("point-light"))
     for (const auto& item : split(a.get("light", "23.5,0"), '+')) {
       const auto v = numbers(item, "--light", 2, 3);
-      if (v[0] < 0 || v[0] > 90) btfx::detail::fail(btfx::errc::invalid_argument, "--light θ must be in [0, 90]°, got ", v[0]);
-      if (v.size() > 2 && v[2] < 0) btfx::detail::fail(btfx::errc::invalid_argument, "--light intensity must be ≥ 0, got ", v[2]);
+      if (v[0] < 0 || v[0] > 90) btfx::fail(btfx::errc::invalid_argument, "--light θ must be in [0, 90]°, got ", v[0]);
+      if (v.size() > 2 && v[2] < 0) btfx::fail(btfx::errc::invalid_argument, "--light intensity must be ≥ 0, got ", v[2]);
       lights.push_back(btfx::directional_light::from(btfx::direction::from_degrees(v[0], v[1]), v.size() > 2 ? v[2] : 1.0));
     }
   if (a.has("point-light"))
     for (const auto& item : split(a.get("point-light", ""), '+')) {
       const auto v = numbers(item, "--point-light", 3, 4);
       if (v.size() > 3 && v[3] < 0)
-        btfx::detail::fail(btfx::errc::invalid_argument, "--point-light intensity must be ≥ 0, got ", v[3]);
+        btfx::fail(btfx::errc::invalid_argument, "--point-light intensity must be ≥ 0, got ", v[3]);
       lights.push_back(btfx::point_light{{v[0], v[1], v[2]}, Eigen::Array3d::Constant(v.size() > 3 ? v[3] : 1.0)});
     }
   return lights;
@@ -59,7 +59,7 @@ btfx::image<float> render_shape(const Evaluator& ev, const Shape& shape, const s
     return btfx::render(ev, btfx::perspective_camera::toward_origin(s.view, distance, s.fov), shape, s.lights, s.params);
   }
   if (s.camera != "ortho")
-    btfx::detail::fail(btfx::errc::invalid_argument, "--camera must be ortho or perspective, got '", s.camera, "'");
+    btfx::fail(btfx::errc::invalid_argument, "--camera must be ortho or perspective, got '", s.camera, "'");
   const double aspect = double(s.params.width) / double(s.params.height), r = 1.04 * s.radius;
   return btfx::render(ev, btfx::orthographic_camera::toward_origin(s.view, aspect >= 1 ? r * aspect : r,
                                                                    aspect >= 1 ? r : r / aspect, 4 * s.radius + 1),
@@ -85,7 +85,7 @@ btfx::image<float> render_with(const btfx::tsvd_btf<float>& btf, scene_setup s, 
     s.radius = std::hypot(1.0, 1.1);
     return render_shape(ev, btfx::cylinder{{0, 0, 0}, 1, 2.2}, s);
   }
-  btfx::detail::fail(btfx::errc::invalid_argument, "--shape must be plane, sphere or cylinder, got '", s.shape, "'");
+  btfx::fail(btfx::errc::invalid_argument, "--shape must be plane, sphere or cylinder, got '", s.shape, "'");
 }
 }  // namespace
 
@@ -94,7 +94,7 @@ int render(const std::vector<std::string>& argv) {
                       "supersampling", "repeat", "angular", "tone", "white"},
                {"progress"});
   if (a.positional().size() != 1)
-    btfx::detail::fail(btfx::errc::invalid_argument, "usage: btfx render IN.btf --out IMG.png [--shape plane|sphere|cylinder] ...");
+    btfx::fail(btfx::errc::invalid_argument, "usage: btfx render IN.btf --out IMG.png [--shape plane|sphere|cylinder] ...");
   scene_setup s;
   s.lights = parse_lights(a);
   s.view = args::parse_direction(a.get("view", "0,0"), "--view");
@@ -103,24 +103,24 @@ int render(const std::vector<std::string>& argv) {
   s.camera = a.get("camera", "ortho");
   s.fov = a.real("fov", 30);
   const double repeat = a.real("repeat", s.shape == "plane" ? 1 : 3);
-  if (!(repeat > 0) || repeat > 1e6) btfx::detail::fail(btfx::errc::invalid_argument, "--repeat must be in (0, 1e6], got ", repeat);
+  if (!(repeat > 0) || repeat > 1e6) btfx::fail(btfx::errc::invalid_argument, "--repeat must be in (0, 1e6], got ", repeat);
   btfx::tone_mapping_params tone;
   const std::string exposure = a.get("exposure", "1");
   if (exposure != "auto") tone.exposure = args::parse_real(exposure, "--exposure");
   const std::string op = a.get("tone", "clamp");
   if (op == "reinhard") tone.op = btfx::tone_operator::reinhard;
-  else if (op != "clamp") btfx::detail::fail(btfx::errc::invalid_argument, "--tone must be clamp or reinhard, got '", op, "'");
+  else if (op != "clamp") btfx::fail(btfx::errc::invalid_argument, "--tone must be clamp or reinhard, got '", op, "'");
   tone.white = a.real("white", 4);
   const std::string angular = a.get("angular", "knn");
   if (angular != "knn" && angular != "nearest")
-    btfx::detail::fail(btfx::errc::invalid_argument, "--angular must be nearest or knn, got '", angular, "'");
+    btfx::fail(btfx::errc::invalid_argument, "--angular must be nearest or knn, got '", angular, "'");
 
-  const any_btf in = read_any_btf(a.positional()[0]);
-  const auto btf = as_tsvd(in);
+  btfx::require_not_an_input(out, {a.positional()[0]});
+  const auto btf = btfx::btf_file::read(a.positional()[0]).to_tsvd();
   // Size: a plane seen from above gets one pixel per texel by default, the curved shapes 384².
   const std::string size = a.get("size", s.shape == "plane" ? std::to_string(btf.width()) + "x" + std::to_string(btf.height()) : "384");
   const auto wh = split(size, 'x');
-  if (wh.size() > 2) btfx::detail::fail(btfx::errc::invalid_argument, "--size must be N or WxH, got '", size, "'");
+  if (wh.size() > 2) btfx::fail(btfx::errc::invalid_argument, "--size must be N or WxH, got '", size, "'");
   s.params.width = index_t(args::parse_integer(wh[0], "--size", 1, 16384));
   s.params.height = wh.size() > 1 ? index_t(args::parse_integer(wh[1], "--size", 1, 16384)) : s.params.width;
   s.params.supersampling = int(a.integer("supersampling", s.shape == "plane" ? 1 : 2, 1, 16));

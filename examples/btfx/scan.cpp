@@ -28,7 +28,7 @@ btfx::scan_request request_from(const args& a) {
       }
     }
     if (v.size() != 4 || v[2] <= 0 || v[3] <= 0)
-      btfx::detail::fail(btfx::errc::invalid_argument, "--area must be X,Y,W,H in mm with W, H > 0, got '", s, "'");
+      btfx::fail(btfx::errc::invalid_argument, "--area must be X,Y,W,H in mm with W, H > 0, got '", s, "'");
     r.x_mm = v[0];
     r.y_mm = v[1];
     r.width_mm = v[2];
@@ -54,14 +54,14 @@ void place_sample(opened_device& d, double deg) {
   std::fflush(stdout);
   std::string line;
   if (!std::getline(std::cin, line))
-    btfx::detail::fail(btfx::errc::device, "stdin closed while waiting for the sample to be turned to ", deg, " deg");
+    btfx::fail(btfx::errc::device, "stdin closed while waiting for the sample to be turned to ", deg, " deg");
 }
 
 int scan(const std::vector<std::string>& argv) {
   const args a(argv, scan_options);
   const std::string out = a.required("out");
   const long long o = a.integer("orientation", 0, 0, 270);
-  if (o % 90 != 0) btfx::detail::fail(btfx::errc::invalid_argument, "--orientation must be 0, 90, 180 or 270, got ", o);
+  if (o % 90 != 0) btfx::fail(btfx::errc::invalid_argument, "--orientation must be 0, 90, 180 or 270, got ", o);
   const btfx::scan_request r = request_from(a);
   opened_device d = open_device(a.required("device"));
   if (d.turn_sample) d.turn_sample(double(o));

@@ -14,7 +14,7 @@ opened_device open_sim(const std::string& device) {
   bool ideal = false;
   if (const auto colon = scene.find(':'); colon != std::string::npos) {
     if (scene.substr(colon + 1) != "ideal")
-      btfx::detail::fail(btfx::errc::invalid_argument, "device '", device, "': the only variant is sim:NAME:ideal");
+      btfx::fail(btfx::errc::invalid_argument, "device '", device, "': the only variant is sim:NAME:ideal");
     ideal = true;
     scene = scene.substr(0, colon);
   }

@@ -9,5 +9,6 @@
 #include <btfx/extrap.hpp>
 #include <btfx/features.hpp>
 #include <btfx/io.hpp>
+#include <btfx/pipeline.hpp>
 #include <btfx/render.hpp>
 #include <btfx/sim.hpp>

@@ -39,6 +39,18 @@ expect_failure("truncated.png': truncated PNG" extrapolate --sample ${WORK}/sim/
                --scans ${WORK}/truncated.png ${WORK}/sim/scan_090.png ${WORK}/sim/scan_180.png ${WORK}/sim/scan_270.png)
 expect_failure("--shape must be plane, sphere or cylinder" render ${WORK}/sim/sample.btf --light 45,0 --view 0,0 --shape cube --out ${WORK}/r.png)
 expect_failure("unknown material 'nope'" scan --device sim:nope --out ${WORK}/x.png)
+# An output that is one of the inputs, also through a symbolic or a hard link, is refused before any work.
+file(CREATE_LINK ${WORK}/sim/sample.btf ${WORK}/sample_link.btf SYMBOLIC)
+file(CREATE_LINK ${WORK}/sim/sample.btf ${WORK}/sample_hard.btf)
+foreach(same ${WORK}/sim/sample.btf ${WORK}/sample_link.btf ${WORK}/sample_hard.btf)
+  expect_failure("the output '${same}' is the input '.*sample.btf' \\(the same file\\)"
+                 extrapolate --sample ${WORK}/sim/sample.btf ${scans} --out ${same})
+  expect_failure("is the input" convert ${WORK}/sim/sample.btf ${same} --format dfmf)
+  expect_failure("is the input" render ${same} --light 45,0 --out ${WORK}/sim/sample.btf)
+endforeach()
+expect_failure("is the input '${WORK}/sim/scan_000.png'" extrapolate --sample ${WORK}/sim/sample.btf ${scans}
+               --out ${WORK}/o.btf --report ${WORK}/sim/scan_000.png)
+expect_failure("is the input" merge ${WORK}/sample_link.btf --out ${WORK}/sim/sample.btf)
 file(SHA256 ${WORK}/sim/sample.btf sample_after)
 if(NOT sample_before STREQUAL sample_after)
   message(FATAL_ERROR "a failed run modified the sample")

@@ -1,7 +1,8 @@
 #pragma once
 /// \file
 /// \brief `atomic_file`: write to a temporary beside the target and rename on success, so a failed run
-/// never leaves a half-written output nor touches an existing file.
+/// never leaves a half-written output nor touches an existing file; `require_not_an_input`, so a job never
+/// writes over one of its own inputs.
 
 #include <btfx/core/error.hpp>
 
@@ -9,7 +10,9 @@
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <sys/stat.h>
 #include <unistd.h>
+#include <vector>
 
 BTFX_BEGIN_NAMESPACE
 
@@ -58,5 +61,22 @@ class atomic_file {
   std::ofstream out_;
   bool committed_ = false;
 };
+
+/// \brief True when both paths name one existing file: the same device and inode, so a symbolic link (followed)
+/// or a hard link to a file is that file. False when either does not exist.
+inline bool same_file(const std::string& a, const std::string& b) noexcept {
+  struct stat sa {}, sb {};
+  return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
+/// \brief Refuses to write `output` when it is one of `inputs` (`same_file`): the rename at `commit()` would
+/// replace the input with the result. A missing output is fine.
+/// \throws btfx::error errc::invalid_argument naming both paths
+inline void require_not_an_input(const std::string& output, const std::vector<std::string>& inputs) {
+  for (const std::string& in : inputs)
+    if (same_file(output, in))
+      detail::fail(errc::invalid_argument, "the output '", output, "' is the input '", in,
+                   "' (the same file): writing it would destroy the input; choose another output path");
+}
 
 BTFX_END_NAMESPACE

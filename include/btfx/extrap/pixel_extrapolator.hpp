@@ -2,6 +2,7 @@
 /// \file
 /// \brief `pixel_extrapolator<Features, Search>`: the pixel-wise extrapolation of Sec. 3.3 (Eq. 6).
 
+#include <btfx/btf/dfmf_btf.hpp>
 #include <btfx/btf/topview.hpp>
 #include <btfx/btf/tsvd_btf.hpp>
 #include <btfx/extrap/default_search.hpp>
@@ -43,6 +44,13 @@ struct match_report {
 template <class Real>
 struct extrapolation_result : match_report {
   tsvd_btf<Real> btf;                   ///< U Σ Ṽᵀ: the sample's U, Σ, with copied eigen-texture rows
+  topview_selection topview;            ///< the sample directions paired with the scans
+};
+
+/// The extrapolated DFMF BTF (every channel copies the same texel's rows) and what the run measured.
+template <class Real>
+struct dfmf_extrapolation_result : match_report {
+  dfmf_btf<Real> btf;                   ///< U_c Σ_c Ṽ_cᵀ per channel, the sample's colour model
   topview_selection topview;            ///< the sample directions paired with the scans
 };
 
@@ -119,13 +127,14 @@ class pixel_extrapolator {
   template <class Real>
   const global_statistics<Features>& prepare(const tsvd_btf<Real>& sample, const image_set& scans,
                                              const extrapolation_params& p = {}) {
-    const auto t0 = std::chrono::steady_clock::now();
-    topview_ = find_topview(sample.sampling(), p.topview_theta_deg);
-    const image_set topviews = topview_images(sample, topview_);
-    const double topview_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    prepare(topviews, scans, p);
-    stages_.insert(stages_.begin(), {"topview", topview_s});
-    return stats_;
+    return prepare_decoded(sample, scans, p);
+  }
+
+  /// \brief `prepare` for a DFMF sample: its topview images are decoded from every channel (no re-compression).
+  template <class Real>
+  const global_statistics<Features>& prepare(const dfmf_btf<Real>& sample, const image_set& scans,
+                                             const extrapolation_params& p = {}) {
+    return prepare_decoded(sample, scans, p);
   }
 
   /// The statistics of the last `prepare`.
@@ -211,21 +220,22 @@ class pixel_extrapolator {
   extrapolation_result<Real> run(const tsvd_btf<Real>& sample, const image_set& scans, const extrapolation_params& p = {}) {
     extrapolation_result<Real> r;
     prepare(sample, scans, p);
+    auto vs = match_and_copy<Real>({&sample.eigen_textures()}, scans, p, r);
     r.topview = topview_;
-    const index_t w = stats_.width, h = stats_.height;
-    r.matches.index.resize(size_t(w * h));
-    r.matches.distance.resize(r.matches.index.size());
-    typename tsvd_btf<Real>::matrix vs(w * h, sample.components());
-    for_each_tile(scans, p, [&](const tile& t, const match_result& m) {
-      for (index_t j = 0; j < t.texels(); ++j) {
-        const index_t at = t.x + j % t.width + w * (t.y + j / t.width);
-        r.matches.index[size_t(at)] = m.index[size_t(j)];
-        r.matches.distance[size_t(at)] = m.distance[size_t(j)];
-        vs.row(at) = sample.eigen_textures().row(m.index[size_t(j)]);
-      }
-    });
-    r.btf = sample.with_eigen_textures(std::move(vs), w, h);
-    finish(r);
+    r.btf = sample.with_eigen_textures(std::move(vs[0]), stats_.width, stats_.height);
+    return r;
+  }
+
+  /// \brief `run` for a DFMF sample: matches on its decoded topview images and copies row i(j) of every
+  /// channel's VΣ_c, so the output keeps the sample's colour model and components (no re-compression).
+  template <class Real>
+  dfmf_extrapolation_result<Real> run(const dfmf_btf<Real>& sample, const image_set& scans, const extrapolation_params& p = {}) {
+    dfmf_extrapolation_result<Real> r;
+    prepare(sample, scans, p);
+    std::vector<const typename tsvd_btf<Real>::matrix*> rows;
+    for (const auto& plane : sample.planes()) rows.push_back(&plane.eigen_textures());
+    r.topview = topview_;
+    r.btf = sample.with_eigen_textures(match_and_copy<Real>(rows, scans, p, r), stats_.width, stats_.height);
     return r;
   }
 
@@ -241,6 +251,38 @@ class pixel_extrapolator {
     auto t0 = std::chrono::steady_clock::now();
     match_tiles(scans, 0, grid(p).size(), p, sink);
     stage("search", t0);
+  }
+  /// `prepare` on the topview images decoded from a TSVD or DFMF sample.
+  template <class Btf>
+  const global_statistics<Features>& prepare_decoded(const Btf& sample, const image_set& scans, const extrapolation_params& p) {
+    const auto t0 = std::chrono::steady_clock::now();
+    topview_ = find_topview(sample.sampling(), p.topview_theta_deg);
+    const image_set topviews = topview_images(sample, topview_);
+    const double topview_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    prepare(topviews, scans, p);
+    stages_.insert(stages_.begin(), {"topview", topview_s});
+    return stats_;
+  }
+  /// Every tile after `prepare`: i(j) and distances into `r`, and row i(j) of each of `sample_rows` (VΣ per
+  /// channel) into the returned Ṽ Σ per channel.
+  template <class Real>
+  std::vector<typename tsvd_btf<Real>::matrix> match_and_copy(const std::vector<const typename tsvd_btf<Real>::matrix*>& sample_rows,
+                                                              const image_set& scans, const extrapolation_params& p, match_report& r) {
+    const index_t w = stats_.width, h = stats_.height;
+    r.matches.index.resize(size_t(w * h));
+    r.matches.distance.resize(r.matches.index.size());
+    std::vector<typename tsvd_btf<Real>::matrix> vs;
+    for (const auto* rows : sample_rows) vs.emplace_back(w * h, rows->cols());
+    for_each_tile(scans, p, [&](const tile& t, const match_result& m) {
+      for (index_t j = 0; j < t.texels(); ++j) {
+        const index_t at = t.x + j % t.width + w * (t.y + j / t.width);
+        r.matches.index[size_t(at)] = m.index[size_t(j)];
+        r.matches.distance[size_t(at)] = m.distance[size_t(j)];
+        for (size_t c = 0; c < vs.size(); ++c) vs[c].row(at) = sample_rows[c]->row(m.index[size_t(j)]);
+      }
+    });
+    finish(r);
+    return vs;
   }
   void finish(match_report& r) const {
     r.alignment = stats_.alignment;

@@ -1,0 +1,50 @@
+#pragma once
+/// \file
+/// \brief `pipeline_params`: every setting of the whole extrapolation job (`prepare_scans`, then
+/// `extrapolate_to_file`). Each field names the `btfx extrapolate` option that sets it (docs/cli.md); the
+/// defaults are the CLI's.
+
+#include <btfx/extrap/pixel_extrapolator.hpp>
+#include <btfx/features/colour_calibration.hpp>
+#include <btfx/pipeline/search_choice.hpp>
+
+#include <optional>
+#include <string>
+
+BTFX_BEGIN_NAMESPACE
+
+/// How raw scans become the constraint images (Sec. 3.2.1), in this order: calibrate, register or resample,
+/// repair defocus, fine descriptors (Sec. 4.2), repair their lightness.
+struct scan_preparation_params {
+  std::optional<colour_correction> calibration;  ///< --calibration: linearise each scan with the chart's correction
+  std::string calibration_file;                  ///< the file it came from (the job's inputs, the report)
+  std::optional<double> scan_dpi;                ///< --scan-dpi: the scans' resolution; unset = already on the texel grid
+  std::optional<double> texel_dpi;               ///< --texel-dpi; unset = the sample's ppmm · 25.4, else 300
+  bool register_scans = false;                   ///< --register: align the four scans (needs scan_dpi)
+  bool repair_defocus = false;                   ///< --repair-defocus: needs register_scans
+  bool fine_descriptors = false;                 ///< --fine-descriptors: L̃ before downsampling (needs scan_dpi, w_s > 0)
+};
+
+/// Sec. 3.3 pixel by pixel (tiled, streamed to the file) or Sec. 4.1's texture optimisation (whole output, FMF).
+enum class extrapolation_method { pixel, texture_optimisation };
+
+inline const char* to_string(extrapolation_method m) noexcept {
+  return m == extrapolation_method::pixel ? "pixel" : "texture-optimisation";
+}
+/// "pixel" or "texture-optimisation"; `what` names the setting in the message (e.g. "--method").
+inline extrapolation_method parse_extrapolation_method(const std::string& name, const std::string& what = "method") {
+  for (extrapolation_method m : {extrapolation_method::pixel, extrapolation_method::texture_optimisation})
+    if (name == to_string(m)) return m;
+  detail::fail(errc::invalid_argument, what, " must be pixel or texture-optimisation, got '", name, "'");
+}
+
+/// The whole job's settings.
+struct pipeline_params {
+  extrapolation_params extrapolation;   ///< --radius, --ws, --wc, --threads, --eps, --tile-size
+  scan_preparation_params preparation;  ///< --calibration, --scan-dpi, --texel-dpi, --register, …
+  extrapolation_method method = extrapolation_method::pixel;  ///< --method
+  search_choice search = search_choice::default_policy;      ///< --search
+  search_choice_params search_params;   ///< --pca-components, --pca-candidates, --seed
+};
+
+BTFX_END_NAMESPACE

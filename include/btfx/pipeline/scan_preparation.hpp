@@ -1,0 +1,142 @@
+#pragma once
+/// \file
+/// \brief `prepare_scans`: from four raw flatbed scans to the constraint images of the extrapolation (Sec. 3.2.1,
+/// Sec. 4.2), in the one order that works — calibrate, register (or resample), repair defocus, fine
+/// descriptors, repair their lightness — refusing combinations that cannot work, and recording what it did.
+
+#include <btfx/extrap/kd_search.hpp>
+#include <btfx/features/defocus_repair.hpp>
+#include <btfx/features/fine_lightness.hpp>
+#include <btfx/features/histogram_alignment.hpp>
+#include <btfx/features/registration.hpp>
+#include <btfx/features/resample.hpp>
+#include <btfx/io/btf_file.hpp>
+#include <btfx/pipeline/pipeline_params.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+BTFX_BEGIN_NAMESPACE
+
+/// Four scans as read, 0°, 90°, 180°, 270°, and the files they came from (may be empty for scans in memory).
+struct raw_scans {
+  image_set images;
+  std::vector<std::string> files;
+};
+
+/// The constraint images and what `prepare_scans` did to make them.
+struct prepared_scans {
+  image_set images;                  ///< on the texel grid: the scans of Eq. 1–5 (with L̃ after fine descriptors)
+  std::vector<std::string> inputs;   ///< files read: the scans, the calibration
+  double texel_dpi = 0;              ///< the texel pitch the scans were brought to
+  std::optional<double> scan_dpi;    ///< the scans' own resolution, when given
+  std::optional<registration_result> registration;  ///< with register_scans (its images moved to `images`)
+  std::optional<defocus_map> defocus;               ///< with repair_defocus: `blurred[o]` texels repaired in scan o
+  bool fine_descriptors = false;                    ///< L̃ came from the scans before downsampling
+  topview_selection topview;                        ///< the sample directions paired with the scans (Sec. 3.2.2)
+  std::optional<image_set> sample_topviews;         ///< decoded when a step needed them; reused by the extrapolation
+  double topview_seconds = 0;                       ///< decoding them
+  std::vector<std::pair<std::string, double>> stage_seconds;  ///< calibrate, register / resample, defocus, fine
+  double seconds = 0;                               ///< the whole preparation, wall time
+};
+
+/// \brief The sample's four topview images for `prepared.topview`, decoded on first use and kept in `prepared`.
+inline const image_set& sample_topviews(const btf_file& sample, prepared_scans& prepared) {
+  if (!prepared.sample_topviews) {
+    const auto t0 = std::chrono::steady_clock::now();
+    prepared.sample_topviews = image_set(sample.topview_images(prepared.topview));
+    prepared.topview_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return *prepared.sample_topviews;
+}
+
+namespace detail {
+/// The rules of `prepare_scans`; each message names the CLI option and the parameter.
+inline void check_scan_preparation(const scan_preparation_params& s, const feature_params& f) {
+  if (s.texel_dpi && !(*s.texel_dpi > 0 && std::isfinite(*s.texel_dpi)))
+    fail(errc::invalid_argument, "--texel-dpi must be positive, got ", *s.texel_dpi, " (scan_preparation_params::texel_dpi)");
+  if (s.scan_dpi && !(*s.scan_dpi > 0 && std::isfinite(*s.scan_dpi)))
+    fail(errc::invalid_argument, "--scan-dpi must be positive, got ", *s.scan_dpi, " (scan_preparation_params::scan_dpi)");
+  if (s.register_scans && !s.scan_dpi)
+    fail(errc::invalid_argument, "--register needs --scan-dpi N, the scans' resolution (register_scans needs scan_dpi)");
+  if (s.repair_defocus && !s.register_scans)
+    fail(errc::invalid_argument, "--repair-defocus needs --register: it compares the aligned scans (repair_defocus needs register_scans)");
+  if (s.fine_descriptors && !s.scan_dpi)
+    fail(errc::invalid_argument, "--fine-descriptors needs --scan-dpi N, scans finer than the texels (fine_descriptors needs scan_dpi)");
+  if (s.fine_descriptors && !(f.w_s > 0))
+    fail(errc::invalid_argument, "--fine-descriptors needs --ws > 0: with w_s = 0 the surface descriptor is left out "
+         "(fine_descriptors needs features.w_s > 0)");
+}
+/// Wall time since `t0` as stage `name`; restarts `t0`.
+inline void record_stage(std::vector<std::pair<std::string, double>>& stages, const char* name,
+                         std::chrono::steady_clock::time_point& t0) {
+  const auto t1 = std::chrono::steady_clock::now();
+  stages.emplace_back(name, std::chrono::duration<double>(t1 - t0).count());
+  t0 = t1;
+}
+}  // namespace detail
+
+/// \brief The constraint images from `raw` (Sec. 3.2.1): calibrate with `p.preparation.calibration`; with a
+/// scan dpi, register (`register_scans`) or resample to the texel pitch — `texel_dpi`, else the sample's ppmm,
+/// else 300 dpi; repair defocus against the sample's topview images; fine descriptors' L̃ from the scans before
+/// downsampling (Sec. 4.2, the colour aligned by Eq. 1–2), repaired where defocus was. Without a scan dpi the
+/// scans are taken to be on the texel grid already.
+/// \throws btfx::error errc::invalid_argument for a combination that cannot work (e.g. repair_defocus without
+/// register_scans), before any work; whatever the steps throw for unusable scans.
+inline prepared_scans prepare_scans(raw_scans raw, const btf_file& sample, const pipeline_params& p) {
+  const scan_preparation_params& s = p.preparation;
+  detail::check_scan_preparation(s, p.extrapolation.features);
+  const auto start = std::chrono::steady_clock::now();
+  auto t0 = start;
+  prepared_scans r;
+  r.inputs = raw.files;
+  if (!s.calibration_file.empty()) r.inputs.push_back(s.calibration_file);
+  r.scan_dpi = s.scan_dpi;
+  r.fine_descriptors = s.fine_descriptors;
+  r.topview = find_topview(sample.sampling(), p.extrapolation.topview_theta_deg);
+  image_set& scans = r.images;
+  scans = std::move(raw.images);
+  if (s.calibration) {
+    for (size_t o = 0; o < 4; ++o)
+      s.calibration->apply(scans[o], "scan " + (o < raw.files.size() ? raw.files[o] : std::to_string(o * 90) + "°"));
+    detail::record_stage(r.stage_seconds, "calibrate", t0);
+  }
+  const double ppmm = double(sample.metadata().ppmm);
+  r.texel_dpi = s.texel_dpi ? *s.texel_dpi : ppmm > 0 && std::isfinite(ppmm) ? ppmm * 25.4 : 300.0;
+  if (!s.scan_dpi) {
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return r;
+  }
+  const double scan_dpi = *s.scan_dpi;
+  const image_set unsampled = s.fine_descriptors ? scans : image_set{};  // at the scans' resolution, for L̃
+  if (s.register_scans) {
+    registration_params rp;
+    rp.threads = p.extrapolation.search.threads;
+    r.registration = register_scans(scans, scan_dpi, r.texel_dpi, rp);
+    scans = std::move(r.registration->images);
+    r.registration->images = image_set{};
+    detail::record_stage(r.stage_seconds, "register", t0);
+    if (s.repair_defocus) {  // opt-in: cast shadows (cobblestones) can look like defocus spots
+      r.defocus = repair_defocus<kd_search>(scans, sample_topviews(sample, r));
+      detail::record_stage(r.stage_seconds, "defocus", t0);
+    }
+  } else {
+    for (auto& scan : scans) scan = resample(scan, scan_dpi, r.texel_dpi);
+    detail::record_stage(r.stage_seconds, "resample", t0);
+  }
+  if (s.fine_descriptors) {  // Sec. 4.2: the surface descriptor's L̃ of the aligned colour (Eq. 1–2)
+    const std::vector<double> f = histogram_alignment_factors(sample_topviews(sample, r), scans);
+    scans.lightness = r.registration ? fine_lightness(unsampled, *r.registration, f)
+                                     : fine_lightness(unsampled, scan_dpi, r.texel_dpi, f);
+    if (r.defocus) repair_lightness(scans, *r.defocus, f);
+    detail::record_stage(r.stage_seconds, "fine_descriptors", t0);
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+BTFX_END_NAMESPACE

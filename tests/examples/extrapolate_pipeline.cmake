@@ -1,0 +1,20 @@
+# examples/extrapolate_pipeline does the CLI's whole extrapolate job through the library: with the same inputs
+# (an FMF and a DFMF sample) it must write the same bytes as `btfx extrapolate`, and a report like the CLI's.
+include(${CMAKE_CURRENT_LIST_DIR}/common.cmake)
+example_simulate(${BTFX} ${WORK})
+set(scans ${WORK}/scan_000.png ${WORK}/scan_090.png ${WORK}/scan_180.png ${WORK}/scan_270.png)
+example_run(_out ${BTFX} convert ${WORK}/sample.btf ${WORK}/sample_dfmf.btf --format dfmf)
+foreach(sample sample sample_dfmf)
+  example_run(_out ${BTFX} extrapolate --sample ${WORK}/${sample}.btf --scans ${scans} --out ${WORK}/${sample}_cli.btf --quiet)
+  example_run(_out ${EXAMPLE} ${WORK}/${sample}.btf ${scans} ${WORK}/${sample}_example.btf ${WORK}/${sample}_example.json)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${WORK}/${sample}_cli.btf ${WORK}/${sample}_example.btf
+                  RESULT_VARIABLE differ)
+  if(differ)
+    message(FATAL_ERROR "extrapolate_pipeline and btfx extrapolate wrote different bytes from ${sample}.btf")
+  endif()
+  file(READ ${WORK}/${sample}_example.json report)
+  if(NOT report MATCHES "\"map\": *\"${sample}_example.match_distance.pfm\"" OR NOT EXISTS ${WORK}/${sample}_example.match_distance.pfm)
+    message(FATAL_ERROR "extrapolate_pipeline wrote no match-distance map beside its report:\n${report}")
+  endif()
+endforeach()
+message(STATUS "extrapolate_pipeline: the same bytes as btfx extrapolate for an FMF and a DFMF sample")
