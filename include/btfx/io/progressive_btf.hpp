@@ -452,9 +452,11 @@ inline bool same_layout(const btf_file_layout& a, const btf_file_layout& b) {
 /// \brief Joins the part files of a split job into the complete BTF file at `out` (via `atomic_file`).
 /// \throws btfx::error errc::invalid_argument when the parts are not 1…N of one job (a part missing or
 /// given twice, different job descriptions, N or layouts), errc::invalid_input when a texel is covered twice or
-/// not at all, errc::format for a file that is not a complete part file. Nothing is written then.
+/// not at all, errc::format for a file that is not a complete part file, errc::invalid_argument when `out` is one
+/// of the parts (`require_not_an_input`). Nothing is written then.
 inline void merge_btf_parts(const std::vector<std::string>& paths, const std::string& out) {
   if (paths.empty()) detail::fail(errc::invalid_argument, "merge: no part files given");
+  require_not_an_input(out, paths);
   std::vector<detail::part_file> parts;
   for (const auto& p : paths) parts.emplace_back(p);
   const detail::part_file& first = parts.front();
