@@ -1,6 +1,7 @@
 // L̃ computed before downsampling (Sec. 4.2): the mean L* of a texel's scan pixels, resampled with the scans'
 // registration; image_set::lightness as the surface descriptor's input; the checks on both.
 #include <btfx/device/four_orientation_scan.hpp>
+#include <btfx/device/simulated_scanner.hpp>
 #include <btfx/features/features.hpp>
 #include <btfx/features/fine_lightness.hpp>
 #include <btfx/sim/leather.hpp>

@@ -1,5 +1,6 @@
 // Registration of four differently lit, misplaced scans of relief (Sec. 3.2.1), and dpi → texel resampling.
 #include <btfx/device/four_orientation_scan.hpp>
+#include <btfx/device/simulated_scanner.hpp>
 #include <btfx/features/registration.hpp>
 #include <btfx/sim/cobblestones.hpp>
 #include <btfx/sim/leather.hpp>
