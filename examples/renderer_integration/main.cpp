@@ -13,6 +13,8 @@
 #include <btfx/io/fmf.hpp>
 #include <btfx/io/png.hpp>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

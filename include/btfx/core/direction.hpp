@@ -8,7 +8,6 @@
 #include <btfx/core/config.hpp>
 
 #include <Eigen/Core>
-#include <Eigen/Geometry>  // cross()
 
 #include <cmath>
 
@@ -48,7 +47,9 @@ struct direction {
 /// Angle between two directions in radians, robust near 0.
 inline double angle_between(const direction& a, const direction& b) noexcept {
   const Eigen::Vector3d u = a.vector(), v = b.vector();
-  return std::atan2(u.cross(v).norm(), u.dot(v));
+  // ‖u × v‖ written out: <Eigen/Geometry> for cross() alone would pull SVD, QR and LU into every TU.
+  const Eigen::Vector3d c(u.y() * v.z() - u.z() * v.y(), u.z() * v.x() - u.x() * v.z(), u.x() * v.y() - u.y() * v.x());
+  return std::atan2(c.norm(), u.dot(v));
 }
 
 BTFX_END_NAMESPACE
