@@ -7,6 +7,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <Eigen/Geometry>  // cross()
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
