@@ -26,7 +26,7 @@ double ssim_mean_luma(const btfx::image<float>& y) {
 /// The top-left w × h of `img` (a browser screenshot is the window; the picture sits in its corner).
 btfx::image<float> ssim_top_left(const btfx::image<float>& img, index_t w, index_t h, const std::string& name) {
   if (img.width() < w || img.height() < h)
-    btfx::detail::fail(btfx::errc::invalid_argument, "--crop: '", name, "' is ", img.width(), "x", img.height(),
+    btfx::fail(btfx::errc::invalid_argument, "--crop: '", name, "' is ", img.width(), "x", img.height(),
                        ", smaller than the other image's ", w, "x", h);
   btfx::image<float> out(w, h, img.channels());
   for (index_t y = 0; y < h; ++y)
@@ -38,7 +38,7 @@ btfx::image<float> ssim_top_left(const btfx::image<float>& img, index_t w, index
 
 int ssim(const std::vector<std::string>& argv) {
   const args a(argv, {}, {"crop"});
-  if (a.positional().size() != 2) btfx::detail::fail(btfx::errc::invalid_argument, "usage: btfx ssim A.png B.png [--crop]");
+  if (a.positional().size() != 2) btfx::fail(btfx::errc::invalid_argument, "usage: btfx ssim A.png B.png [--crop]");
   auto ia = btfx::read_image(a.positional()[0]);
   const auto ib = btfx::read_image(a.positional()[1]);
   if (a.has("crop")) ia = ssim_top_left(ia, ib.width(), ib.height(), a.positional()[0]);

@@ -17,7 +17,7 @@ std::string write_viewer(const std::string& dir, const viewer_input& in) {
   make_folder(dir);
   std::string html = viewer_html, scripts, summary;
   const auto at = html.find(viewer_data_marker);
-  if (at == std::string::npos) btfx::detail::fail(btfx::errc::invalid_input, "the viewer template has no ", viewer_data_marker);
+  if (at == std::string::npos) btfx::fail(btfx::errc::invalid_input, "the viewer template has no ", viewer_data_marker);
   const std::vector<std::pair<const btfx::tsvd_btf<float>*, std::string>> btfs{{in.a, in.a_name}, {in.b, in.b_name}};
   for (size_t i = 0; i < btfs.size() && btfs[i].first; ++i) {
     btfx::viewer_data d = btfx::prepare_viewer_data(*btfs[i].first, in.lod);
@@ -39,19 +39,19 @@ std::string write_viewer(const std::string& dir, const viewer_input& in) {
 int view(const std::vector<std::string>& argv) {
   const args a(argv, {"out", "components", "mip", "budget-mb", "threads"});
   if (a.positional().empty() || a.positional().size() > 2)
-    btfx::detail::fail(btfx::errc::invalid_argument, "usage: btfx view A.btf [B.btf] --out DIR [--components K] [--mip L] [--budget-mb M]");
+    btfx::fail(btfx::errc::invalid_argument, "usage: btfx view A.btf [B.btf] --out DIR [--components K] [--mip L] [--budget-mb M]");
   const std::string dir = a.required("out");
   viewer_input in;
   in.lod.max_components = index_t(a.integer("components", 0, 0, 4096));
   in.lod.mip = int(a.integer("mip", -1, -1, 20));
   in.lod.budget_bytes = a.real("budget-mb", 96) * (1 << 20);
-  if (!(in.lod.budget_bytes > 0)) btfx::detail::fail(btfx::errc::invalid_argument, "--budget-mb must be positive");
-  const auto ta = as_tsvd(read_any_btf(a.positional()[0]));
+  if (!(in.lod.budget_bytes > 0)) btfx::fail(btfx::errc::invalid_argument, "--budget-mb must be positive");
+  const auto ta = btfx::btf_file::read(a.positional()[0]).to_tsvd();
   in.a = &ta, in.a_name = a.positional()[0];
   btfx::tsvd_btf<float> tb;
   std::optional<btfx::image<float>> error;
   if (a.positional().size() == 2) {
-    tb = as_tsvd(read_any_btf(a.positional()[1]));
+    tb = btfx::btf_file::read(a.positional()[1]).to_tsvd();
     in.b = &tb, in.b_name = a.positional()[1];
     if (ta.width() == tb.width() && ta.height() == tb.height() && ta.rows() == tb.rows()) {
       error = btfx::texel_relative_error(ta, tb, unsigned(a.integer("threads", 0, 0, 1024)));

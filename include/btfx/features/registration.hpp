@@ -353,7 +353,7 @@ inline feature_map luminance_feature(const image<float>& img, double sigma, cons
   const double eps = std::max(1e-12, 1e-3 * mean / double(std::max<index_t>(1, img.texels())));
   for (index_t t = 0; t < img.texels(); ++t)
     f.planes()(t, 0) = float(std::log(std::max(0.0, double(img.planes().row(t).template cast<double>().sum())) + eps));
-  sim::detail::separable_filter(f.planes(), w, h, sim::detail::gaussian_taps(sigma));
+  detail::separable_filter(f.planes(), w, h, detail::gaussian_taps(sigma));
   const double mu = f.plane(0).template cast<double>().mean();
   const double sd = std::sqrt((f.plane(0).template cast<double>().array() - mu).square().mean());
   f.plane(0) = ((f.plane(0).template cast<double>().array() - mu) / (sd > 1e-12 ? sd : 1.0)).template cast<float>().matrix();
@@ -545,12 +545,12 @@ inline image<float> sharpness_weight(const std::array<std::vector<image<float>>,
     image<float> lum(w, h, 1), blurred;
     for (index_t i = 0; i < img.texels(); ++i) lum.planes()(i, 0) = img.planes().row(i).sum();
     blurred = lum;
-    sim::detail::separable_filter(blurred.planes(), w, h, sim::detail::gaussian_taps(1.0));
+    detail::separable_filter(blurred.planes(), w, h, detail::gaussian_taps(1.0));
     for (index_t i = 0; i < img.texels(); ++i) {
       const float d = lum.planes()(i, 0) - blurred.planes()(i, 0);
       lum.planes()(i, 0) = d * d;
     }
-    sim::detail::separable_filter(lum.planes(), w, h, sim::detail::gaussian_taps(3.0));
+    detail::separable_filter(lum.planes(), w, h, detail::gaussian_taps(3.0));
     e[k] = std::move(lum);
   }
   image<float> omega(w, h, 1, 0.f);
@@ -597,7 +597,7 @@ inline void same_light_pass(const image_set& s, std::array<rigid_transform, 4>& 
     for (size_t o = 0; o < 4; ++o) {
       f[o] = levels[o][lvl];
       f[o].planes() *= float(scale);
-      sim::detail::separable_filter(f[o].planes(), f[o].width(), f[o].height(), sim::detail::gaussian_taps(sigma));
+      detail::separable_filter(f[o].planes(), f[o].width(), f[o].height(), detail::gaussian_taps(sigma));
     }
     const index_t w = f[0].width(), h = f[0].height(), nc = f[0].channels();
     if (nc > 3) fail(errc::invalid_input, "registration: the scans have ", nc, " channels; the same-light pass takes up to 3");
