@@ -87,8 +87,10 @@ function(btfx_unity target)
 endfunction()
 add_library(btfx_native INTERFACE)
 if(BTFX_NATIVE)
-  # GCC 12's AVX-512 intrinsics headers trip -Wmaybe-uninitialized under -march=native.
-  target_compile_options(btfx_native INTERFACE -march=native $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+  # GCC 12's AVX-512 intrinsics headers trip -Wmaybe-uninitialized and -Wuninitialized on their own
+  # _mm512_undefined values under -march=native; the portable -Werror build of .ci/variants keeps both on.
+  target_compile_options(btfx_native INTERFACE -march=native
+                         $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized -Wno-uninitialized>)
 endif()
 
 # --- install + export ---
