@@ -14,7 +14,7 @@ option(BTFX_BUILD_TESTS "Build the test suite" ${BTFX_TOP_LEVEL})
 option(BTFX_BUILD_EXAMPLES "Build the examples and the btfx program" ${BTFX_TOP_LEVEL})
 option(BTFX_BUILD_BENCHMARKS "Build the Catch2 benchmarks" ${BTFX_TOP_LEVEL})
 # The btfx program, the examples and the benchmarks are the user's own programs: by default they use the CPU they
-# are built on (AVX2/AVX-512 kernels in the search and GEMM: R = 2 exact 1.4x faster here, docs/performance.md).
+# are built on (AVX2/AVX-512 kernels in the search and GEMM; docs/performance.md#whole-jobs).
 # The library's targets never carry the flag. OFF builds a program that runs on any x86-64.
 option(BTFX_NATIVE "Build the btfx program, examples and benchmarks for the local CPU (-march=native)" ON)
 option(BTFX_WERROR "Treat warnings in btfx's own targets as errors (CI)" OFF)
