@@ -2,8 +2,12 @@
 // method the relative error e against the reference and the wall time of the extrapolation — as a Markdown
 // table (table2.md) and a PNG of mean error against mean time with the Pareto front (table2.png).
 //
-//   btfx_table2 [OUT_DIR] [--size 512] [--sample 128] [--k 100] [--scenes leather,woven_cloth,...] [--threads N]
+//   btfx_table2 [OUT_DIR] [--size 512] [--sample 128] [--k 100] [--scenes leather,woven_cloth,...]
+//               [--photos a.pat,b.png,...] [--photo-scale 2] [--threads N]
 //
+// --photos adds a scene per texture photograph (`sim::photo_material`: albedo and relief from the photo, e.g.
+// the patterns of Debian's gimp-data); --scenes "" drops the built-in ones. The last two rows are the bounds
+// every texel copy lies between: the copy oracle (the sample texel of nearest ABRDF) and a random copy.
 // OUT_DIR defaults to $BTFX_TABLE2_DIR, else ./table2. Ground truths (reference, cut-out, four scans) are
 // cached in OUT_DIR/cache as Bonn FMF and PFM files, so a second run only extrapolates.
 #include "plot.hpp"
@@ -11,10 +15,13 @@
 #include <btfx/btf/relative_error.hpp>
 #include <btfx/extrap.hpp>
 #include <btfx/io/fmf.hpp>
+#include <btfx/io/image_io.hpp>
 #include <btfx/io/pfm.hpp>
 #include <btfx/sim/catalogue.hpp>
 #include <btfx/sim/ground_truth.hpp>
+#include <btfx/sim/photo_material.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -33,7 +40,17 @@ struct options {
   index_t size = 512, sample = 128, k = 100;
   unsigned threads = 0;
   std::vector<std::string> scenes = btfx::sim::scene_names();
+  std::vector<std::string> photos;  ///< texture photographs, one scene each (named by the file's stem)
+  double photo_scale = 2.0;         ///< texels per photo pixel
 };
+
+std::vector<std::string> split(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream ss(list);
+  for (std::string s; std::getline(ss, s, ',');)
+    if (!s.empty()) out.push_back(s);
+  return out;
+}
 
 options parse(int argc, char** argv) {
   options o;
@@ -47,20 +64,21 @@ options parse(int argc, char** argv) {
     else if (a == "--sample") o.sample = std::stol(value());
     else if (a == "--k") o.k = std::stol(value());
     else if (a == "--threads") o.threads = unsigned(std::stoul(value()));
-    else if (a == "--scenes") {
-      o.scenes.clear();
-      std::stringstream ss(value());
-      for (std::string s; std::getline(ss, s, ',');) o.scenes.push_back(s);
-    } else if (!a.empty() && a[0] != '-') o.out = a;
+    else if (a == "--scenes") o.scenes = split(value());
+    else if (a == "--photos") o.photos = split(value());
+    else if (a == "--photo-scale") o.photo_scale = std::stod(value());
+    else if (!a.empty() && a[0] != '-') o.out = a;
     else throw std::runtime_error("unknown option " + a);
   }
   return o;
 }
 
 /// The ground truth of Sec. 4.1 for one scene, from the cache or simulated (and then cached).
+/// `scene` is a built-in scene's name or the path of a photograph (`--photos`).
 btfx::sim::ground_truth<float> ground_truth(const std::string& scene, const options& o) {
   const fs::path dir = o.out / "cache";
-  const std::string stem = scene + "_" + std::to_string(o.size) + "_" + std::to_string(o.sample) + "_k" + std::to_string(o.k);
+  const bool photo = std::find(o.photos.begin(), o.photos.end(), scene) != o.photos.end();
+  const std::string stem = (photo ? "photo_" + fs::path(scene).stem().string() : scene) + "_" + std::to_string(o.size) + "_" + std::to_string(o.sample) + "_k" + std::to_string(o.k);
   const fs::path ref = dir / (stem + "_reference.btf"), cut = dir / (stem + "_sample.btf");
   auto scan = [&](size_t i) { return dir / (stem + "_scan" + std::to_string(90 * i) + ".pfm"); };
   btfx::sim::ground_truth<float> g;
@@ -79,7 +97,13 @@ btfx::sim::ground_truth<float> ground_truth(const std::string& scene, const opti
   p.compression.components = o.k;
   p.compression.power_iterations = 1;
   p.threads = o.threads;
-  g = btfx::sim::visit_scene(scene, 1, [&](const auto& s) { return btfx::sim::simulate_ground_truth(s, p); });
+  if (photo) {
+    btfx::sim::photo_params pp;
+    pp.texels_per_pixel = o.photo_scale;
+    g = btfx::sim::simulate_ground_truth(btfx::sim::photo_material(btfx::read_display_image(scene), pp), p);
+  } else {
+    g = btfx::sim::visit_scene(scene, 1, [&](const auto& s) { return btfx::sim::simulate_ground_truth(s, p); });
+  }
   fs::create_directories(dir);
   btfx::write_fmf(g.reference, ref.string());
   btfx::write_fmf(g.sample, cut.string());
@@ -90,6 +114,7 @@ btfx::sim::ground_truth<float> ground_truth(const std::string& scene, const opti
 struct method {
   std::string name;
   std::function<btfx::tsvd_btf<float>(const btfx::sim::ground_truth<float>&)> run;
+  bool bound = false;  ///< the oracle or the random copy: a reference point, not a method a user can run
 };
 
 btfx::extrapolation_params setting(index_t radius, double ws, double wc, unsigned threads, double eps = 0) {
@@ -115,11 +140,48 @@ method pixelwise(std::string name, btfx::extrapolation_params p, btfx::pca_param
           }};
 }
 
+/// K-nearest regression of eigen-texture rows on Eq. 6's constraints (R = 0, colour).
+method knn(std::string name, index_t k, double bandwidth, unsigned threads) {
+  return {std::move(name), [=](const btfx::sim::ground_truth<float>& g) {
+            btfx::knn_regression_params kp;
+            kp.neighbours = k;
+            kp.bandwidth = bandwidth;
+            return btfx::knn_regression_extrapolator<>(kp).run(g.sample, g.scans, setting(0, 0, 1, threads)).btf;
+          }};
+}
+
+/// A bound of Sec. 4.1's e for texel copies, as a row: the oracle needs the reference, which only a benchmark has.
+method bound(std::string name, bool oracle, unsigned threads) {
+  return {std::move(name), [oracle, threads](const btfx::sim::ground_truth<float>& g) {
+            btfx::search_params sp;
+            sp.threads = threads;
+            const auto space = btfx::detail::map_to_oracle_space(g.reference, g.sample);
+            btfx::match_result m;
+            if (oracle) {
+              btfx::default_search s;
+              s.build(space.sample);
+              s.query(space.reference, sp, m);
+            } else {
+              btfx::random_search s;
+              s.build(space.sample);
+              s.query(space.reference, sp, m);
+            }
+            return g.sample.with_eigen_textures(btfx::copy_eigen_texture_rows<float>(g.sample.eigen_textures(), m),
+                                                g.reference.width(), g.reference.height());
+          },
+          true};
+}
+
 btfx::pca_params pca(index_t components, index_t candidates) {
   btfx::pca_params p;
   p.components = components;
   p.candidates = candidates;
   return p;
+}
+
+/// A scene's name in the table: a photograph by its file's stem.
+std::string label(const std::string& scene) {
+  return scene.find('/') != std::string::npos || scene.find('.') != std::string::npos ? fs::path(scene).stem().string() : scene;
 }
 
 std::vector<method> methods(unsigned t) {
@@ -138,6 +200,12 @@ std::vector<method> methods(unsigned t) {
       pixelwise<btfx::pca_search>("R = 1, w_s = 1, w_c = 10, PCA 16 / 16 candidates", setting(1, 1, 10, t), pca(16, 16)),
       pixelwise<btfx::pca_search>("R = 2, w_s = 1, w_c = 10, PCA 16 / 12 candidates", setting(2, 1, 10, t), pca(16, 12)),
       pixelwise<btfx::pca_search>("R = 2, w_s = 1, w_c = 10, PCA 8 / 4 candidates", setting(2, 1, 10, t), pca(8, 4)),
+      knn("K-nearest regression, K = 4, R = 0 colour (kd)", 4, 1.0, t),
+      knn("K-nearest regression, K = 8, R = 0 colour (kd)", 8, 1.0, t),
+      knn("K-nearest regression, K = 16, R = 0 colour (kd)", 16, 1.0, t),
+      knn("K-nearest regression, K = 16, bandwidth 0.5 (kd)", 16, 0.5, t),
+      bound("Copy oracle (nearest ABRDF; the bound of every copy)", true, t),
+      bound("Random copy (the baseline)", false, t),
   };
 }
 }  // namespace
@@ -146,8 +214,11 @@ int main(int argc, char** argv) try {
   const options o = parse(argc, argv);
   fs::create_directories(o.out);
   const auto ms = methods(o.threads);
+  const size_t oracle_row = ms.size() - 2;
   std::vector<std::vector<std::pair<double, double>>> cells(ms.size());  // [method][scene] = (e %, s)
-  for (const auto& scene : o.scenes) {
+  std::vector<std::string> scenes = o.scenes;
+  scenes.insert(scenes.end(), o.photos.begin(), o.photos.end());
+  for (const auto& scene : scenes) {
     const auto g = ground_truth(scene, o);
     for (size_t m = 0; m < ms.size(); ++m) {
       const auto t0 = std::chrono::steady_clock::now();
@@ -155,16 +226,17 @@ int main(int argc, char** argv) try {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double e = btfx::relative_error(g.reference, btf).percent;
       cells[m].emplace_back(e, s);
-      std::fprintf(stderr, "%-14s %-52s e = %7.3f %%  %8.3f s\n", scene.c_str(), ms[m].name.c_str(), e, s);
+      std::fprintf(stderr, "%-14s %-52s e = %7.3f %%  %8.3f s\n", label(scene).c_str(), ms[m].name.c_str(), e, s);
     }
   }
   std::ofstream md(o.out / "table2.md");
   md << "Relative error e (%, Sec. 4.1, compressed domain) and wall time (s) of the extrapolation (topview images,\n"
      << "features, search, copy; not the simulation), " << o.sample << "² sample → " << o.size << "² output, k = " << o.k
      << ", threads = " << btfx::resolve_threads(o.threads) << ".\n\n| # | method |";
-  for (const auto& s : o.scenes) md << " " << s << " e | s |";
-  md << " mean e | mean s |\n|---|---|";
-  for (size_t i = 0; i <= o.scenes.size(); ++i) md << "---|---|";
+  for (const auto& s : scenes) md << " " << label(s) << " e | s |";
+  md << " mean e | mean s | gap closed |\n|---|---|";
+  for (size_t i = 0; i <= scenes.size(); ++i) md << "---|---|";
+  md << "---|";
   md << "\n";
   std::vector<btfx_bench::plot_point> pts;
   char buf[64];
@@ -177,15 +249,23 @@ int main(int argc, char** argv) try {
       se += e, ss += s;
     }
     const double n = double(std::max<size_t>(1, cells[m].size()));
-    std::snprintf(buf, sizeof buf, " %.2f | %.2f |\n", se / n, ss / n);
+    // (e of Eq. 6 − e) / (e of Eq. 6 − e of the oracle), averaged over scenes: 0 is Eq. 6, 1 is the oracle.
+    double closed = 0;
+    for (size_t c = 0; c < cells[m].size(); ++c) {
+      const double eq6 = cells[0][c].first, best = cells[oracle_row][c].first;
+      closed += eq6 - best > 1e-9 ? (eq6 - cells[m][c].first) / (eq6 - best) : 0.0;
+    }
+    std::snprintf(buf, sizeof buf, " %.2f | %.2f | %.2f |\n", se / n, ss / n, closed / n);
     md << buf;
-    pts.push_back({ss / n, se / n, int(m + 1), ms[m].name});
+    if (!ms[m].bound) pts.push_back({ss / n, se / n, int(m + 1), ms[m].name});
   }
   // The paper's finding: texture optimisation has the lowest e except on wood. Count it here.
   int beats = 0;
-  for (size_t s = 0; s < o.scenes.size(); ++s) beats += cells[4][s].first < cells[0][s].first ? 1 : 0;
-  md << "\nTexture optimisation (row 5) beats pixel-wise R = 0 (row 1) on e on " << beats << " of " << o.scenes.size()
-     << " scenes.\n\nPareto-optimal over the means (no other row is both faster and more accurate):";
+  for (size_t s = 0; s < scenes.size(); ++s) beats += cells[4][s].first < cells[0][s].first ? 1 : 0;
+  md << "\nTexture optimisation (row 5) beats pixel-wise R = 0 (row 1) on e on " << beats << " of " << scenes.size()
+     << " scenes.\n\n\"Gap closed\": the mean over scenes of (e of row 1 − e) / (e of row 1 − e of the copy oracle).\n\n"
+     << "Pareto-optimal over the means of the methods (the bounds left out; no other row is both faster and more\n"
+     << "accurate):";
   for (size_t i : btfx_bench::pareto_front(pts)) md << " " << pts[i].label;
   md << ". Plot: table2.svg, table2.png (x: mean time in s, log axis; y: mean e in %; each row a numbered point named in\n"
      << "the legend; the line: the Pareto front).\n";

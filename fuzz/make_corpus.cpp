@@ -89,6 +89,18 @@ int main(int argc, char** argv) {
   }
   btfx::write_pfm(ramp(3, 4, 1), (root / "image" / "gray.pfm").string());
   btfx::write_pfm(ramp(3, 4, 3), (root / "image" / "rgb.pfm").string());
+  // GIMP patterns (no writer in btfx: header words by hand), grey and RGB, 3 × 2 pixels.
+  for (std::uint32_t c : {1u, 3u}) {
+    std::vector<std::uint8_t> pat;
+    auto be32 = [&](std::uint32_t v) {
+      for (int s = 24; s >= 0; s -= 8) pat.push_back(static_cast<std::uint8_t>(v >> s));
+    };
+    for (std::uint32_t v : {29u, 1u, 3u, 2u, c}) be32(v);
+    for (char ch : std::string("GPATseed")) pat.push_back(static_cast<std::uint8_t>(ch));
+    pat.push_back(0);
+    for (std::uint32_t i = 0; i < 6 * c; ++i) pat.push_back(static_cast<std::uint8_t>(i * 41 % 256));
+    put(root / "image" / (c == 1 ? "gray.pat" : "rgb.pat"), pat);
+  }
   // JPEG (stb's writer: baseline), gray and colour.
   for (int c : {1, 3}) {
     std::vector<unsigned char> px(std::size_t(8 * 6 * c));

@@ -6,7 +6,7 @@
 
 namespace cli {
 
-const std::vector<std::string> simulate_options{"material", "size", "sample-size", "k", "sampling", "seed", "threads", "effects", "supersampling", "out"};
+const std::vector<std::string> simulate_options{"material", "size", "sample-size", "k", "sampling", "seed", "threads", "effects", "supersampling", "photo", "photo-scale", "relief", "out"};
 
 simulation simulate_into(const args& a, const std::string& dir) {
   btfx::sim::ground_truth_params p;
@@ -25,12 +25,22 @@ simulation simulate_into(const args& a, const std::string& dir) {
   // --effects picks one of a few configurations compiled into the program: the scene's own list, the
   // local terms only, or every effect (templates are chosen at compile time; the choice among them at run time).
   const std::string effects = a.get("effects", "scene");
-  s.truth = btfx::sim::visit_scene(s.material, seed, [&](const auto& scene) {
+  auto simulate_scene = [&](const auto& scene) {
     using scene_type = std::decay_t<decltype(scene)>;
     return btfx::sim::visit_effects<scene_type>(effects, [&](auto config) {
       return btfx::sim::simulate_ground_truth<typename decltype(config)::type>(scene, p);
     });
-  });
+  };
+  if (s.material == btfx::sim::photo_material::name()) {
+    // A texture photograph (PNG, JPEG, PNM, PFM or a GIMP .pat) as albedo and relief (docs/simulation.md#photographs).
+    btfx::sim::photo_params pp;
+    pp.texels_per_pixel = a.real("photo-scale", pp.texels_per_pixel);
+    pp.relief = a.real("relief", pp.relief);
+    s.truth = simulate_scene(btfx::sim::photo_material(btfx::read_display_image(a.required("photo")), pp));
+  } else {
+    if (a.has("photo")) btfx::fail(btfx::errc::invalid_argument, "--photo needs --material photo");
+    s.truth = btfx::sim::visit_scene(s.material, seed, simulate_scene);
+  }
   make_folder(dir);
   btfx::write_fmf(s.truth.reference, dir + "/reference.btf");
   btfx::write_fmf(s.truth.sample, dir + "/sample.btf");
@@ -48,6 +58,7 @@ int simulate(const std::vector<std::string>& argv) {
   const args a(argv, simulate_options, {"list"});
   if (a.has("list")) {
     for (const auto& n : btfx::sim::scene_names()) std::printf("%s\n", n.c_str());
+    std::printf("%s (with --photo FILE)\n", btfx::sim::photo_material::name().c_str());
     return 0;
   }
   const std::string dir = a.required("out");
@@ -63,7 +74,7 @@ int simulate(const std::vector<std::string>& argv) {
 }
 
 namespace {
-const command_registrar simulate_registrar{{"simulate", "--material NAME [--size N] [--sample-size M] [--k K] [--sampling coarse|dome1|ubo2003] [--effects scene|local|all] [--supersampling S] [--seed S] --out DIR | --list", &simulate}};
+const command_registrar simulate_registrar{{"simulate", "--material NAME|photo --photo FILE [--photo-scale S] [--relief R] [--size N] [--sample-size M] [--k K] [--sampling coarse|dome1|ubo2003] [--effects scene|local|all] [--supersampling S] [--seed S] --out DIR | --list", &simulate}};
 }  // namespace
 
 }  // namespace cli

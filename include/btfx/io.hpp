@@ -6,5 +6,6 @@
 #include <btfx/io/btf_file.hpp>
 #include <btfx/io/dfmf.hpp>
 #include <btfx/io/fmf.hpp>
+#include <btfx/io/gimp_pattern.hpp>
 #include <btfx/io/json_reader.hpp>
 #include <btfx/io/progressive_btf.hpp>

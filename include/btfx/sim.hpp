@@ -12,6 +12,7 @@
 #include <btfx/sim/leather.hpp>
 #include <btfx/sim/masking.hpp>
 #include <btfx/sim/noise.hpp>
+#include <btfx/sim/photo_material.hpp>
 #include <btfx/sim/self_shadowing.hpp>
 #include <btfx/sim/shading.hpp>
 #include <btfx/sim/subsurface_blur.hpp>

@@ -111,7 +111,7 @@ TEST_CASE("read_image and write_image reject what they cannot handle", "[io][ima
   const std::string gif = data_path("io_file_gif.png");
   io_test::write_bytes(gif, {'G', 'I', 'F', '8', '9', 'a', 1, 0, 1, 0});
   CHECK_THROWS_MATCHES(btfx::read_image(gif), btfx::error,
-                       is_error(errc::format, {"io_file_gif.png", "not a PNG, binary PGM/PPM (P5/P6) or PFM file"}));
+                       is_error(errc::format, {"io_file_gif.png", "not a PNG, binary PGM/PPM (P5/P6), PFM or GIMP pattern file"}));
   io_test::write_bytes(gif, {});
   CHECK_THROWS_MATCHES(btfx::read_image(gif), btfx::error, is_error(errc::format, {"the file is empty"}));
   io_test::write_bytes(gif, {'P', '2', '\n'});

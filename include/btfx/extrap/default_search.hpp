@@ -3,6 +3,7 @@
 /// \brief Search policy `default_search`: exact, choosing the KD-tree or the certified PCA screen by dimension.
 
 #include <btfx/extrap/kd_search.hpp>
+#include <btfx/extrap/naive_search.hpp>
 #include <btfx/extrap/pca_search.hpp>
 
 BTFX_BEGIN_NAMESPACE
@@ -19,6 +20,7 @@ class default_search {
   /// The index refers to `data` (see SearchPolicy in search.hpp): a temporary would leave it dangling.
   void build(const constraint_matrix&&) = delete;
   void build(const constraint_matrix& data) {
+    data_ = &data;
     use_kd_ = data.cols() <= kd_max_dimensions;
     if (use_kd_) {
       kd_.build(data);
@@ -36,10 +38,19 @@ class default_search {
     else
       pca_.query(q, p, out);
   }
+  /// The k nearest (KnnSearchPolicy): by the KD-tree, or above `kd_max_dimensions` by `naive_search`'s
+  /// direct comparison (the certified PCA screen finds one neighbour).
+  void query_knn(const constraint_matrix& q, index_t k, const search_params& p, knn_result& out) const {
+    if (use_kd_) return kd_.query_knn(q, k, p, out);
+    naive_search direct;
+    direct.build(*data_);
+    direct.query_knn(q, k, p, out);
+  }
   /// "kd_search" or "pca_search (certified)": what the last build chose.
   const char* chosen() const noexcept { return use_kd_ ? "kd_search" : "pca_search (certified)"; }
 
  private:
+  const constraint_matrix* data_ = nullptr;
   bool use_kd_ = true;
   kd_search kd_;
   pca_search pca_;

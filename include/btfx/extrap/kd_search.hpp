@@ -62,14 +62,50 @@ class kd_search {
   }
 
   void query(const constraint_matrix& q, const search_params& p, match_result& out) const {
-    if (!data_) detail::fail(errc::invalid_argument, "kd_search: query() before build()");
-    detail::check_queries(*data_, q, "kd_search");
-    detail::check_search_params(p, "kd_search");
+    check(q, p, "query");
     out.index.assign(size_t(q.rows()), 0);
     out.distance.assign(size_t(q.rows()), 0.0);
+    for_each_query(q, p, near_ties{}, [&](index_t j, const near_ties* rs) {
+      auto nearest = detail::make_nearest_candidate(*data_, q.row(j));
+      if (rs) {
+        for (std::uint32_t i : rs->candidates) nearest.consider(index_t(i));
+      } else {
+        nearest.consider_all();
+      }
+      nearest.store(out, j);
+    });
+  }
+
+  /// The k nearest of each query (KnnSearchPolicy): the tree keeps every candidate within the rounding margin
+  /// of the k-th float distance, and they are re-measured in double, so eps = 0 equals `naive_search`.
+  void query_knn(const constraint_matrix& q, index_t k, const search_params& p, knn_result& out) const {
+    check(q, p, "query_knn");
+    k = detail::prepare_knn(*data_, q, k, out, "kd_search");
+    for_each_query(q, p, near_k(size_t(k)), [&](index_t j, const near_k* rs) {
+      auto nearest = detail::make_nearest_k(*data_, q.row(j), k);
+      if (rs) {
+        for (const auto& c : rs->candidates) nearest.consider(index_t(c.second));
+      } else {
+        nearest.consider_all();
+      }
+      nearest.store(out, j);
+    });
+  }
+
+ private:
+  void check(const constraint_matrix& q, const search_params& p, const char* what) const {
+    if (!data_) detail::fail(errc::invalid_argument, "kd_search: ", what, "() before build()");
+    detail::check_queries(*data_, q, "kd_search");
+    detail::check_search_params(p, "kd_search");
+  }
+  /// Runs the tree for every query on `p.threads` threads, with one `ResultSet` per thread (cleared with the
+  /// query's rounding margin); `use(j, set)` gets the candidates, or a null set for a query too far out for the
+  /// float tree (it must compare with every sample vector in double).
+  template <class ResultSet, class Use>
+  void for_each_query(const constraint_matrix& q, const search_params& p, const ResultSet& prototype, Use&& use) const {
     const index& ix = *index_;
     parallel_for(q.rows(), p.threads, [&](index_t b, index_t e) {
-      near_ties rs;
+      ResultSet rs = prototype;
       Eigen::MatrixXd rotated;
       constraint_matrix point;  // the rotated block in float, each row contiguous for the tree
       for (index_t b0 = b; b0 < e; b0 += rotate_block) {
@@ -80,22 +116,48 @@ class kd_search {
                     .cwiseMin(double(std::numeric_limits<float>::max()))
                     .cast<float>();
         for (index_t r = 0; r < n; ++r) {
-          const index_t j = b0 + r;
-          auto nearest = detail::make_nearest_candidate(*data_, q.row(j));
           if (rotated.row(r).cwiseAbs().maxCoeff() > far_limit) {
-            nearest.consider_all();
-          } else {
-            rs.clear(float(unit_roundoff * (ix.longest + rotated.row(r).norm())));
-            detail::find_neighbours(*ix.tree, rs, point.row(r).data(), float(p.eps));
-            for (std::uint32_t i : rs.candidates) nearest.consider(index_t(i));
+            use(b0 + r, static_cast<const ResultSet*>(nullptr));
+            continue;
           }
-          nearest.store(out, j);
+          rs.clear(float(unit_roundoff * (ix.longest + rotated.row(r).norm())));
+          detail::find_neighbours(*ix.tree, rs, point.row(r).data(), float(p.eps));
+          use(b0 + r, &rs);
         }
       }
     });
   }
 
- private:
+  /// A k-NN result set that keeps all near-ties of the k-th: float squared distances up to the k-th best
+  /// distance plus twice the rounding margin, squared, times 1 + slack (pruned whenever it doubles).
+  struct near_k {
+    static constexpr float slack = 1e-4f;
+    explicit near_k(size_t neighbours) : k(neighbours) {}
+    size_t k;
+    float margin = 0, limit = std::numeric_limits<float>::max();
+    std::vector<std::pair<float, std::uint32_t>> candidates;
+    void clear(float rounding_margin) {
+      limit = std::numeric_limits<float>::max();
+      margin = 2 * rounding_margin;
+      candidates.clear();
+    }
+    float worstDist() const noexcept { return limit; }
+    bool addPoint(float dist, std::uint32_t index) {
+      if (dist > limit) return true;
+      candidates.emplace_back(dist, index);
+      if (candidates.size() == k || candidates.size() >= 2 * k) {
+        std::nth_element(candidates.begin(), candidates.begin() + std::ptrdiff_t(k - 1), candidates.end());
+        const float r = std::sqrt(candidates[k - 1].first) + margin;
+        limit = r * r * (1 + slack) + 1e-30f;
+        candidates.erase(std::remove_if(candidates.begin(), candidates.end(), [this](const auto& c) { return c.first > limit; }),
+                         candidates.end());
+      }
+      return true;
+    }
+    bool full() const noexcept { return candidates.size() >= k; }
+    std::size_t size() const noexcept { return candidates.size(); }
+  };
+
   /// A 1-NN result set that keeps all near-ties: float squared distances up to `limit`, which is the best
   /// distance plus twice the rounding margin, squared, times 1 + slack.
   struct near_ties {

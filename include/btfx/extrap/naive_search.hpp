@@ -29,6 +29,19 @@ class naive_search {
       }
     });
   }
+  /// The k nearest of each query (KnnSearchPolicy), every pair compared in double.
+  void query_knn(const constraint_matrix& q, index_t k, const search_params& p, knn_result& out) const {
+    if (!data_) detail::fail(errc::invalid_argument, "naive_search: query_knn() before build()");
+    detail::check_queries(*data_, q, "naive_search");
+    k = detail::prepare_knn(*data_, q, k, out, "naive_search");
+    parallel_for(q.rows(), p.threads, [&](index_t b, index_t e) {
+      for (index_t j = b; j < e; ++j) {
+        auto nearest = detail::make_nearest_k(*data_, q.row(j), k);
+        nearest.consider_all();
+        nearest.store(out, j);
+      }
+    });
+  }
 
  private:
   const constraint_matrix* data_ = nullptr;

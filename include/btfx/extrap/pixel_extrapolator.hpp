@@ -148,15 +148,19 @@ class pixel_extrapolator {
   /// these `scans`. Thread-safe (const): tiles may run concurrently.
   /// \throws btfx::error errc::invalid_argument before `prepare`, or for a tile outside the output.
   match_result match(const image_set& scans, const tile& t, const extrapolation_params& p) const {
-    if (!sample_) detail::fail(errc::invalid_argument, "pixel_extrapolator: match or run of a tile before prepare()");
-    const constraint_matrix c = tile_constraint_vectors(scans, stats_, p.features, t);
-    std::vector<index_t> texels(size_t(t.texels()));
-    for (index_t y = 0; y < t.height; ++y)
-      for (index_t x = 0; x < t.width; ++x) texels[size_t(x + t.width * y)] = t.x + x + stats_.width * (t.y + y);
-    search_params sp = p.search;
-    sp.texels = &texels;
     match_result m;
-    search_.query(c, sp, m);
+    query_tile(scans, t, p, [&](const constraint_matrix& c, const search_params& sp) { search_.query(c, sp, m); });
+    return m;
+  }
+
+  /// \brief The `k` nearest sample texels of every texel of tile `t` (raster order), for K-nearest regression
+  /// (`knn_regression.hpp`); `Search` must be a KnnSearchPolicy. Thread-safe (const).
+  template <class S = Search>
+  knn_result match_knn(const image_set& scans, const tile& t, index_t k, const extrapolation_params& p) const {
+    static_assert(is_knn_search_policy_v<S>, "btfx: match_knn needs a Search with query_knn (a KnnSearchPolicy: "
+                                             "default_search, kd_search, naive_search)");
+    knn_result m;
+    query_tile(scans, t, p, [&](const constraint_matrix& c, const search_params& sp) { search_.query_knn(c, k, sp, m); });
     return m;
   }
 
@@ -240,6 +244,18 @@ class pixel_extrapolator {
   }
 
  private:
+  /// C^S of tile `t` and the search params addressed to its texels, handed to `query`.
+  template <class Query>
+  void query_tile(const image_set& scans, const tile& t, const extrapolation_params& p, Query&& query) const {
+    if (!sample_) detail::fail(errc::invalid_argument, "pixel_extrapolator: match or run of a tile before prepare()");
+    const constraint_matrix c = tile_constraint_vectors(scans, stats_, p.features, t);
+    std::vector<index_t> texels(size_t(t.texels()));
+    for (index_t y = 0; y < t.height; ++y)
+      for (index_t x = 0; x < t.width; ++x) texels[size_t(x + t.width * y)] = t.x + x + stats_.width * (t.y + y);
+    search_params sp = p.search;
+    sp.texels = &texels;
+    query(c, sp);
+  }
   void stage(const char* name, std::chrono::steady_clock::time_point& t0) {
     const auto t1 = std::chrono::steady_clock::now();
     stages_.emplace_back(name, std::chrono::duration<double>(t1 - t0).count());

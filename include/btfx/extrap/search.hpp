@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <type_traits>
@@ -30,6 +31,14 @@ struct match_result {
   std::vector<double> distance;
 };
 
+/// For each query j its K nearest sample vectors, nearest first (ties: the lower index first), with the
+/// Euclidean distances computed in double.
+struct knn_result {
+  index_t k = 0;                  ///< neighbours per query (at most the number of sample vectors)
+  std::vector<index_t> index;     ///< index[k·j + r]: the r-th nearest sample vector of query j
+  std::vector<double> distance;   ///< distance[k·j + r]
+};
+
 /// \brief Requirements of a SearchPolicy `S` (docs/concepts.md#searchpolicy):
 /// - `void S::build(const constraint_matrix& data)` — index the sample's constraint vectors. A policy that keeps
 ///   `data` by reference (all of btfx's) also declares `void build(const constraint_matrix&&) = delete;`, so
@@ -50,6 +59,20 @@ inline constexpr bool is_search_policy_v = is_search_policy<S>::value;
 template <class S>
 concept search_policy = is_search_policy_v<S>;
 #endif
+
+/// \brief A KnnSearchPolicy is a SearchPolicy that also has
+/// `void S::query_knn(const constraint_matrix& queries, index_t k, const search_params&, knn_result& out) const`:
+/// the k nearest (exact policies: equal to `naive_search`'s, ties to the lower index), for K-nearest
+/// regression (`knn_regression.hpp`).
+template <class S, class = void>
+struct is_knn_search_policy : std::false_type {};
+template <class S>
+struct is_knn_search_policy<S, std::void_t<decltype(std::declval<const S&>().query_knn(
+                                   std::declval<const constraint_matrix&>(), index_t(1),
+                                   std::declval<const search_params&>(), std::declval<knn_result&>()))>>
+    : is_search_policy<S> {};
+template <class S>
+inline constexpr bool is_knn_search_policy_v = is_knn_search_policy<S>::value;
 
 namespace detail {
 /// ‖a − b‖² in double, the distance every policy reports.
@@ -92,6 +115,51 @@ class nearest_candidate {
 template <class Query>
 nearest_candidate<Query> make_nearest_candidate(const constraint_matrix& data, const Query& query) noexcept {
   return nearest_candidate<Query>(data, query);  // copies the view, not the data
+}
+
+/// The k nearest of the candidates offered, by squared distance in double, kept sorted by (distance, index):
+/// the same k whatever order the candidates come in.
+template <class Query>
+class nearest_k {
+ public:
+  nearest_k(const constraint_matrix& data, Query query, index_t k) : data_(data), query_(std::move(query)), k_(size_t(k)) {
+    best_.reserve(k_ + 1);
+  }
+  void consider(index_t i) {
+    const std::pair<double, index_t> c(squared_distance(data_.row(i), query_), i);
+    if (best_.size() == k_ && !(c < best_.back())) return;
+    best_.insert(std::upper_bound(best_.begin(), best_.end(), c), c);
+    if (best_.size() > k_) best_.pop_back();
+  }
+  void consider_all() {
+    for (index_t i = 0; i < data_.rows(); ++i) consider(i);
+  }
+  /// Stores the k winners as query j of `out` (out.k must be k).
+  void store(knn_result& out, index_t j) const noexcept {
+    for (size_t r = 0; r < best_.size(); ++r) {
+      out.index[size_t(j) * k_ + r] = best_[r].second;
+      out.distance[size_t(j) * k_ + r] = std::sqrt(best_[r].first);
+    }
+  }
+
+ private:
+  const constraint_matrix& data_;
+  Query query_;
+  size_t k_;
+  std::vector<std::pair<double, index_t>> best_;
+};
+template <class Query>
+nearest_k<Query> make_nearest_k(const constraint_matrix& data, const Query& query, index_t k) {
+  return nearest_k<Query>(data, query, k);
+}
+/// Checks k (≥ 1) and sizes `out` for `queries` rows of min(k, #sample vectors) neighbours; returns that k.
+inline index_t prepare_knn(const constraint_matrix& data, const constraint_matrix& queries, index_t k, knn_result& out,
+                           const char* who) {
+  if (k < 1) fail(errc::invalid_argument, who, ": k = ", k, " nearest neighbours asked for; k must be at least 1");
+  out.k = std::min<index_t>(k, data.rows());
+  out.index.assign(size_t(queries.rows() * out.k), 0);
+  out.distance.assign(out.index.size(), 0.0);
+  return out.k;
 }
 
 /// The sample's constraint vectors: at least one, of at least one dimension, all finite.

@@ -1,8 +1,9 @@
 #pragma once
 /// \file
-/// \brief `read_image` / `write_image`: one entry point for PNG, binary PGM/PPM and PFM files.
+/// \brief `read_image` / `write_image`: one entry point for PNG, binary PGM/PPM and PFM files (and GIMP patterns, read only).
 
 #include <btfx/io/detail/file_bytes.hpp>
+#include <btfx/io/gimp_pattern.hpp>
 #include <btfx/io/pfm.hpp>
 #include <btfx/io/png.hpp>
 #include <btfx/io/pnm.hpp>
@@ -28,7 +29,7 @@ inline std::string lower_extension(const std::string& path) {
 }
 }  // namespace detail
 
-/// \brief Decodes a PNG, binary PGM/PPM (P5/P6) or PFM file held in memory, recognised by its content.
+/// \brief Decodes a PNG, binary PGM/PPM (P5/P6), PFM or GIMP pattern (.pat) file held in memory, recognised by its content.
 /// Integer samples v become v / maxval (linear); row 0 is the top row. `name` names the bytes in errors.
 /// \throws btfx::error `errc::format` if the content is not one of these formats or is truncated or corrupt.
 inline image<float> decode_image(const std::vector<unsigned char>& bytes, const std::string& name) {
@@ -36,11 +37,12 @@ inline image<float> decode_image(const std::vector<unsigned char>& bytes, const 
     return detail::decode_png(bytes, name);
   if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == 'F' || bytes[1] == 'f')) return detail::decode_pfm(bytes, name);
   if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '7') return detail::decode_pnm(bytes, name);
-  detail::fail(errc::format, "'", name, "': not a PNG, binary PGM/PPM (P5/P6) or PFM file",
+  if (detail::is_gimp_pattern(bytes)) return detail::decode_gimp_pattern(bytes, name);
+  detail::fail(errc::format, "'", name, "': not a PNG, binary PGM/PPM (P5/P6), PFM or GIMP pattern file",
                bytes.empty() ? " (the file is empty)" : "", "; read_image recognises files by their content");
 }
 
-/// \brief Reads a PNG, binary PGM/PPM (P5/P6) or PFM file, recognised by its content (not its extension).
+/// \brief Reads a PNG, binary PGM/PPM (P5/P6), PFM or GIMP pattern (.pat) file, recognised by its content (not its extension).
 /// Integer samples v become v / maxval (linear); row 0 is the top row.
 /// \throws btfx::error `errc::io` if the file cannot be read, `errc::format` if the content is not one of these
 /// formats or is truncated or corrupt.

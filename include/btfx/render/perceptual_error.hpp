@@ -69,11 +69,34 @@ struct perceptual_params {
   unsigned threads = 0;
 };
 
-/// \brief Mean and worst SSIM over the conditions, and each condition's.
+/// \brief Mean and worst SSIM over the conditions, and each condition's; and how much fine detail the test keeps.
 struct perceptual_result {
   double mean_ssim = 1, min_ssim = 1;
   std::vector<double> per_condition;
+  /// The test's high-frequency energy over the reference's, mean over the conditions: Σ (Laplacian of the 8-bit
+  /// luma)² of the test's rendering over the reference's. 1 keeps the reference's detail; averaging texels
+  /// (a blur) lowers it, noise raises it — e rewards blur, this exposes it (docs/fidelity.md#sharpness).
+  double detail_ratio = 1;
 };
+
+namespace detail {
+/// Σ over interior pixels of the 5-point Laplacian squared, in double.
+inline double laplacian_energy(const image<float>& luma) {
+  double sum = 0;
+  for (index_t y = 1; y + 1 < luma.height(); ++y)
+    for (index_t x = 1; x + 1 < luma.width(); ++x) {
+      const double l = 4.0 * luma(x, y, 0) - luma(x - 1, y, 0) - luma(x + 1, y, 0) - luma(x, y - 1, 0) - luma(x, y + 1, 0);
+      sum += l * l;
+    }
+  return sum;
+}
+/// energy(test) / energy(reference); a flat reference (no detail to keep) gives 1 when the test is flat too.
+inline double detail_ratio(const image<float>& reference_luma, const image<float>& test_luma) {
+  const double er = laplacian_energy(reference_luma), et = laplacian_energy(test_luma);
+  const double floor = 1e-9 * double(reference_luma.texels());  // far below one code step per image
+  return (et + floor) / (er + floor);
+}
+}  // namespace detail
 
 /// \brief SSIM between renderings of `reference` and `test` (same texel size) under `p.conditions`.
 /// \tparam Angular the evaluator's angular policy (`knn_directions<3>` by default: continuous in the directions)
@@ -87,17 +110,20 @@ perceptual_result perceptual_error(const tsvd_btf<Real>& reference, const tsvd_b
   if (p.conditions.empty()) detail::fail(errc::invalid_argument, "perceptual_error: no viewing conditions");
   const btf_evaluator<Real, Angular> ref_eval(reference), test_eval(test);
   perceptual_result r;
-  double sum = 0;
+  double sum = 0, detail = 0;
   for (const viewing_condition& c : p.conditions) {
     const image<float> a = render_condition(ref_eval, c, p.max_size, p.threads);
     const image<float> b = render_condition(test_eval, c, p.max_size, p.threads);
     tone_mapping_params tm;
     tm.exposure = auto_exposure(a);
-    const double s = ssim(srgb8_luma(tone_map(a, tm)), srgb8_luma(tone_map(b, tm)), p.ssim).mean;
+    const image<float> la = srgb8_luma(tone_map(a, tm)), lb = srgb8_luma(tone_map(b, tm));
+    const double s = ssim(la, lb, p.ssim).mean;
     r.per_condition.push_back(s);
     sum += s;
+    detail += detail::detail_ratio(la, lb);
   }
   r.mean_ssim = sum / double(r.per_condition.size());
+  r.detail_ratio = detail / double(r.per_condition.size());
   r.min_ssim = *std::min_element(r.per_condition.begin(), r.per_condition.end());
   return r;
 }
