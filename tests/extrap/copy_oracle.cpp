@@ -8,7 +8,7 @@
 using btfx::index_t;
 
 namespace {
-btfx::sim::ground_truth<float> small_truth() {
+btfx::sim::ground_truth<float> oracle_truth() {
   btfx::sim::ground_truth_params p;
   p.size = 40;
   p.sample_size = 20;
@@ -17,19 +17,19 @@ btfx::sim::ground_truth<float> small_truth() {
   return btfx::sim::simulate_ground_truth(btfx::sim::woven_cloth{}, p);
 }
 /// The decoded ABRDF of texel t (all rows), in double.
-Eigen::VectorXd abrdf(const btfx::tsvd_btf<float>& b, index_t t) {
+Eigen::VectorXd decoded_abrdf(const btfx::tsvd_btf<float>& b, index_t t) {
   return b.eigen_abrdfs().cast<double>() * b.eigen_textures().row(t).transpose().cast<double>();
 }
 }  // namespace
 
 TEST_CASE("copy oracle: each texel gets the sample texel of nearest decoded ABRDF", "[extrap][oracle]") {
-  const auto g = small_truth();
+  const auto g = oracle_truth();
   const auto b = btfx::copy_bounds(g.reference, g.sample);
   REQUIRE(b.oracle.index.size() == size_t(g.reference.texels()));
   std::vector<Eigen::VectorXd> sample(static_cast<size_t>(g.sample.texels()));
-  for (index_t i = 0; i < g.sample.texels(); ++i) sample[size_t(i)] = abrdf(g.sample, i);
+  for (index_t i = 0; i < g.sample.texels(); ++i) sample[size_t(i)] = decoded_abrdf(g.sample, i);
   for (index_t j = 0; j < g.reference.texels(); j += 7) {
-    const Eigen::VectorXd a = abrdf(g.reference, j);
+    const Eigen::VectorXd a = decoded_abrdf(g.reference, j);
     double best = std::numeric_limits<double>::max();
     for (const auto& s : sample) best = std::min(best, (a - s).squaredNorm());
     // The oracle's choice is as near as the brute-force best, to float rounding of the mapped rows.
@@ -39,7 +39,7 @@ TEST_CASE("copy oracle: each texel gets the sample texel of nearest decoded ABRD
 }
 
 TEST_CASE("copy oracle lies below Eq. 6, and Eq. 6 below the random copy", "[extrap][oracle]") {
-  const auto g = small_truth();
+  const auto g = oracle_truth();
   const auto b = btfx::copy_bounds(g.reference, g.sample);
   btfx::pixel_extrapolator<> ex;
   const double eq6 = btfx::relative_error(g.reference, ex.run(g.sample, g.scans).btf).percent;
@@ -52,7 +52,7 @@ TEST_CASE("copy oracle lies below Eq. 6, and Eq. 6 below the random copy", "[ext
 }
 
 TEST_CASE("copy oracle rejects BTFs of different layouts and non-finite factors", "[extrap][oracle]") {
-  const auto g = small_truth();
+  const auto g = oracle_truth();
   auto other = g.sample;
   other.truncate(4);
   CHECK_NOTHROW(btfx::copy_bounds(g.reference, other));  // fewer components is fine

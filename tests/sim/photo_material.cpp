@@ -11,7 +11,7 @@
 using btfx::index_t;
 
 namespace {
-btfx::image<float> stripes(index_t w, index_t h) {
+btfx::image<float> photo_stripes(index_t w, index_t h) {
   btfx::image<float> img(w, h, 3);
   for (index_t y = 0; y < h; ++y)
     for (index_t x = 0; x < w; ++x)
@@ -25,7 +25,7 @@ TEST_CASE("photo_material: albedo decoded from sRGB, height from lightness, the 
   p.texels_per_pixel = 2;
   p.relief = 3;
   p.relief_blur = 0;
-  const btfx::sim::photo_material m(stripes(8, 6), p);
+  const btfx::sim::photo_material m(photo_stripes(8, 6), p);
   // Texel (1, 1) is the centre of photo pixel (0, 0): bright, high.
   const auto bright = m.at(1, 1), dark = m.at(5, 1);
   CHECK(bright.albedo[0] == Approx(btfx::srgb_decode(0.9)).epsilon(1e-5));
@@ -46,12 +46,12 @@ TEST_CASE("photo_material: a flat photo is a flat surface, bad photos and parame
   CHECK(flat.at(2.3, 7.9).albedo[1] == Approx(btfx::srgb_decode(0.5)));
   CHECK_THROWS_AS(btfx::sim::photo_material(btfx::image<float>()), btfx::error);
   CHECK_THROWS_AS(btfx::sim::photo_material(btfx::image<float>(4, 4, 2)), btfx::error);
-  auto nan = stripes(4, 4);
+  auto nan = photo_stripes(4, 4);
   nan(1, 1, 1) = std::numeric_limits<float>::quiet_NaN();
   CHECK_THROWS_AS(btfx::sim::photo_material(nan), btfx::error);
   btfx::sim::photo_params bad;
   bad.texels_per_pixel = 0;
-  CHECK_THROWS_AS(btfx::sim::photo_material(stripes(4, 4), bad), btfx::error);
+  CHECK_THROWS_AS(btfx::sim::photo_material(photo_stripes(4, 4), bad), btfx::error);
 }
 
 TEST_CASE("a gimp-data photograph simulates and extrapolates better than a random copy", "[sim][photo]") {
