@@ -17,6 +17,7 @@
 #include <btfx/io/fmf.hpp>
 #include <btfx/io/image_io.hpp>
 #include <btfx/io/pfm.hpp>
+#include <btfx/render/perceptual_error.hpp>
 #include <btfx/sim/catalogue.hpp>
 #include <btfx/sim/ground_truth.hpp>
 #include <btfx/sim/photo_material.hpp>
@@ -150,6 +151,23 @@ method knn(std::string name, index_t k, double bandwidth, unsigned threads) {
           }};
 }
 
+/// Eq. 6 (k = 1) or K-nearest regression in the ridge metric learned on the sample.
+method learned(std::string name, index_t radius, double ws, double wc, index_t k, unsigned threads) {
+  return {std::move(name), [=](const btfx::sim::ground_truth<float>& g) {
+            using features = btfx::features<btfx::surface_descriptor, btfx::colour>;
+            btfx::learned_metric<> metric(g.sample.eigen_textures());
+            if (k == 1)
+              return btfx::pixel_extrapolator<features, btfx::learned_metric<>>(metric)
+                  .run(g.sample, g.scans, setting(radius, ws, wc, threads))
+                  .btf;
+            btfx::knn_regression_params kp;
+            kp.neighbours = k;
+            return btfx::knn_regression_extrapolator<features, btfx::learned_metric<>>(kp, metric)
+                .run(g.sample, g.scans, setting(radius, ws, wc, threads))
+                .btf;
+          }};
+}
+
 /// A bound of Sec. 4.1's e for texel copies, as a row: the oracle needs the reference, which only a benchmark has.
 method bound(std::string name, bool oracle, unsigned threads) {
   return {std::move(name), [oracle, threads](const btfx::sim::ground_truth<float>& g) {
@@ -204,6 +222,11 @@ std::vector<method> methods(unsigned t) {
       knn("K-nearest regression, K = 8, R = 0 colour (kd)", 8, 1.0, t),
       knn("K-nearest regression, K = 16, R = 0 colour (kd)", 16, 1.0, t),
       knn("K-nearest regression, K = 16, bandwidth 0.5 (kd)", 16, 0.5, t),
+      learned("Learned metric, R = 0 colour", 0, 0, 1, 1, t),
+      learned("Learned metric, R = 1, w_s = 1, w_c = 10", 1, 1, 10, 1, t),
+      learned("Learned metric + K-nearest K = 4, R = 0", 0, 0, 1, 4, t),
+      learned("Learned metric + K-nearest K = 8, R = 0", 0, 0, 1, 8, t),
+      learned("Learned metric + K-nearest K = 4, R = 1, w_s = 1, w_c = 10", 1, 1, 10, 4, t),
       bound("Copy oracle (nearest ABRDF; the bound of every copy)", true, t),
       bound("Random copy (the baseline)", false, t),
   };
@@ -216,6 +239,8 @@ int main(int argc, char** argv) try {
   const auto ms = methods(o.threads);
   const size_t oracle_row = ms.size() - 2;
   std::vector<std::vector<std::pair<double, double>>> cells(ms.size());  // [method][scene] = (e %, s)
+  // [method]: sums over scenes of the perceptual SSIM and the detail ratio (fidelity.md#sharpness)
+  std::vector<double> ssim_sum(ms.size(), 0.0), detail_sum(ms.size(), 0.0);
   std::vector<std::string> scenes = o.scenes;
   scenes.insert(scenes.end(), o.photos.begin(), o.photos.end());
   for (const auto& scene : scenes) {
@@ -226,7 +251,12 @@ int main(int argc, char** argv) try {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double e = btfx::relative_error(g.reference, btf).percent;
       cells[m].emplace_back(e, s);
-      std::fprintf(stderr, "%-14s %-52s e = %7.3f %%  %8.3f s\n", label(scene).c_str(), ms[m].name.c_str(), e, s);
+      btfx::perceptual_params pp;
+      pp.threads = o.threads;
+      const auto look = btfx::perceptual_error(g.reference, btf, pp);
+      ssim_sum[m] += look.mean_ssim, detail_sum[m] += look.detail_ratio;
+      std::fprintf(stderr, "%-14s %-52s e = %7.3f %%  %8.3f s  SSIM %.4f  detail %.3f\n", label(scene).c_str(),
+                   ms[m].name.c_str(), e, s, look.mean_ssim, look.detail_ratio);
     }
   }
   std::ofstream md(o.out / "table2.md");
@@ -234,9 +264,9 @@ int main(int argc, char** argv) try {
      << "features, search, copy; not the simulation), " << o.sample << "² sample → " << o.size << "² output, k = " << o.k
      << ", threads = " << btfx::resolve_threads(o.threads) << ".\n\n| # | method |";
   for (const auto& s : scenes) md << " " << label(s) << " e | s |";
-  md << " mean e | mean s | gap closed |\n|---|---|";
+  md << " mean e | mean s | gap closed | SSIM | detail |\n|---|---|";
   for (size_t i = 0; i <= scenes.size(); ++i) md << "---|---|";
-  md << "---|";
+  md << "---|---|---|";
   md << "\n";
   std::vector<btfx_bench::plot_point> pts;
   char buf[64];
@@ -255,7 +285,8 @@ int main(int argc, char** argv) try {
       const double eq6 = cells[0][c].first, best = cells[oracle_row][c].first;
       closed += eq6 - best > 1e-9 ? (eq6 - cells[m][c].first) / (eq6 - best) : 0.0;
     }
-    std::snprintf(buf, sizeof buf, " %.2f | %.2f | %.2f |\n", se / n, ss / n, closed / n);
+    std::snprintf(buf, sizeof buf, " %.2f | %.2f | %.2f | %.4f | %.3f |\n", se / n, ss / n, closed / n, ssim_sum[m] / n,
+                  detail_sum[m] / n);
     md << buf;
     if (!ms[m].bound) pts.push_back({ss / n, se / n, int(m + 1), ms[m].name});
   }
@@ -263,7 +294,9 @@ int main(int argc, char** argv) try {
   int beats = 0;
   for (size_t s = 0; s < scenes.size(); ++s) beats += cells[4][s].first < cells[0][s].first ? 1 : 0;
   md << "\nTexture optimisation (row 5) beats pixel-wise R = 0 (row 1) on e on " << beats << " of " << scenes.size()
-     << " scenes.\n\n\"Gap closed\": the mean over scenes of (e of row 1 − e) / (e of row 1 − e of the copy oracle).\n\n"
+     << " scenes.\n\n\"Gap closed\": the mean over scenes of (e of row 1 − e) / (e of row 1 − e of the copy oracle).\n"
+     << "SSIM and detail: the means over scenes of perceptual_error's mean SSIM and detail ratio against the reference\n"
+     << "(1 keeps the reference's high-frequency energy; below 1 is blur).\n\n"
      << "Pareto-optimal over the means of the methods (the bounds left out; no other row is both faster and more\n"
      << "accurate):";
   for (size_t i : btfx_bench::pareto_front(pts)) md << " " << pts[i].label;

@@ -7,6 +7,7 @@
 #include <btfx/pipeline/extrapolate_to_file.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 namespace cli {
@@ -38,7 +39,7 @@ int extrapolate(const std::vector<std::string>& argv) {
   const auto start = std::chrono::steady_clock::now();
   const args a(argv, {"sample", "radius", "ws", "wc", "out", "report", "threads", "search", "seed", "format", "precision",
                       "eps", "pca-components", "pca-candidates", "calibration", "scan-dpi", "texel-dpi", "debug-dir", "method",
-                      "tile-size", "tiles"},
+                      "tile-size", "tiles", "neighbours", "bandwidth", "metric"},
                {"register", "repair-defocus", "fine-descriptors", "quiet"}, {"scans"});
   const std::string sample_path = a.required("sample");
   btfx::extrapolation_output out;
@@ -55,6 +56,16 @@ int extrapolate(const std::vector<std::string>& argv) {
   if (e.search.eps < 0) btfx::fail(btfx::errc::invalid_argument, "--eps must be ≥ 0, got ", e.search.eps);
   e.tile_width = e.tile_height = a.integer("tile-size", 256, 1, 1 << 20);
   p.method = btfx::parse_extrapolation_method(a.get("method", "pixel"), "--method");
+  if ((a.has("neighbours") || a.has("bandwidth") || a.has("metric")) && p.method != btfx::extrapolation_method::knn_regression)
+    btfx::fail(btfx::errc::invalid_argument, "--neighbours, --bandwidth and --metric need --method knn");
+  const std::string metric = a.get("metric", "learned");
+  if (metric != "learned" && metric != "euclidean")
+    btfx::fail(btfx::errc::invalid_argument, "--metric must be learned or euclidean, got '", metric, "'");
+  p.knn_learned_metric = metric == "learned";
+  p.knn.neighbours = a.integer("neighbours", p.knn.neighbours, 1, 4096);
+  p.knn.bandwidth = a.real("bandwidth", p.knn.bandwidth);
+  if (!(p.knn.bandwidth >= 0) || !std::isfinite(p.knn.bandwidth))
+    btfx::fail(btfx::errc::invalid_argument, "--bandwidth must be a finite number ≥ 0, got ", p.knn.bandwidth);
   p.search = btfx::parse_search_choice(a.get("search", "default"), "--search");
   p.search_params.pca.components = a.integer("pca-components", 16, 1, 4096);
   p.search_params.pca.candidates = a.integer("pca-candidates", 16, 1, 4096);
@@ -108,7 +119,7 @@ int extrapolate(const std::vector<std::string>& argv) {
 }
 
 namespace {
-const command_registrar extrapolate_registrar{{"extrapolate", "--sample S.btf --scans A B C D [--radius R] [--ws W] [--wc W] [--method pixel|texture-optimisation] [--search default|kd|brute|pca|pca-exact|pca-reduced|naive|random] [--eps E] [--pca-components P] [--pca-candidates C] --out OUT.btf [--format fmf|dfmf] [--precision f16|f32|f64] [--report R.json] [--calibration calib.json] [--register] [--repair-defocus] [--scan-dpi N] [--fine-descriptors] [--texel-dpi N] [--debug-dir DIR] [--tile-size T] [--tiles I/N] [--threads N] [--quiet]", &extrapolate}};
+const command_registrar extrapolate_registrar{{"extrapolate", "--sample S.btf --scans A B C D [--radius R] [--ws W] [--wc W] [--method pixel|texture-optimisation|knn] [--neighbours K] [--bandwidth H] [--metric learned|euclidean] [--search default|kd|brute|pca|pca-exact|pca-reduced|naive|random] [--eps E] [--pca-components P] [--pca-candidates C] --out OUT.btf [--format fmf|dfmf] [--precision f16|f32|f64] [--report R.json] [--calibration calib.json] [--register] [--repair-defocus] [--scan-dpi N] [--fine-descriptors] [--texel-dpi N] [--debug-dir DIR] [--tile-size T] [--tiles I/N] [--threads N] [--quiet]", &extrapolate}};
 }  // namespace
 
 }  // namespace cli

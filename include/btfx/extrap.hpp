@@ -8,6 +8,7 @@
 #include <btfx/extrap/global_statistics.hpp>
 #include <btfx/extrap/kd_search.hpp>
 #include <btfx/extrap/knn_regression.hpp>
+#include <btfx/extrap/learned_metric.hpp>
 #include <btfx/extrap/naive_search.hpp>
 #include <btfx/extrap/pca_reduced.hpp>
 #include <btfx/extrap/pca_search.hpp>

@@ -26,3 +26,28 @@ endif()
 # --photo only with --material photo; a missing photo names the file.
 expect_failure("--photo needs --material photo" simulate --material leather --photo ${photo} --out ${WORK}/x)
 expect_failure("missing.pat" simulate --material photo --photo ${WORK}/missing.pat --out ${WORK}/y)
+
+# --method knn: K-nearest regression through the pipeline. K = 1 in the Euclidean metric writes Eq. 6's
+# eigen-texture rows (the same e); the default (K = 4, learned metric) is within the bounds; its options need the method.
+btfx(extrapolate --sample ${WORK}/sim/sample.btf --scans ${scans} --method knn --neighbours 1 --metric euclidean --out ${WORK}/k1.btf)
+btfx(error ${ref} ${WORK}/k1.btf --no-perceptual)
+btfx_value(relative_error_percent e_k1)
+if(NOT e_k1 STREQUAL e)
+  message(FATAL_ERROR "--method knn --neighbours 1 should equal Eq. 6: e ${e_k1} vs ${e}")
+endif()
+btfx(extrapolate --sample ${WORK}/sim/sample.btf --scans ${scans} --method knn --out ${WORK}/k4.btf --report ${WORK}/k4.json)
+btfx(error ${ref} ${WORK}/k4.btf --no-perceptual)
+btfx_value(relative_error_percent e_k4)
+if(NOT oracle LESS e_k4 OR NOT e_k4 LESS random)
+  message(FATAL_ERROR "K = 4 outside the bounds: oracle ${oracle}, K-nearest ${e_k4}, random ${random}")
+endif()
+file(READ ${WORK}/k4.json report)
+if(NOT report MATCHES "\"method\": \"knn\"" OR NOT report MATCHES "\"metric\": \"learned\"")
+  message(FATAL_ERROR "the report does not name the method:\n${report}")
+endif()
+expect_failure("--neighbours, --bandwidth and --metric need --method knn"
+               extrapolate --sample ${WORK}/sim/sample.btf --scans ${scans} --neighbours 3 --out ${WORK}/x.btf)
+expect_failure("--bandwidth must be a finite number"
+               extrapolate --sample ${WORK}/sim/sample.btf --scans ${scans} --method knn --bandwidth -1 --out ${WORK}/x.btf)
+expect_failure("--metric must be learned or euclidean"
+               extrapolate --sample ${WORK}/sim/sample.btf --scans ${scans} --method knn --metric cosine --out ${WORK}/x.btf)

@@ -1,4 +1,6 @@
 // The copy oracle (nearest ABRDF) and the random copy: the bounds every texel-copying extrapolation lies between.
+#include "search_support.hpp"
+
 #include <btfx/btfx.hpp>
 
 #include <catch2/catch.hpp>
@@ -8,14 +10,7 @@
 using btfx::index_t;
 
 namespace {
-btfx::sim::ground_truth<float> oracle_truth() {
-  btfx::sim::ground_truth_params p;
-  p.size = 40;
-  p.sample_size = 20;
-  p.compression.components = 8;
-  p.compression.block_columns = 512;
-  return btfx::sim::simulate_ground_truth(btfx::sim::woven_cloth{}, p);
-}
+btfx::sim::ground_truth<float> oracle_truth() { return btfx_test::small_ground_truth(40, 20, btfx::sim::woven_cloth{}); }
 /// The decoded ABRDF of texel t (all rows), in double.
 Eigen::VectorXd decoded_abrdf(const btfx::tsvd_btf<float>& b, index_t t) {
   return b.eigen_abrdfs().cast<double>() * b.eigen_textures().row(t).transpose().cast<double>();

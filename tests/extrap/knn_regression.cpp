@@ -83,12 +83,7 @@ TEST_CASE("knn weights sum to 1, favour the nearest, and degrade to Eq. 6 and to
 
 TEST_CASE("K-nearest regression: K = 1 is Eq. 6, rows are exact weighted means, tiles and threads do not matter",
           "[extrap][knn]") {
-  btfx::sim::ground_truth_params gp;
-  gp.size = 48;
-  gp.sample_size = 24;
-  gp.compression.components = 8;
-  gp.compression.block_columns = 512;
-  const auto g = btfx::sim::simulate_ground_truth(btfx::sim::leather{}, gp);
+  const auto g = small_ground_truth();
   btfx::extrapolation_params p;
   btfx::pixel_extrapolator<> eq6;
   const auto one = eq6.run(g.sample, g.scans, p);

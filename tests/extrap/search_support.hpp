@@ -4,6 +4,7 @@
 #include <btfx/extrap.hpp>
 #include <btfx/features.hpp>
 #include <btfx/sim/dome_simulator.hpp>
+#include <btfx/sim/ground_truth.hpp>
 #include <btfx/sim/leather.hpp>
 #include <btfx/sim/surface_map.hpp>
 
@@ -13,6 +14,17 @@
 #include <random>
 
 namespace btfx_test {
+
+/// The ground truth of Sec. 4.1 at test size: a size² material, its sample² cut-out, k = 8.
+template <class Scene = btfx::sim::leather>
+btfx::sim::ground_truth<float> small_ground_truth(btfx::index_t size = 48, btfx::index_t sample = 24, const Scene& scene = {}) {
+  btfx::sim::ground_truth_params gp;
+  gp.size = size;
+  gp.sample_size = sample;
+  gp.compression.components = 8;
+  gp.compression.block_columns = 512;
+  return btfx::sim::simulate_ground_truth(scene, gp);
+}
 
 /// Uniform points in [0, 1)^d; with `quantum`, rounded to its multiples (duplicate-heavy).
 inline btfx::constraint_matrix random_points(btfx::index_t n, btfx::index_t d, unsigned seed, float quantum = 0) {

@@ -68,7 +68,7 @@ const scene_setup<Scene>& setup(const Scene& base, const std::string& label, std
 }
 
 // The materials of issue 18: the built-in leather and woven cloth, and their low-chroma variants.
-btfx::sim::leather grey_leather() {
+btfx::sim::leather grey_hide() {
   btfx::sim::leather l;
   l.chroma = 0.05;
   return l;
@@ -246,6 +246,6 @@ TEST_CASE("cross-device table: leather, woven cloth, grey leather, greige cloth,
   };
   table(btfx::sim::leather{}, "leather");
   table(btfx::sim::woven_cloth{}, "woven cloth");
-  table(grey_leather(), "grey leather");
+  table(grey_hide(), "grey leather");
   table(greige_cloth(), "greige cloth");
 }

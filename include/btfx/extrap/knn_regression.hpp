@@ -17,7 +17,7 @@ BTFX_BEGIN_NAMESPACE
 
 /// How the K nearest sample texels are combined.
 struct knn_regression_params {
-  index_t neighbours = 8;  ///< K (K = 1 is Eq. 6)
+  index_t neighbours = 4;  ///< K (K = 1 is Eq. 6; 4 had the lowest e on the photograph set, docs/fidelity.md)
   /// Kernel width: w_r = exp(−(d_r² − d_0²) / (2 h²)) for the r-th nearest at constraint distance d_r, with
   /// h² = bandwidth² · mean_r(d_r² − d_0²). 0 keeps the nearest alone (Eq. 6), large values approach the
   /// plain mean. Relative to the neighbours' own spread, so it needs no tuning per feature scale.

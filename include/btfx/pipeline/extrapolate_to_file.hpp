@@ -103,10 +103,10 @@ inline void check_extrapolation_job(const btf_file& sample, const prepared_scans
   if (out.tiles && out.format.value_or(sample.kind()) != sample.kind())
     fail(errc::invalid_argument, "--tiles writes the sample's format (", to_string(sample.kind()),
          "); convert the merged file with btfx convert");
-  if (p.method == extrapolation_method::texture_optimisation) {
+  if (p.method != extrapolation_method::pixel) {
     if (sample.kind() != btf_kind::fmf)
-      fail(errc::invalid_argument, "--method texture-optimisation needs an FMF (TSVD) sample: btfx convert --format fmf first");
-    if (out.tiles) fail(errc::invalid_argument, "--tiles needs --method pixel (texture optimisation is not tiled)");
+      fail(errc::invalid_argument, "--method ", to_string(p.method), " needs an FMF (TSVD) sample: btfx convert --format fmf first");
+    if (out.tiles) fail(errc::invalid_argument, "--tiles needs --method pixel (", to_string(p.method), " is not tiled)");
   }
   for (const std::string& file : output_files(out)) require_not_an_input(file, job_inputs(sample, prepared));
 }
@@ -183,11 +183,12 @@ void extrapolate_tiles(const btf_file& sample, prepared_scans& prepared, const p
   r.write_seconds += seconds_since(t2);
 }
 
-/// Sec. 4.1's texture optimisation: the eigen-texture rows of the whole output at once, so untiled, from the
-/// TSVD sample itself.
-inline void extrapolate_by_texture_optimisation(const btf_file& sample, prepared_scans& prepared, const pipeline_params& p,
-                                                const extrapolation_output& out, extrapolation_report& r) {
-  auto e = texture_optimisation_extrapolator<pipeline_features>().run(sample.fmf(), std::move(prepared.images), p.extrapolation);
+/// A whole-output extrapolator (Sec. 4.1's texture optimisation, K-nearest regression): the eigen-texture rows
+/// of the whole output at once, so untiled, from the TSVD sample itself.
+template <class Extrapolator>
+void extrapolate_whole(Extrapolator&& x, const btf_file& sample, prepared_scans& prepared, const pipeline_params& p,
+                       const extrapolation_output& out, extrapolation_report& r) {
+  auto e = x.run(sample.fmf(), std::move(prepared.images), p.extrapolation);
   r.topview = e.topview;
   const std::vector<double>& d = e.matches.distance;
   for (index_t t = 0; t < index_t(d.size()) && !r.distance_map.empty(); ++t) r.distance_map.planes()(t, 0) = float(d[size_t(t)]);
@@ -243,7 +244,13 @@ inline extrapolation_report extrapolate_to_file(const btf_file& sample, prepared
   r.prepare_seconds = prepared.seconds;
   if (!out.report.empty() && !out.tiles) r.distance_map = image<float>(r.width, r.height, 1);
   if (p.method == extrapolation_method::texture_optimisation)
-    detail::extrapolate_by_texture_optimisation(sample, prepared, p, out, r);
+    detail::extrapolate_whole(texture_optimisation_extrapolator<detail::pipeline_features>(), sample, prepared, p, out, r);
+  else if (p.method == extrapolation_method::knn_regression && p.knn_learned_metric)
+    detail::extrapolate_whole(knn_regression_extrapolator<detail::pipeline_features, learned_metric<>>(
+                                  p.knn, learned_metric<>(sample.fmf().eigen_textures())),
+                              sample, prepared, p, out, r);
+  else if (p.method == extrapolation_method::knn_regression)
+    detail::extrapolate_whole(knn_regression_extrapolator<detail::pipeline_features>(p.knn), sample, prepared, p, out, r);
   else
     with_search_policy(p.search, p.search_params,
                        [&](auto search) { detail::extrapolate_tiles(sample, prepared, p, out, std::move(search), r); });

@@ -63,8 +63,12 @@ inline std::string extrapolation_report_json(const extrapolation_report& r, cons
       .value("radius", (long long)p.extrapolation.features.radius)
       .value("w_s", p.extrapolation.features.w_s)
       .value("w_c", p.extrapolation.features.w_c)
-      .value("method", to_string(p.method))
-      .value("search", to_string(p.search))
+      .value("method", to_string(p.method));
+  if (p.method == extrapolation_method::knn_regression)
+    j.value("neighbours", (long long)p.knn.neighbours)
+        .value("bandwidth", p.knn.bandwidth)
+        .value("metric", p.knn_learned_metric ? "learned" : "euclidean");
+  j.value("search", to_string(p.search))
       .value("fine_descriptors", p.preparation.fine_descriptors)
       .value("threads", resolve_threads(p.extrapolation.search.threads))
       .value("tile_size", (long long)p.extrapolation.tile_width)

@@ -4,6 +4,8 @@
 /// `extrapolate_to_file`). Each field names the `btfx extrapolate` option that sets it (docs/cli.md); the
 /// defaults are the CLI's.
 
+#include <btfx/extrap/knn_regression.hpp>
+#include <btfx/extrap/learned_metric.hpp>
 #include <btfx/extrap/pixel_extrapolator.hpp>
 #include <btfx/features/colour_calibration.hpp>
 #include <btfx/pipeline/search_choice.hpp>
@@ -25,17 +27,19 @@ struct scan_preparation_params {
   bool fine_descriptors = false;                 ///< --fine-descriptors: L̃ before downsampling (needs scan_dpi, w_s > 0)
 };
 
-/// Sec. 3.3 pixel by pixel (tiled, streamed to the file) or Sec. 4.1's texture optimisation (whole output, FMF).
-enum class extrapolation_method { pixel, texture_optimisation };
+/// Sec. 3.3 pixel by pixel (tiled, streamed to the file), Sec. 4.1's texture optimisation or K-nearest
+/// regression (whole output, FMF; docs/fidelity.md).
+enum class extrapolation_method { pixel, texture_optimisation, knn_regression };
 
 inline const char* to_string(extrapolation_method m) noexcept {
-  return m == extrapolation_method::pixel ? "pixel" : "texture-optimisation";
+  return m == extrapolation_method::pixel ? "pixel" : m == extrapolation_method::knn_regression ? "knn" : "texture-optimisation";
 }
-/// "pixel" or "texture-optimisation"; `what` names the setting in the message (e.g. "--method").
+/// "pixel", "texture-optimisation" or "knn"; `what` names the setting in the message (e.g. "--method").
 inline extrapolation_method parse_extrapolation_method(const std::string& name, const std::string& what = "method") {
-  for (extrapolation_method m : {extrapolation_method::pixel, extrapolation_method::texture_optimisation})
+  for (extrapolation_method m :
+       {extrapolation_method::pixel, extrapolation_method::texture_optimisation, extrapolation_method::knn_regression})
     if (name == to_string(m)) return m;
-  detail::fail(errc::invalid_argument, what, " must be pixel or texture-optimisation, got '", name, "'");
+  detail::fail(errc::invalid_argument, what, " must be pixel, texture-optimisation or knn, got '", name, "'");
 }
 
 /// The whole job's settings.
@@ -43,6 +47,10 @@ struct pipeline_params {
   extrapolation_params extrapolation;   ///< --radius, --ws, --wc, --threads, --eps, --tile-size
   scan_preparation_params preparation;  ///< --calibration, --scan-dpi, --texel-dpi, --register, …
   extrapolation_method method = extrapolation_method::pixel;  ///< --method
+  knn_regression_params knn;            ///< --neighbours, --bandwidth (method knn)
+  /// --metric (method knn): match in the ridge metric learned on the sample (`learned_metric`, the default:
+  /// the lowest e on the photograph set of docs/fidelity.md) or in plain Euclidean constraint space.
+  bool knn_learned_metric = true;
   search_choice search = search_choice::default_policy;      ///< --search
   search_choice_params search_params;   ///< --pca-components, --pca-candidates, --seed
 };
