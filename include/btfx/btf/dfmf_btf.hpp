@@ -212,7 +212,8 @@ namespace detail {
 /// The SVD of the rank-K product A Bᵀ (A: m × K, B: n × K) from thin QRs of A and B and the SVD of the
 /// K × K core, truncated to k and to numerically non-zero σ (σ_i > 1e-12 σ_0, at least one kept): exact up
 /// to rounding, no m × n matrix formed.
-inline svd_factors svd_of_product(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, index_t k) {
+template <class = void>
+svd_factors svd_of_product(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, index_t k) {
   const index_t ka = std::min(a.rows(), a.cols()), kb = std::min(b.rows(), b.cols());
   Eigen::HouseholderQR<Eigen::MatrixXd> qa(a), qb(b);
   const Eigen::MatrixXd ra = qa.matrixQR().topRows(ka).template triangularView<Eigen::Upper>();

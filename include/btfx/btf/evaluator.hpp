@@ -81,7 +81,9 @@ struct nearest_direction {
   /// Built once from the measured directions; `weigh` is the per-sample lookup.
   class table {
    public:
+    template <class = void>
     explicit table(const std::vector<direction>& dirs) : t_(dirs, 1) {}
+    template <class = void>
     detail::angular_weights<1> weigh(const Eigen::Vector3d& w) const noexcept {
       detail::angular_weights<1> r;
       std::array<float, 1> dist{};
@@ -148,7 +150,9 @@ struct barycentric_directions {
   static constexpr int count = 3;
   class table {
    public:
+    template <class = void>
     explicit table(const std::vector<direction>& dirs) : nearest_(dirs, 1), mesh_(parabolic(dirs)) {}
+    template <class = void>
     detail::angular_weights<3> weigh(const Eigen::Vector3d& w_in) const noexcept {
       detail::angular_weights<3> r;
       const Eigen::Vector3d w = detail::upper_unit(w_in);
@@ -168,6 +172,7 @@ struct barycentric_directions {
     const detail::planar_delaunay& mesh() const noexcept { return mesh_; }
 
    private:
+    template <class = void>
     static std::vector<Eigen::Vector2d> parabolic(const std::vector<direction>& dirs) {
       std::vector<Eigen::Vector2d> p;
       for (const auto& d : dirs) p.push_back(detail::to_parabolic(detail::upper_unit(d.vector())));

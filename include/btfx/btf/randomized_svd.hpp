@@ -103,6 +103,7 @@ struct randomized_svd {
     }
   }
   /// Throws for a non-finite entry of the columns c0 … of S held in `b`, naming the first one.
+  template <class = void>
   static void require_finite(const Eigen::Ref<const Eigen::MatrixXd>& b, index_t c0) {
     if (detail::all_finite(b)) return;
     for (index_t j = 0; j < b.cols(); ++j)
@@ -119,6 +120,7 @@ struct randomized_svd {
     });
   }
   /// Thin Q of a Householder QR: orthonormal columns even when the input is rank-deficient.
+  template <class = void>
   static Eigen::MatrixXd orthonormal_basis(const Eigen::MatrixXd& a) {
     Eigen::HouseholderQR<Eigen::MatrixXd> qr(a);
     return qr.householderQ() * Eigen::MatrixXd::Identity(a.rows(), a.cols());

@@ -30,6 +30,7 @@ class brute_force_search {
 
   /// The index refers to `data` (see SearchPolicy in search.hpp): a temporary would leave it dangling.
   void build(const constraint_matrix&&) = delete;
+  template <class = void>
   void build(const constraint_matrix& data) {
     detail::check_data(data, "brute_force_search");
     data_ = &data;
@@ -41,6 +42,7 @@ class brute_force_search {
     max_norm_ = norms_.maxCoeff();
   }
 
+  template <class = void>
   void query(const constraint_matrix& q, const search_params& p, match_result& out) const {
     if (!data_) detail::fail(errc::invalid_argument, "brute_force_search: query() before build()");
     detail::check_queries(*data_, q, "brute_force_search");

@@ -19,6 +19,7 @@ class default_search {
 
   /// The index refers to `data` (see SearchPolicy in search.hpp): a temporary would leave it dangling.
   void build(const constraint_matrix&&) = delete;
+  template <class = void>
   void build(const constraint_matrix& data) {
     data_ = &data;
     use_kd_ = data.cols() <= kd_max_dimensions;
@@ -32,6 +33,7 @@ class default_search {
       pca_.build(data);
     }
   }
+  template <class = void>
   void query(const constraint_matrix& q, const search_params& p, match_result& out) const {
     if (use_kd_)
       kd_.query(q, p, out);
@@ -40,6 +42,7 @@ class default_search {
   }
   /// The k nearest (KnnSearchPolicy): by the KD-tree, or above `kd_max_dimensions` by `naive_search`'s
   /// direct comparison (the certified PCA screen finds one neighbour).
+  template <class = void>
   void query_knn(const constraint_matrix& q, index_t k, const search_params& p, knn_result& out) const {
     if (use_kd_) return kd_.query_knn(q, k, p, out);
     naive_search direct;

@@ -44,6 +44,7 @@ class kd_search {
 
   /// The index refers to `data` (see SearchPolicy in search.hpp): a temporary would leave it dangling.
   void build(const constraint_matrix&&) = delete;
+  template <class = void>
   void build(const constraint_matrix& data) {
     detail::check_data(data, "kd_search");
     data_ = &data;
@@ -61,6 +62,7 @@ class kd_search {
     index_ = std::move(built);
   }
 
+  template <class = void>
   void query(const constraint_matrix& q, const search_params& p, match_result& out) const {
     check(q, p, "query");
     out.index.assign(size_t(q.rows()), 0);
@@ -78,6 +80,7 @@ class kd_search {
 
   /// The k nearest of each query (KnnSearchPolicy): the tree keeps every candidate within the rounding margin
   /// of the k-th float distance, and they are re-measured in double, so eps = 0 equals `naive_search`.
+  template <class = void>
   void query_knn(const constraint_matrix& q, index_t k, const search_params& p, knn_result& out) const {
     check(q, p, "query_knn");
     k = detail::prepare_knn(*data_, q, k, out, "kd_search");

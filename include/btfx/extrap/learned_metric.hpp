@@ -41,7 +41,8 @@ struct ridge_metric {
 
 namespace detail {
 /// Fits `ridge_metric` of `c` (n × d) onto `y` (n × k), rows paired; see learned_metric.hpp.
-inline ridge_metric fit_ridge_metric(const constraint_matrix& c, const Eigen::MatrixXd& y) {
+template <class = void>
+ridge_metric fit_ridge_metric(const constraint_matrix& c, const Eigen::MatrixXd& y) {
   const index_t n = c.rows(), d = c.cols();
   ridge_metric m;
   m.mean = c.cast<double>().colwise().mean();

@@ -15,6 +15,7 @@ class naive_search {
   /// The index refers to `data` (see SearchPolicy in search.hpp): a temporary would leave it dangling.
   void build(const constraint_matrix&&) = delete;
   void build(const constraint_matrix& data) { data_ = &data; }
+  template <class = void>
   void query(const constraint_matrix& q, const search_params& p, match_result& out) const {
     if (!data_) detail::fail(errc::invalid_argument, "naive_search: query() before build()");
     detail::check_queries(*data_, q, "naive_search");
@@ -30,6 +31,7 @@ class naive_search {
     });
   }
   /// The k nearest of each query (KnnSearchPolicy), every pair compared in double.
+  template <class = void>
   void query_knn(const constraint_matrix& q, index_t k, const search_params& p, knn_result& out) const {
     if (!data_) detail::fail(errc::invalid_argument, "naive_search: query_knn() before build()");
     detail::check_queries(*data_, q, "naive_search");

@@ -45,6 +45,7 @@ class pca_search {
 
   /// The index refers to `data` (see SearchPolicy in search.hpp): a temporary would leave it dangling.
   void build(const constraint_matrix&&) = delete;
+  template <class = void>
   void build(const constraint_matrix& data) {
     detail::check_data(data, "pca_search");
     if (params_.components < 1 || params_.candidates < 1 || params_.query_block < 1 || params_.sample_block < 1)
@@ -70,6 +71,7 @@ class pca_search {
   /// The PCA basis of the last build.
   const principal_components& basis() const noexcept { return pc_; }
 
+  template <class = void>
   void query(const constraint_matrix& q, const search_params& sp, match_result& out) const {
     if (!data_) detail::fail(errc::invalid_argument, "pca_search: query() before build()");
     detail::check_queries(*data_, q, "pca_search");
@@ -242,6 +244,7 @@ class pca_search {
 
   /// Squared full distances of candidates `first`… by a vectorised double sum: it differs from the
   /// sequential sum of `nearest_candidate` by at most d·u relative (all terms ≥ 0), far below `near_tie`.
+  template <class = void>
   double measure(screen_state& s, size_t first) const {
     s.fast.resize(s.candidates.size());
     double best = std::numeric_limits<double>::max();

@@ -18,6 +18,7 @@ class random_search {
   /// The index refers to `data` (see SearchPolicy in search.hpp): a temporary would leave it dangling.
   void build(const constraint_matrix&&) = delete;
   void build(const constraint_matrix& data) { data_ = &data; }
+  template <class = void>
   void query(const constraint_matrix& q, const search_params& p, match_result& out) const {
     detail::check_queries(*data_, q, "random_search");
     const auto n = double(data_->rows());

@@ -63,7 +63,8 @@ struct colour_calibration {
 
 namespace detail {
 /// Closed-form o, a of raw ≈ o + a · ρ^(1/γ) over the used points; returns the sum of squared residuals.
-inline double fit_offset_scale(const std::array<double, 6>& raw, const std::array<double, 6>& rho, const std::array<bool, 6>& used,
+template <class = void>
+double fit_offset_scale(const std::array<double, 6>& raw, const std::array<double, 6>& rho, const std::array<bool, 6>& used,
                                double gamma, double& o, double& a) {
   double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
   for (size_t i = 0; i < 6; ++i)
@@ -90,7 +91,8 @@ inline double fit_offset_scale(const std::array<double, 6>& raw, const std::arra
 
 /// \brief Fits o, m, γ of one channel to raw grey values (black … white) and their reflectances.
 /// \throws btfx::error when fewer than 3 patches are usable or the greys do not increase with reflectance.
-inline void fit_colour_channel(const std::array<double, 6>& raw, const std::array<double, 6>& rho, const std::array<bool, 6>& used,
+template <class = void>
+void fit_colour_channel(const std::array<double, 6>& raw, const std::array<double, 6>& rho, const std::array<bool, 6>& used,
                                const colour_calibration_params& p, double& o, double& m, double& gamma, double& rms,
                                index_t channel = 0) {
   index_t n = 0;
@@ -139,7 +141,8 @@ inline void fit_colour_channel(const std::array<double, 6>& raw, const std::arra
 }
 
 /// \brief Finds the chart in a raw scan and fits the correction of Table 1b per channel (see the file comment).
-inline colour_calibration calibrate_colour(const image<float>& chart_scan, const colour_calibration_params& p = {}) {
+template <class = void>
+colour_calibration calibrate_colour(const image<float>& chart_scan, const colour_calibration_params& p = {}) {
   colour_calibration r;
   r.patches = find_colour_checker(chart_scan, p.find);
   for (index_t c = 0; c < 3; ++c) {

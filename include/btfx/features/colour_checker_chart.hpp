@@ -77,7 +77,8 @@ struct colour_checker_patches {
 /// Limits: the whole card lies inside the scan with a background margin, its rotation is below 45°, it
 /// is landscape (6 patches across), and the background differs from the card's black frame by at least
 /// `min_contrast`. Non-finite pixels are an error.
-inline colour_checker_patches find_colour_checker(const image<float>& scan, const colour_checker_find_params& p = {}) {
+template <class = void>
+colour_checker_patches find_colour_checker(const image<float>& scan, const colour_checker_find_params& p = {}) {
   if (scan.channels() < 3 || scan.width() < 24 || scan.height() < 16)
     detail::fail(errc::invalid_input, "ColorChecker scan: ", scan.width(), "x", scan.height(), "x", scan.channels(),
                  " is too small for a 4 × 6 chart (needs RGB, at least 24 × 16 pixels)");

@@ -98,7 +98,8 @@ using feature_map = image<float>;  ///< registration features, one channel per c
 /// highlight adds to all alike, so neither moves it (on linear, i.e. calibrated, scans). With a `weight` map the
 /// blur is a normalised convolution, G * (w · hue) / G * w, and a third channel holds G * w (the residual weight
 /// of `refine`).
-inline feature_map registration_feature(const image<float>& img, double sigma, const image<float>* weight = nullptr) {
+template <class = void>
+feature_map registration_feature(const image<float>& img, double sigma, const image<float>* weight = nullptr) {
   const index_t w = img.width(), h = img.height(), nc = img.channels();
   if (nc < 3) fail(errc::invalid_input, "registration: the scans have ", nc, " channels; it matches on colour (RGB) scans");
   feature_map f(w, h, weight ? 3 : 2);
@@ -134,7 +135,8 @@ inline feature_map registration_feature(const image<float>& img, double sigma, c
 }
 
 /// Chroma |(2R − G − B, √3 (G − B))| of every pixel.
-inline image<float> chroma(const image<float>& img) {
+template <class = void>
+image<float> chroma(const image<float>& img) {
   image<float> c(img.width(), img.height(), 1);
   for (index_t t = 0; t < img.texels(); ++t) {
     const double r = img.planes()(t, 0), g = img.planes()(t, 1), b = img.planes()(t, 2);
@@ -144,7 +146,8 @@ inline image<float> chroma(const image<float>& img) {
 }
 
 /// 2× reduction by 2 × 2 box means (a trailing odd row or column is dropped).
-inline image<float> halve(const image<float>& img) {
+template <class = void>
+image<float> halve(const image<float>& img) {
   image<float> out(std::max<index_t>(1, img.width() / 2), std::max<index_t>(1, img.height() / 2), img.channels());
   for (index_t y = 0; y < out.height(); ++y)
     for (index_t x = 0; x < out.width(); ++x)
@@ -159,7 +162,8 @@ inline Eigen::Vector2d centre_of(const image<float>& img) { return {0.5 * double
 
 /// \brief The second pass's weights of a pair aligned by `t`, in the reference's pixels and in the moving
 /// scan's: the same surface point weighs the same in both (see `registration_params::chroma_knee`).
-inline std::array<image<float>, 2> pair_weights(const image<float>& reference, const image<float>& moving, const rigid_transform& t,
+template <class = void>
+std::array<image<float>, 2> pair_weights(const image<float>& reference, const image<float>& moving, const rigid_transform& t,
                                                 double knee) {
   const index_t w = reference.width(), h = reference.height();
   const image<float> c0 = chroma(reference), c1 = chroma(moving);
@@ -186,7 +190,8 @@ inline std::array<image<float>, 2> pair_weights(const image<float>& reference, c
 }
 
 /// NCC of f0(q) and f1(T q) over the pixels of f0 inside `margin` whose image lies inside f1.
-inline double aligned_correlation(const feature_map& f0, const feature_map& f1, const rigid_transform& t, index_t margin, index_t nc = 2) {
+template <class = void>
+double aligned_correlation(const feature_map& f0, const feature_map& f1, const rigid_transform& t, index_t margin, index_t nc = 2) {
   const bool weighted = f0.channels() > nc;
   const Eigen::Vector2d c = centre_of(f0);
   double n = 0, sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
@@ -208,7 +213,8 @@ inline double aligned_correlation(const feature_map& f0, const feature_map& f1, 
 /// \brief Exhaustive search over rotations and integer shifts (shift applied before the rotation, so one rotated
 /// copy serves every shift); returns the transform of the smallest shift among the peaks (local maxima over the
 /// shifts, each at its best rotation) within `peak_tolerance` of the best NCC, and that peak's NCC.
-inline rigid_transform coarse_search(const feature_map& f0, const feature_map& f1, const registration_params& p, double& best_ncc) {
+template <class = void>
+rigid_transform coarse_search(const feature_map& f0, const feature_map& f1, const registration_params& p, double& best_ncc) {
   const index_t w = f0.width(), h = f0.height();
   const index_t s = std::max<index_t>(1, index_t(std::ceil(p.max_shift * double(std::min(w, h)))));
   const double step = std::max(0.05, 45.0 / double(std::max(w, h)));  // about half a pixel at the image corner
@@ -269,7 +275,8 @@ inline rigid_transform coarse_search(const feature_map& f0, const feature_map& f
 
 /// Gauss–Newton on (θ, t, gain, bias) minimising Σ ω(q) (g f1(T q) + b − f0(q))² over f0's interior, ω f0's
 /// weight channel if it has one, else 1.
-inline rigid_transform refine(const feature_map& f0, const feature_map& f1, rigid_transform t, const registration_params& p, index_t nc = 2) {
+template <class = void>
+rigid_transform refine(const feature_map& f0, const feature_map& f1, rigid_transform t, const registration_params& p, index_t nc = 2) {
   const index_t w = f0.width(), h = f0.height();
   if (nc < 1 || nc > 3) fail(errc::invalid_argument, "registration: ", nc, " feature channels (1 … 3)");
   const bool weighted = f0.channels() > nc;
@@ -345,7 +352,8 @@ inline rigid_transform refine(const feature_map& f0, const feature_map& f1, rigi
 /// \brief Blurred log-luminance, standardised: the start for a material without hue (`register_scans`). It moves
 /// with the light by up to ~2.4 px at 1200 dpi (docs/calibration.md#registration), well inside the basin of the
 /// same-light pass that follows.
-inline feature_map luminance_feature(const image<float>& img, double sigma, const image<float>* = nullptr) {
+template <class = void>
+feature_map luminance_feature(const image<float>& img, double sigma, const image<float>* = nullptr) {
   const index_t w = img.width(), h = img.height();
   feature_map f(w, h, 1);
   double mean = 0;
@@ -387,7 +395,8 @@ rigid_transform coarse_to_fine(const std::vector<image<float>>& l0, const std::v
 }
 
 /// 2× pyramid of `finest` down to about `registration_params::coarse_size` pixels (finest first).
-inline std::vector<image<float>> pyramid(const image<float>& finest, index_t coarse_size) {
+template <class = void>
+std::vector<image<float>> pyramid(const image<float>& finest, index_t coarse_size) {
   std::vector<image<float>> l{finest};
   while (std::min(l.back().width(), l.back().height()) >= 2 * coarse_size) l.push_back(halve(l.back()));
   return l;
@@ -398,7 +407,8 @@ inline std::vector<image<float>> pyramid(const image<float>& finest, index_t coa
 /// against its same-light prediction at once (`same_light_pass`). Scan by scan would crawl: on relief of one
 /// albedo a shift of the 90° and 270° scans across their light trades against a shift of the 180° scan along
 /// the other axis to first order (all three only move h_XY), so the sum is flat along joint moves.
-inline void refine_jointly(const std::array<feature_map, 4>& f, const image<float>& sharp, std::array<rigid_transform, 4>& t,
+template <class = void>
+void refine_jointly(const std::array<feature_map, 4>& f, const image<float>& sharp, std::array<rigid_transform, 4>& t,
                            const registration_params& p) {
   constexpr int np = 13;  // (θ, t_x, t_y, g) for k = 1, 2, 3, then b
   constexpr int nt = np * (np + 1) / 2;
@@ -536,7 +546,8 @@ inline void refine_jointly(const std::array<feature_map, 4>& f, const image<floa
 /// part of the sample in each turned scan, and a prediction from a blurred scan is not the sharp scan's under
 /// its light. The weight multiplies a residual that vanishes at the true placement whatever the weight, so it
 /// cannot move the estimate with the light.
-inline image<float> sharpness_weight(const std::array<std::vector<image<float>>, 4>& levels, size_t lvl, const std::array<rigid_transform, 4>& t) {
+template <class = void>
+image<float> sharpness_weight(const std::array<std::vector<image<float>>, 4>& levels, size_t lvl, const std::array<rigid_transform, 4>& t) {
   const index_t w = levels[0][lvl].width(), h = levels[0][lvl].height();
   const Eigen::Vector2d c = centre_of(levels[0][lvl]);
   std::array<image<float>, 4> e;
@@ -581,7 +592,8 @@ inline image<float> sharpness_weight(const std::array<std::vector<image<float>>,
 /// against their predictions all at once (`refine_jointly`, on the linear colour blurred by σ) on the finest
 /// `same_light_levels` pyramid levels (coarsest first). Transforms are scan pixels of scan 0 → scan o (t[0] the identity);
 /// `correlation[o]` receives the NCC of scan o and its prediction on the finest level.
-inline void same_light_pass(const image_set& s, std::array<rigid_transform, 4>& t, const registration_params& p,
+template <class = void>
+void same_light_pass(const image_set& s, std::array<rigid_transform, 4>& t, const registration_params& p,
                             std::array<double, 4>& correlation) {
   std::array<std::vector<image<float>>, 4> levels;
   for (size_t o = 0; o < 4; ++o) levels[o] = pyramid(s[o], p.coarse_size);
@@ -640,7 +652,8 @@ inline void same_light_pass(const image_set& s, std::array<rigid_transform, 4>& 
 /// \brief `scan`, scan o of a set `register_scans` registered into `r`, turned into the sample frame and at the
 /// scans' resolution (any channels, e.g. its L* computed before downsampling), low-passed and resampled onto the
 /// registered grid exactly as the colour was.
-inline image<float> resample_registered(const image<float>& scan, size_t o, const registration_result& r) {
+template <class = void>
+image<float> resample_registered(const image<float>& scan, size_t o, const registration_result& r) {
   if (o > 3) detail::fail(errc::invalid_argument, "resample_registered: scan ", o, " of 4");
   const double f = r.factor;
   const Eigen::Vector2d c = detail::centre_of(scan);
@@ -657,7 +670,8 @@ inline image<float> resample_registered(const image<float>& scan, size_t o, cons
 /// \brief Estimates the rigid transform that maps `reference` pixels onto the same surface points of `moving`
 /// (both in the sample frame, lit from anywhere); `correlation` receives the NCC of the aligned features (of
 /// the weighted pass when there is one, `registration_params::chroma_knee`).
-inline rigid_transform estimate_rigid_transform(const image<float>& reference, const image<float>& moving,
+template <class = void>
+rigid_transform estimate_rigid_transform(const image<float>& reference, const image<float>& moving,
                                                 const registration_params& p, double& correlation) {
   if (reference.width() != moving.width() || reference.height() != moving.height())
     detail::fail(errc::invalid_input, "registration: scans of ", reference.width(), "x", reference.height(), " and ", moving.width(),
@@ -678,7 +692,8 @@ inline rigid_transform estimate_rigid_transform(const image<float>& reference, c
 /// resamples from `scan_dpi` to `texel_dpi`.
 /// \throws btfx::error when the images differ in size, do not match (NCC below `min_correlation`: they show
 /// different areas or do not overlap) or their common area is below `min_overlap`.
-inline registration_result register_scans(const image_set& scans, double scan_dpi, double texel_dpi, const registration_params& p = {},
+template <class = void>
+registration_result register_scans(const image_set& scans, double scan_dpi, double texel_dpi, const registration_params& p = {},
                                           bool glass_frame = true) {
   if (!std::isfinite(scan_dpi) || !std::isfinite(texel_dpi) || !(scan_dpi > 0) || !(texel_dpi > 0) || scan_dpi < texel_dpi)
     detail::fail(errc::invalid_argument, "registration: scan ", scan_dpi, " dpi and texel pitch ", texel_dpi,

@@ -54,6 +54,7 @@ class btf_file {
 
   /// The layout of the file at `path` by its signature, or none for anything else.
   /// \throws btfx::error errc::io when it cannot be opened
+  template <class = void>
   static std::optional<btf_kind> kind_of(const std::string& path) {
     const std::string s = bonn_file_kind(path);
     if (s.empty()) return std::nullopt;
@@ -61,6 +62,7 @@ class btf_file {
   }
   /// Reads FMF or DFMF by the file's signature, at most `max_components` per channel (0 = all); anything else
   /// fails with the FMF reader's message naming what it found.
+  template <class = void>
   static btf_file read(const std::string& path, index_t max_components = 0) {
     if (kind_of(path) == btf_kind::dfmf) {
       dfmf_read_options o;
@@ -100,6 +102,7 @@ class btf_file {
     return kind_ == btf_kind::fmf ? fmf_.eigen_textures() : dfmf_.channel(b).eigen_textures();
   }
   /// The same U, Σ, sampling and metadata with `rows` (one matrix per block) as VΣ of a `width` × `height` BTF.
+  template <class = void>
   btf_file with_eigen_textures(std::vector<matrix> rows, index_t width, index_t height) const {
     if (index_t(rows.size()) != blocks())
       detail::fail(errc::invalid_argument, name(), ": ", rows.size(), " eigen-texture blocks for ", blocks());
@@ -108,13 +111,16 @@ class btf_file {
   }
 
   /// The four topview images for `sel` (Sec. 3.2.2), decoded from either layout.
+  template <class = void>
   std::array<image<float>, 4> topview_images(const topview_selection& sel) const {
     return kind_ == btf_kind::fmf ? btfx::topview_images(fmf_, sel) : btfx::topview_images(dfmf_, sel);
   }
   /// The TSVD form: the FMF itself, or the DFMF converted (exact for RGB, a re-compression otherwise).
+  template <class = void>
   tsvd_btf<float> to_tsvd() const { return kind_ == btf_kind::fmf ? fmf_ : btfx::to_tsvd(dfmf_); }
 
   /// Where the parts of this file's layout with a `width` × `height` VΣ lie (`progressive_btf_writer`).
+  template <class = void>
   btf_file_layout layout(index_t width, index_t height, int scalar_size, const std::string& output) const {
     if (kind_ == btf_kind::fmf) {
       fmf_write_options o;
@@ -128,6 +134,7 @@ class btf_file {
 
   /// \brief Writes the file at `path` (atomically) in `o.format`, converting when it is held in the other layout
   /// or another colour model (`to_dfmf` / `to_tsvd`: exact for RGB, a re-compression otherwise; docs/formats.md).
+  template <class = void>
   void write(const std::string& path, const btf_write_options& o = {}) const {
     const index_t k = o.components;
     if (o.format.value_or(kind_) == btf_kind::fmf) {

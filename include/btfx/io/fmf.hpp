@@ -159,7 +159,8 @@ void walk_fmf_header(Io& io, fmf_info& h) {
 
 /// Parses and checks the header of an FMF file held in memory, including that the file length is exactly
 /// what the header implies. Touches only the header bytes.
-inline fmf_info parse_fmf_header(const std::uint8_t* data, std::size_t size, const std::string& name) {
+template <class = void>
+fmf_info parse_fmf_header(const std::uint8_t* data, std::size_t size, const std::string& name) {
   if (data == nullptr && size != 0) fail(errc::invalid_argument, name, ": null data with size ", size);
   fmf_info h;
   h.meta.cosine_included = false;  // what a version-1 file (no flag) means, as in btflib
@@ -250,7 +251,8 @@ fmf_info make_fmf_info(const tsvd_btf<Real>& btf, const fmf_write_options& o, co
 
 /// The complete header bytes for the fields `h` (validated; meta size filled in). The progressive writer
 /// (io/progressive_btf.hpp) passes the fields of a BTF whose eigen-texture rows are not in memory.
-inline std::vector<std::uint8_t> encode_fmf_header(fmf_info h, const fmf_write_options& o, const std::string& name) {
+template <class = void>
+std::vector<std::uint8_t> encode_fmf_header(fmf_info h, const fmf_write_options& o, const std::string& name) {
   bonn_writer io(name);
   walk_fmf_header(io, h);
   if (o.signature == fmf_signature::fmf06fc && (h.meta_size & 0xffu) == std::uint32_t('R'))
@@ -320,12 +322,14 @@ tsvd_btf<Real> read_fmf(const std::string& path, const fmf_read_options& o = {})
 
 /// \brief The header of an FMF file held in memory, checked as `decode_fmf` checks it (including the file
 /// length), without decoding the factors.
-inline fmf_info decode_fmf_info(const std::uint8_t* data, std::size_t size, const std::string& name = "<memory>") {
+template <class = void>
+fmf_info decode_fmf_info(const std::uint8_t* data, std::size_t size, const std::string& name = "<memory>") {
   return detail::parse_fmf_header(data, size, name);
 }
 
 /// \brief The header of an FMF file (for `btfx info`); reads only the header bytes of the mapped file.
-inline fmf_info read_fmf_info(const std::string& path) {
+template <class = void>
+fmf_info read_fmf_info(const std::string& path) {
   const detail::mapped_file file(path);
   return detail::parse_fmf_header(file.data(), file.size(), path);
 }

@@ -52,7 +52,8 @@ inline std::vector<std::string> output_files(const extrapolation_output& out) {
 }
 
 /// The files a job reads: the sample and `prepared.inputs` (scans, calibration).
-inline std::vector<std::string> job_inputs(const btf_file& sample, const prepared_scans& prepared) {
+template <class = void>
+std::vector<std::string> job_inputs(const btf_file& sample, const prepared_scans& prepared) {
   std::vector<std::string> in;
   if (!sample.path().empty()) in.push_back(sample.path());
   in.insert(in.end(), prepared.inputs.begin(), prepared.inputs.end());
@@ -62,7 +63,8 @@ inline std::vector<std::string> job_inputs(const btf_file& sample, const prepare
 /// \brief What decides the bytes of a split job's output, so `merge_btf_parts` refuses parts of different jobs:
 /// every setting but the output, report, threads and progress; the input files by name and size (paths differ
 /// between machines).
-inline std::string job_description(const btf_file& sample, const prepared_scans& prepared, const pipeline_params& p,
+template <class = void>
+std::string job_description(const btf_file& sample, const prepared_scans& prepared, const pipeline_params& p,
                                    const extrapolation_output& out) {
   auto file = [](const std::string& path) {
     std::error_code ec;
@@ -97,7 +99,8 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 /// The rules of `extrapolate_to_file`, checked before any work; each message names the CLI option.
-inline void check_extrapolation_job(const btf_file& sample, const prepared_scans& prepared, const pipeline_params& p,
+template <class = void>
+void check_extrapolation_job(const btf_file& sample, const prepared_scans& prepared, const pipeline_params& p,
                                     const extrapolation_output& out) {
   if (out.path.empty()) fail(errc::invalid_argument, "extrapolate_to_file: no output path");
   if (out.tiles && out.format.value_or(sample.kind()) != sample.kind())
@@ -217,7 +220,8 @@ void extrapolate_whole(Extrapolator&& x, const btf_file& sample, prepared_scans&
 /// re-compression). Nothing appears under `out.path` unless the run succeeds.
 /// \return the report (also written to `out.report` when set)
 /// \throws btfx::error errc::invalid_argument for a job that cannot work; whatever reading or writing throws
-inline extrapolation_report extrapolate_to_file(const btf_file& sample, prepared_scans prepared, const pipeline_params& p,
+template <class = void>
+extrapolation_report extrapolate_to_file(const btf_file& sample, prepared_scans prepared, const pipeline_params& p,
                                                 const extrapolation_output& out) {
   detail::check_extrapolation_job(sample, prepared, p, out);
   const auto start = std::chrono::steady_clock::now();

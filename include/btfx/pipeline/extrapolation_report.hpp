@@ -53,7 +53,8 @@ inline std::string match_distance_file(const std::string& report) {
 
 /// \brief The report as JSON; `map` is the per-texel distance map's file name relative to the report (empty:
 /// none, as for a part of a split job).
-inline std::string extrapolation_report_json(const extrapolation_report& r, const std::string& map = {}) {
+template <class = void>
+std::string extrapolation_report_json(const extrapolation_report& r, const std::string& map = {}) {
   const pipeline_params& p = r.params;
   json_writer j;
   j.begin_object();
@@ -111,7 +112,8 @@ inline std::string extrapolation_report_json(const extrapolation_report& r, cons
 
 /// \brief Writes the JSON report at `path` and, for a whole output with a distance map, the map beside it
 /// (`match_distance_file`), each atomically.
-inline void write_extrapolation_report(const extrapolation_report& r, const std::string& path) {
+template <class = void>
+void write_extrapolation_report(const extrapolation_report& r, const std::string& path) {
   std::string map;
   if (!r.split && !r.distance_map.empty()) {
     const std::string file = match_distance_file(path);

@@ -45,7 +45,8 @@ struct prepared_scans {
 };
 
 /// \brief The sample's four topview images for `prepared.topview`, decoded on first use and kept in `prepared`.
-inline const image_set& sample_topviews(const btf_file& sample, prepared_scans& prepared) {
+template <class = void>
+const image_set& sample_topviews(const btf_file& sample, prepared_scans& prepared) {
   if (!prepared.sample_topviews) {
     const auto t0 = std::chrono::steady_clock::now();
     prepared.sample_topviews = image_set(sample.topview_images(prepared.topview));
@@ -56,7 +57,8 @@ inline const image_set& sample_topviews(const btf_file& sample, prepared_scans& 
 
 namespace detail {
 /// The rules of `prepare_scans`; each message names the CLI option and the parameter.
-inline void check_scan_preparation(const scan_preparation_params& s, const feature_params& f) {
+template <class = void>
+void check_scan_preparation(const scan_preparation_params& s, const feature_params& f) {
   if (s.texel_dpi && !(*s.texel_dpi > 0 && std::isfinite(*s.texel_dpi)))
     fail(errc::invalid_argument, "--texel-dpi must be positive, got ", *s.texel_dpi, " (scan_preparation_params::texel_dpi)");
   if (s.scan_dpi && !(*s.scan_dpi > 0 && std::isfinite(*s.scan_dpi)))
@@ -87,7 +89,8 @@ inline void record_stage(std::vector<std::pair<std::string, double>>& stages, co
 /// scans are taken to be on the texel grid already.
 /// \throws btfx::error errc::invalid_argument for a combination that cannot work (e.g. repair_defocus without
 /// register_scans), before any work; whatever the steps throw for unusable scans.
-inline prepared_scans prepare_scans(raw_scans raw, const btf_file& sample, const pipeline_params& p) {
+template <class = void>
+prepared_scans prepare_scans(raw_scans raw, const btf_file& sample, const pipeline_params& p) {
   const scan_preparation_params& s = p.preparation;
   detail::check_scan_preparation(s, p.extrapolation.features);
   const auto start = std::chrono::steady_clock::now();

@@ -41,6 +41,7 @@ struct simplex_weights {
 class planar_delaunay {
  public:
   planar_delaunay() = default;
+  template <class = void>
   explicit planar_delaunay(std::vector<Eigen::Vector2d> pts) : pts_(std::move(pts)) {
     const int n = int(pts_.size());
     if (n == 0) return;
@@ -55,6 +56,7 @@ class planar_delaunay {
 
   /// Barycentric weights of p in the triangle containing it, found by a walk from a triangle of `seed`
   /// (any vertex near p); outside the hull, the nearest point of the hull boundary (two vertices).
+  template <class = void>
   simplex_weights locate(const Eigen::Vector2d& p, int seed) const noexcept {
     simplex_weights r;
     if (pts_.empty()) return r;
@@ -76,6 +78,7 @@ class planar_delaunay {
  private:
   /// The edge (opposite vertex i) through which p leaves triangle t, −1 when p is inside (with a
   /// tolerance, so rounding on an edge does not bounce the walk).
+  template <class = void>
   int exit_edge(int t, const Eigen::Vector2d& p) const noexcept {
     const auto& v = tris_[size_t(t)];
     const double tol = -1e-12 * area_[size_t(t)];
@@ -87,6 +90,7 @@ class planar_delaunay {
     }
     return worst;
   }
+  template <class = void>
   simplex_weights inside(int t, const Eigen::Vector2d& p) const noexcept {
     simplex_weights r;
     const auto& v = tris_[size_t(t)];
@@ -103,6 +107,7 @@ class planar_delaunay {
   }
   /// The nearest point of the boundary (hull edges, or the polyline of a degenerate set): weights on
   /// its two end points, ties to the lower edge.
+  template <class = void>
   simplex_weights clamp(const Eigen::Vector2d& p) const noexcept {
     simplex_weights r;
     r.v[0] = 0, r.w[0] = 1, r.used = 1;
@@ -122,6 +127,7 @@ class planar_delaunay {
     return r;
   }
 
+  template <class = void>
   void build_triangles() {
     const int n = int(pts_.size());
     // Jittered copies (deterministic hash) and a super-triangle far outside.
@@ -177,6 +183,7 @@ class planar_delaunay {
                        cd.squaredNorm() * (ad.x() * bd.y() - bd.x() * ad.y());
     return det > 0;  // (a, b, c) counter-clockwise
   }
+  template <class = void>
   void build_adjacency() {
     std::map<std::pair<int, int>, std::pair<int, int>> owner;  // directed edge → (triangle, opposite vertex slot)
     neighbours_.assign(tris_.size(), {-1, -1, -1});
@@ -202,6 +209,7 @@ class planar_delaunay {
           }
   }
   /// No triangles: the points are (nearly) collinear, so order them along their spread and link neighbours.
+  template <class = void>
   void build_polyline() {
     const int n = int(pts_.size());
     if (n < 2) return;

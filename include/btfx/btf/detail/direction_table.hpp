@@ -17,9 +17,11 @@ BTFX_BEGIN_NAMESPACE
 namespace detail {
 
 /// Parabolic coordinates (x/(1+z), y/(1+z)) of a unit vector with z ≥ 0: the unit disk, conformal.
-inline Eigen::Vector2d to_parabolic(const Eigen::Vector3d& w) noexcept { return {w.x() / (1 + w.z()), w.y() / (1 + w.z())}; }
+template <class = void>
+Eigen::Vector2d to_parabolic(const Eigen::Vector3d& w) noexcept { return {w.x() / (1 + w.z()), w.y() / (1 + w.z())}; }
 /// The inverse of `to_parabolic`; points outside the unit disk are pulled onto its rim (the horizon).
-inline Eigen::Vector3d from_parabolic(Eigen::Vector2d p) noexcept {
+template <class = void>
+Eigen::Vector3d from_parabolic(Eigen::Vector2d p) noexcept {
   const double r2 = p.squaredNorm();
   if (r2 > 1) p /= std::sqrt(r2);
   const double s = std::min(1.0, r2);
@@ -34,7 +36,8 @@ inline bool above_horizon(const Eigen::Vector3d& w) noexcept {
 
 /// Any direction as a unit vector on or above the horizon: z < 0 is clamped to 0, non-finite or zero
 /// vectors become the normal, any finite length works (no overflow). Deterministic, so a measured direction maps to the same bits every time.
-inline Eigen::Vector3d upper_unit(const Eigen::Vector3d& w_in) noexcept {
+template <class = void>
+Eigen::Vector3d upper_unit(const Eigen::Vector3d& w_in) noexcept {
   if (!std::isfinite(w_in.x()) || !std::isfinite(w_in.y()) || !std::isfinite(w_in.z())) return {0, 0, 1};
   Eigen::Vector3d w(w_in.x(), w_in.y(), std::max(w_in.z(), 0.0));
   const double m = w.cwiseAbs().maxCoeff();  // scaled first: |w|² of 1e±200 would over- or underflow
@@ -54,6 +57,7 @@ class direction_table {
   static constexpr int grid = 64;
 
   direction_table() = default;
+  template <class = void>
   direction_table(const std::vector<direction>& dirs, int n_nearest) {
     for (const auto& d : dirs) vec_.push_back(upper_unit(d.vector()).cast<float>());
     const int n = int(vec_.size()), need = std::max(1, std::min(n_nearest, n));
