@@ -2,7 +2,14 @@
 // scanner effect, calibrated, at 64 and 256 texels (256² and 1024² scan pixels), with and without the second,
 // chroma-weighted pass (`registration_params::chroma_knee`; docs/calibration.md#registration has what it buys),
 // and what computing the surface descriptor's L̃ before downsampling adds (`fine_lightness`).
-#include <btfx/btfx.hpp>
+
+#include <btfx/device/four_orientation_scan.hpp>
+#include <btfx/device/simulated_colour_checker.hpp>
+#include <btfx/device/simulated_scanner.hpp>
+#include <btfx/features/colour_calibration.hpp>
+#include <btfx/features/fine_lightness.hpp>
+#include <btfx/features/registration.hpp>
+#include <btfx/sim/leather.hpp>
 
 #include <catch2/catch.hpp>
 

@@ -1,7 +1,7 @@
 // What each rendering effect costs: one full read of the dome ColumnSource (64² texels, coarse sampling:
 // 25 lights × 25 views) per configuration. "bare" is a hand-written loop over the two local terms; the
 // configuration shading<lambert, ggx_specular> must cost the same (nothing of the unlisted effects is in it).
-#include <btfx/btfx.hpp>
+
 #include <btfx/sim.hpp>
 
 #include <catch2/catch.hpp>

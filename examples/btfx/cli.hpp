@@ -1,7 +1,11 @@
 // Shared pieces of the btfx command-line program: argument parsing and file helpers.
 #pragma once
 
-#include <btfx/btfx.hpp>
+#include <btfx/core/direction.hpp>
+#include <btfx/core/error.hpp>
+#include <btfx/core/image.hpp>
+#include <btfx/device/scan_device.hpp>
+#include <btfx/sim/ground_truth.hpp>
 #include <btfx/core/json_writer.hpp>
 #include <btfx/io/fmf.hpp>
 #include <btfx/io/image_io.hpp>

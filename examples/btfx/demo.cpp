@@ -1,6 +1,15 @@
 // btfx demo: simulate -> extrapolate -> error -> pictures, on the built-in default material.
 #include "pictures.hpp"
 
+#include <btfx/btf/decoded_error.hpp>
+#include <btfx/core/image_montage.hpp>
+#include <btfx/extrap/pixel_extrapolator.hpp>
+#include <btfx/extrap/random_search.hpp>
+#include <btfx/features/colour.hpp>
+#include <btfx/features/features.hpp>
+#include <btfx/features/surface_descriptor.hpp>
+#include <btfx/render/texture_view.hpp>
+
 #include <chrono>
 #include <cstdio>
 

@@ -1,6 +1,12 @@
 // btfx error: e of Sec. 4.1 between two .btf files, and SSIM of their renderings.
 #include "pictures.hpp"
 
+#include <btfx/btf/decoded_error.hpp>
+#include <btfx/btf/relative_error.hpp>
+#include <btfx/extrap/copy_oracle.hpp>
+#include <btfx/extrap/search.hpp>
+#include <btfx/render/perceptual_error.hpp>
+
 #include <cstdio>
 
 namespace cli {

@@ -1,6 +1,21 @@
 // Pictures shared by btfx render, compare, error and demo.
 #include "pictures.hpp"
 
+#include <btfx/btf/decoded_error.hpp>
+#include <btfx/btf/evaluator.hpp>
+#include <btfx/core/image_montage.hpp>
+#include <btfx/core/plot.hpp>
+#include <btfx/features/feature_figures.hpp>
+#include <btfx/features/histogram_alignment.hpp>
+#include <btfx/render/camera.hpp>
+#include <btfx/render/heat_map.hpp>
+#include <btfx/render/light.hpp>
+#include <btfx/render/perceptual_error.hpp>
+#include <btfx/render/renderer.hpp>
+#include <btfx/render/shape.hpp>
+#include <btfx/render/texel_error.hpp>
+#include <btfx/render/tone_mapping.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

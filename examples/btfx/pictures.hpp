@@ -3,6 +3,8 @@
 
 #include "bonn_files.hpp"
 
+#include <btfx/render/perceptual_error.hpp>
+#include <btfx/render/tone_mapping.hpp>
 #include <btfx/render/viewer_data.hpp>
 
 #include <optional>

@@ -2,6 +2,11 @@
 #include "pictures.hpp"
 
 #include <btfx/btf/dfmf_evaluator.hpp>
+#include <btfx/render/camera.hpp>
+#include <btfx/render/light.hpp>
+#include <btfx/render/renderer.hpp>
+#include <btfx/render/shape.hpp>
+#include <btfx/render/tone_mapping.hpp>
 
 #include <cstdio>
 #include <type_traits>

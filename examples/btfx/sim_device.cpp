@@ -2,6 +2,7 @@
 #include "cli.hpp"
 
 #include <btfx/device/simulated_scanner.hpp>
+#include <btfx/sim/catalogue.hpp>
 
 #include <memory>
 

@@ -1,6 +1,9 @@
 // btfx simulate: the ground-truth setting of Sec. 4.1 for a built-in material.
 #include "cli.hpp"
 
+#include <btfx/sim/catalogue.hpp>
+#include <btfx/sim/photo_material.hpp>
+
 #include <cstdio>
 #include <type_traits>
 

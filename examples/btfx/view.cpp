@@ -3,6 +3,7 @@
 
 #include <viewer_html.hpp>
 
+#include <btfx/render/texel_error.hpp>
 #include <btfx/render/viewer_data.hpp>
 
 #include <cstdio>

@@ -9,7 +9,14 @@
 // returns a fixed weight (0 would drop it from the search). Nothing of an unlisted feature is compiled in.
 // The program simulates a small leather sample, extrapolates with and without the new channel, checks the
 // constraint vectors grew by 4 dimensions, and fails unless the extrapolation beats random assignment.
-#include <btfx/btfx.hpp>
+#include <btfx/btf/relative_error.hpp>
+#include <btfx/extrap/pixel_extrapolator.hpp>
+#include <btfx/extrap/random_search.hpp>
+#include <btfx/features/colour.hpp>
+#include <btfx/features/features.hpp>
+#include <btfx/features/surface_descriptor.hpp>
+#include <btfx/sim/ground_truth.hpp>
+#include <btfx/sim/leather.hpp>
 
 #include <algorithm>
 #include <cmath>

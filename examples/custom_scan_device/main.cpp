@@ -16,7 +16,19 @@
 //   (docs/concepts.md#scandevice)
 // and without `acquire`: "btfx: not a ScanDevice: it needs the member `image<float> acquire(const
 // scan_request&)` (docs/concepts.md#scandevice)" (tests/compile_fail/scan_device.cpp checks both).
-#include <btfx/btfx.hpp>
+#include <btfx/btf/relative_error.hpp>
+#include <btfx/btf/topview.hpp>
+#include <btfx/core/scan_frame.hpp>
+#include <btfx/device/four_orientation_scan.hpp>
+#include <btfx/device/scan_device.hpp>
+#include <btfx/extrap/pixel_extrapolator.hpp>
+#include <btfx/extrap/random_search.hpp>
+#include <btfx/features/colour.hpp>
+#include <btfx/features/features.hpp>
+#include <btfx/features/surface_descriptor.hpp>
+#include <btfx/render/texture_view.hpp>
+#include <btfx/sim/ground_truth.hpp>
+#include <btfx/sim/leather.hpp>
 
 #include <cstdio>
 #include <exception>

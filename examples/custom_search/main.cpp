@@ -8,7 +8,18 @@
 // The program simulates a small leather sample (Sec. 4.1 setting), extrapolates with the L1 search, the
 // built-in exact L2 search and the random-assignment baseline, prints the three errors e and fails unless
 // L1 beats random assignment. It needs only the core target btfx::btfx (no image files).
-#include <btfx/btfx.hpp>
+#include <btfx/btf/relative_error.hpp>
+#include <btfx/core/error.hpp>
+#include <btfx/core/parallel.hpp>
+#include <btfx/extrap/naive_search.hpp>
+#include <btfx/extrap/pixel_extrapolator.hpp>
+#include <btfx/extrap/random_search.hpp>
+#include <btfx/extrap/search.hpp>
+#include <btfx/features/colour.hpp>
+#include <btfx/features/features.hpp>
+#include <btfx/features/surface_descriptor.hpp>
+#include <btfx/sim/ground_truth.hpp>
+#include <btfx/sim/leather.hpp>
 
 #include <cmath>
 #include <cstdio>

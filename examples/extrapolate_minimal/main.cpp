@@ -6,7 +6,9 @@
 //
 // Usage: extrapolate_minimal SAMPLE.btf SCAN_000 SCAN_090 SCAN_180 SCAN_270 OUT.btf
 // Try it on `btfx simulate --out DIR` output: DIR/sample.btf, DIR/scan_{000,090,180,270}.png.
-#include <btfx/btfx.hpp>
+#include <btfx/core/image_set.hpp>
+#include <btfx/extrap/pixel_extrapolator.hpp>
+#include <btfx/io/fmf.hpp>
 #include <btfx/io/image_file.hpp>
 
 #include <cstdio>

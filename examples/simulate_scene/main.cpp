@@ -7,7 +7,18 @@
 // (checked by static_assert). btfx::sim::simulate_ground_truth measures it on the virtual dome (Sec. 4.1:
 // the whole material, a cut-out, four topview scans); the cut-out is extrapolated to the whole and the
 // program prints e, failing unless it beats random assignment.
-#include <btfx/btfx.hpp>
+#include <btfx/btf/relative_error.hpp>
+#include <btfx/extrap/pixel_extrapolator.hpp>
+#include <btfx/extrap/random_search.hpp>
+#include <btfx/features/colour.hpp>
+#include <btfx/features/features.hpp>
+#include <btfx/features/surface_descriptor.hpp>
+#include <btfx/sim/ground_truth.hpp>
+#include <btfx/sim/interreflection.hpp>
+#include <btfx/sim/noise.hpp>
+#include <btfx/sim/self_shadowing.hpp>
+#include <btfx/sim/shading.hpp>
+#include <btfx/sim/surface_point.hpp>
 
 #include <cmath>
 #include <cstdio>

@@ -96,7 +96,8 @@ inline std::uint64_t sat_add(std::uint64_t a, std::uint64_t b) noexcept {
 }
 
 /// "R","G","B" for three channels, otherwise "C0", "C1", …
-inline std::vector<std::string> default_channel_names(index_t channels) {
+template <class = void>
+std::vector<std::string> default_channel_names(index_t channels) {
   if (channels == 3) return {"R", "G", "B"};
   std::vector<std::string> n;
   for (index_t c = 0; c < channels; ++c) n.push_back("C" + std::to_string(c));
@@ -115,7 +116,8 @@ inline constexpr const char* bonn_signatures[] = {"!DFMF08FCR", "!FMF12FCER", "!
                                                  "!PVF06FCR",  "!FMF06FC",   "!PVF06FC"};
 
 /// The Bonn signature at the start of `data` ("" when none matches).
-inline std::string bonn_signature_of(const std::uint8_t* data, std::size_t size) {
+template <class = void>
+std::string bonn_signature_of(const std::uint8_t* data, std::size_t size) {
   for (const char* s : bonn_signatures) {
     const std::size_t n = std::strlen(s);
     if (size >= n && std::memcmp(data, s, n) == 0) return s;
@@ -154,6 +156,7 @@ class bonn_reader {
 
   /// Identifies the signature (the longest Bonn match wins, as in both reference readers) and rejects
   /// one that is not in `accepted`.
+  template <class = void>
   void signature(std::string& s, std::initializer_list<const char*> accepted) {
     std::string list;
     for (const char* a : accepted) list += (list.empty() ? "" : ", ") + std::string(a);
@@ -212,17 +215,20 @@ class bonn_reader {
   /// Reads the next 4 bytes and says whether they are bit-identical to `expected`.
   bool same_f32(const char* field, float expected) { return load_le32(take(field, 4)) == float_bits(expected); }
   /// char[n], NUL-padded (a string filling all n bytes is taken whole).
+  template <class = void>
   void fixed_string(const char* field, std::string& s, std::size_t n) {
     const char* p = reinterpret_cast<const char*>(take(field, n));
     const void* nul = std::memchr(p, 0, n);
     s.assign(p, nul ? std::size_t(static_cast<const char*>(nul) - p) : n);
   }
   /// u32 length + bytes.
+  template <class = void>
   void sized_string(const char* field, std::string& s) {
     const std::uint32_t n = load_le32(take(field, 4));
     s.assign(reinterpret_cast<const char*>(take(field, n)), n);  // take() checks n before anything is allocated
   }
   /// A u32 count of items of at least `item_bytes` each, checked against the remaining bytes.
+  template <class = void>
   std::size_t count(const char* field, std::size_t /*written*/, std::uint64_t item_bytes) {
     const std::uint64_t at = pos_;
     const std::uint32_t n = load_le32(take(field, 4));
@@ -230,12 +236,14 @@ class bonn_reader {
     return n;
   }
   /// Throws unless n items of `item_bytes` each can still follow.
+  template <class = void>
   void fits(const char* field, std::uint64_t at, std::uint64_t n, std::uint64_t item_bytes) const {
     if (sat_mul(n, item_bytes) > remaining())
       reject(field, at, "claims ", n, " entries of ", item_bytes, "+ bytes, but only ", remaining(),
              " bytes follow");
   }
   /// Checks the meta size stated at `begin` against the bytes the meta data block really spans.
+  template <class = void>
   void meta_end(std::uint64_t begin, std::uint32_t& meta_size) const {
     if (pos_ - begin != meta_size)
       reject("meta size", begin, "states ", meta_size, " bytes, but the meta data (meta size through channel names) spans ",
@@ -304,6 +312,7 @@ class bonn_writer {
     f32(field, expected);
     return true;
   }
+  template <class = void>
   void fixed_string(const char* field, const std::string& s, std::size_t n) {
     if (s.size() > n - 1)
       reject(field, offset(), "is ", s.size(), " bytes; the field is char[", n, "], so at most ", n - 1,
@@ -312,16 +321,19 @@ class bonn_writer {
     bytes_.insert(bytes_.end(), s.begin(), s.end());
     bytes_.insert(bytes_.end(), n - s.size(), std::uint8_t(0));
   }
+  template <class = void>
   void sized_string(const char* field, const std::string& s) {
     u32(field, s.size());
     bytes_.insert(bytes_.end(), s.begin(), s.end());
   }
+  template <class = void>
   std::size_t count(const char* field, std::size_t n, std::uint64_t /*item_bytes*/) {
     u32(field, n);
     return n;
   }
   void fits(const char*, std::uint64_t, std::uint64_t, std::uint64_t) const noexcept {}
   /// Patches the meta size now that the meta data block is complete.
+  template <class = void>
   void meta_end(std::uint64_t begin, std::uint32_t& meta_size) {
     const std::uint64_t n = offset() - begin;
     if (n > 0xffffffffu) reject("meta size", begin, "the meta data (XML, channel names) spans ", n, " bytes, more than a u32 holds");
@@ -503,6 +515,7 @@ factor_block<Real> decode_factor_block(const std::uint8_t* data, std::uint64_t s
 /// A read-only private mapping of a whole file, unmapped on destruction.
 class mapped_file {
  public:
+  template <class = void>
   explicit mapped_file(const std::string& path) {
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) {
