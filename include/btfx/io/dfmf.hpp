@@ -287,7 +287,7 @@ dfmf_btf<Real> decode_dfmf(const std::uint8_t* data, std::size_t size, const dfm
 /// \brief Reads a DFMF file (memory-mapped; only the requested components are decoded). See `decode_dfmf`.
 template <class Real = float>
 dfmf_btf<Real> read_dfmf(const std::string& path, const dfmf_read_options& o = {}) {
-  const detail::mapped_file file(path);
+  const mapped_file file(path);
   return detail::decode_dfmf_view<Real>(file.data(), file.size(), o, path);
 }
 
@@ -298,14 +298,14 @@ inline dfmf_info decode_dfmf_info(const std::uint8_t* data, std::size_t size, co
 
 /// \brief The header of a DFMF file (for `btfx info`); reads only the header bytes of the mapped file.
 inline dfmf_info read_dfmf_info(const std::string& path) {
-  const detail::mapped_file file(path);
+  const mapped_file file(path);
   return detail::parse_dfmf_header(file.data(), file.size(), path);
 }
 
 /// \brief The kind of Bonn file at `path` by its signature: "fmf", "dfmf", or "" for anything else.
 /// \throws btfx::error errc::io when the file cannot be opened.
 inline std::string bonn_file_kind(const std::string& path) {
-  const detail::mapped_file file(path);
+  const mapped_file file(path);
   const std::string s = detail::bonn_signature_of(file.data(), file.size());
   if (s == "!DFMF08FCR") return "dfmf";
   if (s == "!FMF12FCER" || s == "!FMF06FCR" || s == "!FMF06FC") return "fmf";

@@ -316,7 +316,7 @@ tsvd_btf<Real> decode_fmf(const std::uint8_t* data, std::size_t size, const fmf_
 /// \brief Reads an FMF file (memory-mapped; only the requested components are decoded). See `decode_fmf`.
 template <class Real = float>
 tsvd_btf<Real> read_fmf(const std::string& path, const fmf_read_options& o = {}) {
-  const detail::mapped_file file(path);
+  const mapped_file file(path);
   return detail::decode_fmf_view<Real>(file.data(), file.size(), o, path);
 }
 
@@ -330,7 +330,7 @@ fmf_info decode_fmf_info(const std::uint8_t* data, std::size_t size, const std::
 /// \brief The header of an FMF file (for `btfx info`); reads only the header bytes of the mapped file.
 template <class = void>
 fmf_info read_fmf_info(const std::string& path) {
-  const detail::mapped_file file(path);
+  const mapped_file file(path);
   return detail::parse_fmf_header(file.data(), file.size(), path);
 }
 

@@ -13,6 +13,7 @@
 #include <btfx/core/angular_sampling.hpp>
 #include <btfx/core/atomic_file.hpp>
 #include <btfx/core/error.hpp>
+#include <btfx/core/mapped_file.hpp>
 #include <btfx/io/detail/byte_order.hpp>
 
 #include <algorithm>
@@ -25,11 +26,6 @@
 #include <string>
 #include <type_traits>
 #include <vector>
-
-#include <fcntl.h>
-#include <sys/mman.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 BTFX_BEGIN_NAMESPACE
 namespace detail {
@@ -511,46 +507,6 @@ factor_block<Real> decode_factor_block(const std::uint8_t* data, std::uint64_t s
       f.sigma(i) = Real(std::min(f.vs.col(i).template cast<double>().norm(), double(std::numeric_limits<Real>::max())));
   return f;
 }
-
-/// A read-only private mapping of a whole file, unmapped on destruction.
-class mapped_file {
- public:
-  template <class = void>
-  explicit mapped_file(const std::string& path) {
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) {
-      const int e = errno;
-      fail(errc::io, "cannot open '", path, "' for reading: ", std::strerror(e));
-    }
-    struct ::stat st {};
-    if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-      ::close(fd);
-      fail(errc::io, "'", path, "' is not a regular file");
-    }
-    size_ = std::size_t(st.st_size);
-    if (size_ > 0) {  // mmap of 0 bytes fails; an empty file is an empty view
-      void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd, 0);
-      const int e = errno;
-      ::close(fd);  // the mapping keeps the file referenced
-      if (p == MAP_FAILED) fail(errc::io, "cannot map '", path, "': ", std::strerror(e));
-      data_ = static_cast<const std::uint8_t*>(p);
-    } else {
-      ::close(fd);
-    }
-  }
-  mapped_file(const mapped_file&) = delete;
-  mapped_file& operator=(const mapped_file&) = delete;
-  ~mapped_file() {
-    if (data_ != nullptr) ::munmap(const_cast<std::uint8_t*>(data_), size_);
-  }
-
-  const std::uint8_t* data() const noexcept { return data_; }
-  std::size_t size() const noexcept { return size_; }
-
- private:
-  const std::uint8_t* data_ = nullptr;
-  std::size_t size_ = 0;
-};
 
 /// Encodes a finite value as a file scalar; false when it exceeds the scalar type's range.
 inline bool store_scalar(double v, int size, std::uint8_t* out) noexcept {
