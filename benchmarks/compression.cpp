@@ -44,7 +44,9 @@ struct known_matrix {
   Eigen::MatrixXd q1, q2, s;
   Eigen::VectorXd sigma;
   known_matrix(index_t rows, index_t cols, index_t rank, std::uint64_t seed)
-      : q1(random_orthonormal(rows, rank, seed)), q2(random_orthonormal(cols, rank, seed + 1)), sigma(btf_like_spectrum(rank)) {
+      : q1(random_orthonormal(rows, rank, seed)),
+        q2(random_orthonormal(cols, rank, seed + 1)),
+        sigma(btf_like_spectrum(rank)) {
     s.noalias() = q1 * sigma.asDiagonal() * q2.transpose();
   }
   /// e = ‖S − U Σ Vᵀ‖ / ‖S‖ in percent, from k×k products (U, V orthonormal): ‖S‖² − 2 tr(Σ UᵀSV) + ‖Σ‖².
@@ -113,7 +115,9 @@ TEST_CASE("compression: exact vs randomized vs a plain GEMM + QR baseline, known
     BENCHMARK(name.c_str()) { return btfx::randomized_svd::compress(src, cp); };
     if (q == 2) {
       report("baseline plain GEMM + HouseholderQR q = 2", m, plain_randomized(m.s, k, p, 2, cp.seed), k);
-      BENCHMARK("baseline plain GEMM + HouseholderQR q = 2, 16384/s x 8192/s") { return plain_randomized(m.s, k, p, 2, cp.seed); };
+      BENCHMARK("baseline plain GEMM + HouseholderQR q = 2, 16384/s x 8192/s") {
+        return plain_randomized(m.s, k, p, 2, cp.seed);
+      };
       const auto streamed = btfx::as_streamed(src);
       static_assert(btfx::has_column_view_v<decltype(src)> && !btfx::has_column_view_v<decltype(streamed)>);
       BENCHMARK("randomized_svd q = 2 through read_columns (block copies), 16384/s x 8192/s") {
@@ -129,7 +133,8 @@ TEST_CASE("compression: exact vs randomized vs a plain GEMM + QR baseline, known
       const auto t0 = std::chrono::steady_clock::now();
       const auto f = btfx::randomized_svd::compress(src, cp);
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const std::string name = "sweep p = " + std::to_string(po) + ", q = " + std::to_string(q) + " (" + std::to_string(s) + " s)";
+      const std::string name =
+          "sweep p = " + std::to_string(po) + ", q = " + std::to_string(q) + " (" + std::to_string(s) + " s)";
       report(name.c_str(), m, f, k);
     }
 }
@@ -178,7 +183,8 @@ TEST_CASE("streaming compression of a Dome-I-sized procedural source (68 403 x 2
   cp.progress = [](int pass, int passes) { std::printf("pass %d / %d\n", pass, passes), std::fflush(stdout); };
   std::printf("streaming: %td x %td (%.1f GB as float), working memory about %.2f GB\n", src.rows(), src.cols(),
               4e-9 * double(src.rows()) * double(src.cols()),
-              8e-9 * double((src.rows() + src.cols()) * 3 * (k + btfx::oversampling_for(cp, k)) + src.rows() * cp.block_columns));
+              8e-9 * double((src.rows() + src.cols()) * 3 * (k + btfx::oversampling_for(cp, k)) +
+                            src.rows() * cp.block_columns));
   // One timed run, not a BENCHMARK: at full size a run takes tens of minutes and Catch2 would repeat it.
   const auto t0 = std::chrono::steady_clock::now();
   const btfx::svd_factors f = btfx::randomized_svd::compress(src, cp);

@@ -39,7 +39,8 @@ template <class Evaluator>
 float render_plane_distant(const Evaluator& ev, index_t size, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) {
   float sum = 0;
   for (index_t y = 0; y < size; ++y)
-    for (index_t x = 0; x < size; ++x) sum += ev.eval((double(x) + 0.3) / double(size), (double(y) + 0.6) / double(size), wi, wo).sum();
+    for (index_t x = 0; x < size; ++x)
+      sum += ev.eval((double(x) + 0.3) / double(size), (double(y) + 0.6) / double(size), wi, wo).sum();
   return sum;
 }
 /// As `render_plane_distant`, with the direction lookup hoisted out of the loop (`directions`).
@@ -48,7 +49,8 @@ float render_plane_fixed(const Evaluator& ev, index_t size, const Eigen::Vector3
   const auto d = ev.directions(wi, wo);
   float sum = 0;
   for (index_t y = 0; y < size; ++y)
-    for (index_t x = 0; x < size; ++x) sum += ev.eval(d, (double(x) + 0.3) / double(size), (double(y) + 0.6) / double(size)).sum();
+    for (index_t x = 0; x < size; ++x)
+      sum += ev.eval(d, (double(x) + 0.3) / double(size), (double(y) + 0.6) / double(size)).sum();
   return sum;
 }
 }  // namespace
@@ -57,14 +59,17 @@ TEST_CASE("eval throughput, k = 100, Dome I sampling, 256² texels, one thread",
   const auto btf = random_btf(256, 100);
   const auto btf_half = btf.with_storage<btfx::half>();
   const index_t n = 256 * 256;
-  const Eigen::Vector3d wi = btfx::direction::from_degrees(40, 30).vector(), wo = btfx::direction::from_degrees(20, 200).vector();
+  const Eigen::Vector3d wi = btfx::direction::from_degrees(40, 30).vector(),
+                        wo = btfx::direction::from_degrees(20, 200).vector();
   const btfx::btf_evaluator<float, btfx::nearest_direction, btfx::nearest_texel> nn(btf);
   const btfx::btf_evaluator<float, btfx::nearest_direction, btfx::bilinear_texels> nb(btf);
   const btfx::btf_evaluator<float, btfx::knn_directions<3>, btfx::bilinear_texels> kb(btf);
   const btfx::btf_evaluator<float, btfx::barycentric_directions, btfx::bilinear_texels> bb(btf);
   const btfx::btf_evaluator<float, btfx::nearest_direction, btfx::nearest_texel, btfx::half> nn_half(btf_half);
   const btfx::btf_evaluator<float, btfx::barycentric_directions, btfx::bilinear_texels, btfx::half> bb_half(btf_half);
-  BENCHMARK("distant 65536 samples: nearest direction, nearest texel") { return render_plane_distant(nn, 256, wi, wo); };
+  BENCHMARK("distant 65536 samples: nearest direction, nearest texel") {
+    return render_plane_distant(nn, 256, wi, wo);
+  };
   BENCHMARK("distant 65536 samples: barycentric, bilinear") { return render_plane_distant(bb, 256, wi, wo); };
   BENCHMARK("coherent 65536 samples: nearest direction, nearest texel") { return render_plane(nn, 256); };
   BENCHMARK("coherent 65536 samples: nearest direction, bilinear") { return render_plane(nb, 256); };
@@ -72,9 +77,13 @@ TEST_CASE("eval throughput, k = 100, Dome I sampling, 256² texels, one thread",
   BENCHMARK("coherent 65536 samples: barycentric (9 pairs), bilinear") { return render_plane(bb, 256); };
   BENCHMARK("coherent 65536 samples: nearest, nearest texel, half storage") { return render_plane(nn_half, 256); };
   BENCHMARK("coherent 65536 samples: barycentric, bilinear, half storage") { return render_plane(bb_half, 256); };
-  BENCHMARK("fixed directions 65536 samples: nearest direction, nearest texel") { return render_plane_fixed(nn, 256, wi, wo); };
+  BENCHMARK("fixed directions 65536 samples: nearest direction, nearest texel") {
+    return render_plane_fixed(nn, 256, wi, wo);
+  };
   BENCHMARK("fixed directions 65536 samples: barycentric, bilinear") { return render_plane_fixed(bb, 256, wi, wo); };
-  BENCHMARK("fixed directions 65536 samples: barycentric, bilinear, half storage") { return render_plane_fixed(bb_half, 256, wi, wo); };
+  BENCHMARK("fixed directions 65536 samples: barycentric, bilinear, half storage") {
+    return render_plane_fixed(bb_half, 256, wi, wo);
+  };
 
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u01(0, 1);

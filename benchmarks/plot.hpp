@@ -36,9 +36,15 @@ inline std::vector<size_t> pareto_front(const std::vector<plot_point>& pts) {
 /// The plot of `pts`; `path` ends in .png, the SVG goes beside it with the extension .svg.
 inline void write_pareto_plot(const std::vector<plot_point>& pts, const std::string& path) {
   // Matplotlib's tab10, as linear RGB (the plot sRGB-encodes it again).
-  static const std::array<std::array<float, 3>, 10> palette{{{0.012f, 0.19f, 0.46f}, {1.0f, 0.21f, 0.0f}, {0.023f, 0.36f, 0.023f},
-                                                             {0.68f, 0.019f, 0.021f}, {0.3f, 0.13f, 0.5f}, {0.27f, 0.097f, 0.07f},
-                                                             {0.78f, 0.19f, 0.54f}, {0.22f, 0.22f, 0.22f}, {0.5f, 0.5f, 0.013f},
+  static const std::array<std::array<float, 3>, 10> palette{{{0.012f, 0.19f, 0.46f},
+                                                             {1.0f, 0.21f, 0.0f},
+                                                             {0.023f, 0.36f, 0.023f},
+                                                             {0.68f, 0.019f, 0.021f},
+                                                             {0.3f, 0.13f, 0.5f},
+                                                             {0.27f, 0.097f, 0.07f},
+                                                             {0.78f, 0.19f, 0.54f},
+                                                             {0.22f, 0.22f, 0.22f},
+                                                             {0.5f, 0.5f, 0.013f},
                                                              {0.0075f, 0.53f, 0.62f}}};
   btfx::plot p;
   p.title = "Table 2: accuracy against time";

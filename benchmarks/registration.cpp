@@ -40,6 +40,8 @@ TEST_CASE("register_scans: four 1200 dpi scans to 300 dpi", "[registration]") {
     BENCHMARK("hue + chroma-weighted pass (default), " + px) { return btfx::register_scans(raw, 1200, 300).factor; };
     const btfx::registration_result reg = btfx::register_scans(raw, 1200, 300);
     const std::vector<double> f{1.0, 1.0, 1.0};
-    BENCHMARK("L* before downsampling (fine_lightness), " + px) { return btfx::fine_lightness(raw, reg, f)[0].width(); };
+    BENCHMARK("L* before downsampling (fine_lightness), " + px) {
+      return btfx::fine_lightness(raw, reg, f)[0].width();
+    };
   }
 }

@@ -103,7 +103,9 @@ TEST_CASE("search R = 1, w_s = 1, w_c = 10 (126 dimensions), 128² -> 256²", "[
     std::printf("recall pca %lld/16: %.4f\n", (long long)comps, recall(search(pca, w), exact));
     pp.exact = true;
     btfx::pca_search certified(pp);
-    BENCHMARK("pca_search exact (certified), " + std::to_string(comps) + " components") { return search(certified, w).index[0]; };
+    BENCHMARK("pca_search exact (certified), " + std::to_string(comps) + " components") {
+      return search(certified, w).index[0];
+    };
   }
 }
 
@@ -117,9 +119,12 @@ TEST_CASE("search R = 2, w_s = 1, w_c = 10 (350 dimensions), 128² -> 512²", "[
     pp.components = comps;
     pp.exact = true;
     btfx::pca_search certified(pp);
-    BENCHMARK("pca_search exact (certified), " + std::to_string(comps) + " components") { return search(certified, w).index[0]; };
+    BENCHMARK("pca_search exact (certified), " + std::to_string(comps) + " components") {
+      return search(certified, w).index[0];
+    };
   }
-  for (auto [comps, cands] : {std::pair<index_t, index_t>{8, 16}, {8, 32}, {12, 16}, {16, 8}, {16, 12}, {16, 16}, {24, 16}}) {
+  for (auto [comps, cands] :
+       {std::pair<index_t, index_t>{8, 16}, {8, 32}, {12, 16}, {16, 8}, {16, 12}, {16, 16}, {24, 16}}) {
     btfx::pca_params pp;
     pp.components = comps;
     pp.candidates = cands;

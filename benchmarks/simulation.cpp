@@ -39,14 +39,16 @@ double bare(const sim::surface_map& map, const btfx::angular_sampling& smp, Eige
 
 /// Builds the simulator (its per-map precomputation included) and reads every column once, single-threaded.
 template <class Shading>
-double measure(const sim::surface_map& map, const btfx::angular_sampling& smp, const sim::effect_params& ep, Eigen::MatrixXd& out) {
+double measure(const sim::surface_map& map, const btfx::angular_sampling& smp, const sim::effect_params& ep,
+               Eigen::MatrixXd& out) {
   const sim::dome_simulator<Shading> dome(map, smp, 1, ep);
   dome.read_columns(0, n * n, out);
   return out(0, 0);
 }
 }  // namespace
 
-TEST_CASE("rendering effects: cost of one full read of the dome (64^2 texels, coarse sampling, 1 thread)", "[simulation]") {
+TEST_CASE("rendering effects: cost of one full read of the dome (64^2 texels, coarse sampling, 1 thread)",
+          "[simulation]") {
   const sim::cobblestones scene;
   const auto smp = btfx::angular_sampling::coarse();
   const sim::effect_params ep = sim::scene_effect_params(scene);
@@ -55,11 +57,19 @@ TEST_CASE("rendering effects: cost of one full read of the dome (64^2 texels, co
   Eigen::MatrixXd out(3 * smp.light_count() * smp.view_count(), n * n);
   using namespace sim;
   BENCHMARK("bare (hand-written lambert + ggx)") { return bare(local_map, smp, out); };
-  BENCHMARK("shading<lambert, ggx_specular>") { return measure<shading<lambert, ggx_specular>>(local_map, smp, ep, out); };
+  BENCHMARK("shading<lambert, ggx_specular>") {
+    return measure<shading<lambert, ggx_specular>>(local_map, smp, ep, out);
+  };
   BENCHMARK("shading<lambert>") { return measure<shading<lambert>>(local_map, smp, ep, out); };
-  BENCHMARK("+ self_shadowing") { return measure<shading<lambert, ggx_specular, self_shadowing>>(halo_map, smp, ep, out); };
+  BENCHMARK("+ self_shadowing") {
+    return measure<shading<lambert, ggx_specular, self_shadowing>>(halo_map, smp, ep, out);
+  };
   BENCHMARK("+ masking") { return measure<shading<lambert, ggx_specular, masking>>(halo_map, smp, ep, out); };
-  BENCHMARK("+ interreflection") { return measure<shading<lambert, ggx_specular, interreflection>>(halo_map, smp, ep, out); };
-  BENCHMARK("+ subsurface_blur") { return measure<shading<lambert, ggx_specular, subsurface_blur>>(halo_map, smp, ep, out); };
+  BENCHMARK("+ interreflection") {
+    return measure<shading<lambert, ggx_specular, interreflection>>(halo_map, smp, ep, out);
+  };
+  BENCHMARK("+ subsurface_blur") {
+    return measure<shading<lambert, ggx_specular, subsurface_blur>>(halo_map, smp, ep, out);
+  };
   BENCHMARK("all effects") { return measure<all_effects>(halo_map, smp, ep, out); };
 }

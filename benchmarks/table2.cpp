@@ -79,7 +79,8 @@ options parse(int argc, char** argv) {
 btfx::sim::ground_truth<float> ground_truth(const std::string& scene, const options& o) {
   const fs::path dir = o.out / "cache";
   const bool photo = std::find(o.photos.begin(), o.photos.end(), scene) != o.photos.end();
-  const std::string stem = (photo ? "photo_" + fs::path(scene).stem().string() : scene) + "_" + std::to_string(o.size) + "_" + std::to_string(o.sample) + "_k" + std::to_string(o.k);
+  const std::string stem = (photo ? "photo_" + fs::path(scene).stem().string() : scene) + "_" + std::to_string(o.size) +
+                           "_" + std::to_string(o.sample) + "_k" + std::to_string(o.k);
   const fs::path ref = dir / (stem + "_reference.btf"), cut = dir / (stem + "_sample.btf");
   auto scan = [&](size_t i) { return dir / (stem + "_scan" + std::to_string(90 * i) + ".pfm"); };
   btfx::sim::ground_truth<float> g;
@@ -170,7 +171,8 @@ method learned(std::string name, index_t radius, double ws, double wc, index_t k
 
 /// A bound of Sec. 4.1's e for texel copies, as a row: the oracle needs the reference, which only a benchmark has.
 method bound(std::string name, bool oracle, unsigned threads) {
-  return {std::move(name), [oracle, threads](const btfx::sim::ground_truth<float>& g) {
+  return {std::move(name),
+          [oracle, threads](const btfx::sim::ground_truth<float>& g) {
             btfx::search_params sp;
             sp.threads = threads;
             const auto space = btfx::detail::map_to_oracle_space(g.reference, g.sample);
@@ -199,7 +201,8 @@ btfx::pca_params pca(index_t components, index_t candidates) {
 
 /// A scene's name in the table: a photograph by its file's stem.
 std::string label(const std::string& scene) {
-  return scene.find('/') != std::string::npos || scene.find('.') != std::string::npos ? fs::path(scene).stem().string() : scene;
+  return scene.find('/') != std::string::npos || scene.find('.') != std::string::npos ? fs::path(scene).stem().string()
+                                                                                      : scene;
 }
 
 std::vector<method> methods(unsigned t) {
@@ -215,8 +218,10 @@ std::vector<method> methods(unsigned t) {
        }},
       pixelwise<btfx::kd_search>("R = 0, w_c = 1, kd eps = 0.5", setting(0, 0, 1, t, 0.5)),
       pixelwise<btfx::kd_search>("R = 0, w_c = 1, kd eps = 2", setting(0, 0, 1, t, 2)),
-      pixelwise<btfx::pca_search>("R = 1, w_s = 1, w_c = 10, PCA 16 / 16 candidates", setting(1, 1, 10, t), pca(16, 16)),
-      pixelwise<btfx::pca_search>("R = 2, w_s = 1, w_c = 10, PCA 16 / 12 candidates", setting(2, 1, 10, t), pca(16, 12)),
+      pixelwise<btfx::pca_search>("R = 1, w_s = 1, w_c = 10, PCA 16 / 16 candidates", setting(1, 1, 10, t),
+                                  pca(16, 16)),
+      pixelwise<btfx::pca_search>("R = 2, w_s = 1, w_c = 10, PCA 16 / 12 candidates", setting(2, 1, 10, t),
+                                  pca(16, 12)),
       pixelwise<btfx::pca_search>("R = 2, w_s = 1, w_c = 10, PCA 8 / 4 candidates", setting(2, 1, 10, t), pca(8, 4)),
       knn("K-nearest regression, K = 4, R = 0 colour (kd)", 4, 1.0, t),
       knn("K-nearest regression, K = 8, R = 0 colour (kd)", 8, 1.0, t),
@@ -261,8 +266,8 @@ int main(int argc, char** argv) try {
   }
   std::ofstream md(o.out / "table2.md");
   md << "Relative error e (%, Sec. 4.1, compressed domain) and wall time (s) of the extrapolation (topview images,\n"
-     << "features, search, copy; not the simulation), " << o.sample << "² sample → " << o.size << "² output, k = " << o.k
-     << ", threads = " << btfx::resolve_threads(o.threads) << ".\n\n| # | method |";
+     << "features, search, copy; not the simulation), " << o.sample << "² sample → " << o.size
+     << "² output, k = " << o.k << ", threads = " << btfx::resolve_threads(o.threads) << ".\n\n| # | method |";
   for (const auto& s : scenes) md << " " << label(s) << " e | s |";
   md << " mean e | mean s | gap closed | SSIM | detail |\n|---|---|";
   for (size_t i = 0; i <= scenes.size(); ++i) md << "---|---|";
@@ -295,12 +300,14 @@ int main(int argc, char** argv) try {
   for (size_t s = 0; s < scenes.size(); ++s) beats += cells[4][s].first < cells[0][s].first ? 1 : 0;
   md << "\nTexture optimisation (row 5) beats pixel-wise R = 0 (row 1) on e on " << beats << " of " << scenes.size()
      << " scenes.\n\n\"Gap closed\": the mean over scenes of (e of row 1 − e) / (e of row 1 − e of the copy oracle).\n"
-     << "SSIM and detail: the means over scenes of perceptual_error's mean SSIM and detail ratio against the reference\n"
+     << "SSIM and detail: the means over scenes of perceptual_error's mean SSIM and detail ratio against the "
+        "reference\n"
      << "(1 keeps the reference's high-frequency energy; below 1 is blur).\n\n"
      << "Pareto-optimal over the means of the methods (the bounds left out; no other row is both faster and more\n"
      << "accurate):";
   for (size_t i : btfx_bench::pareto_front(pts)) md << " " << pts[i].label;
-  md << ". Plot: table2.svg, table2.png (x: mean time in s, log axis; y: mean e in %; each row a numbered point named in\n"
+  md << ". Plot: table2.svg, table2.png (x: mean time in s, log axis; y: mean e in %; each row a numbered point named "
+        "in\n"
      << "the legend; the line: the Pareto front).\n";
   btfx_bench::write_pareto_plot(pts, (o.out / "table2.png").string());
   std::fprintf(stderr, "wrote %s, %s and table2.svg\n", (o.out / "table2.md").c_str(), (o.out / "table2.png").c_str());

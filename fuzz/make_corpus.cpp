@@ -24,12 +24,12 @@ void put(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios
 
 /// A 3 × 2 texel BTF on a 5-direction sampling (θ 0°, 4 × 30°), k = 2: 75 rows, every value distinct.
 btfx::tsvd_btf<float> tiny_btf(index_t channels) {
-  const auto s = btfx::angular_sampling::symmetric(
-      "tiny", btfx::angular_sampling::from_rings({{0, 1, 0}, {30, 4, 0}}));
+  const auto s = btfx::angular_sampling::symmetric("tiny", btfx::angular_sampling::from_rings({{0, 1, 0}, {30, 4, 0}}));
   const index_t rows = channels * 25, k = 2, texels = 6;
   btfx::tsvd_btf<float>::matrix u(rows, k), vs(texels, k);
   for (index_t i = 0; i < u.size(); ++i) u.data()[i] = 0.01f * float(i % 37) + 0.1f;
-  for (index_t i = 0; i < vs.size(); ++i) vs.data()[i] = 0.9f - 0.05f * float(i);  // positive: the Ylog model takes a logarithm
+  for (index_t i = 0; i < vs.size(); ++i)
+    vs.data()[i] = 0.9f - 0.05f * float(i);  // positive: the Ylog model takes a logarithm
   return btfx::tsvd_btf<float>(u, Eigen::VectorXf::Constant(k, 1.f), vs, s, 3, 2, channels);
 }
 btfx::image<float> ramp(index_t w, index_t h, index_t c) {

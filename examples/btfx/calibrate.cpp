@@ -20,10 +20,12 @@ int calibrate(const std::vector<std::string>& argv) {
   const btfx::colour_calibration cal = btfx::calibrate_colour(scan, p);
   write_text(out, calibration_json(cal, scan_path));
   const auto& k = cal.correction;
-  std::printf("ColorChecker at (%.1f, %.1f) px, %.1f x %.1f px, %.2f deg%s\n", cal.patches.centre_x, cal.patches.centre_y,
-              cal.patches.width, cal.patches.height, cal.patches.rotation_deg, cal.patches.upside_down ? ", upside down" : "");
+  std::printf("ColorChecker at (%.1f, %.1f) px, %.1f x %.1f px, %.2f deg%s\n", cal.patches.centre_x,
+              cal.patches.centre_y, cal.patches.width, cal.patches.height, cal.patches.rotation_deg,
+              cal.patches.upside_down ? ", upside down" : "");
   for (size_t c = 0; c < 3; ++c)
-    std::printf("%c: o = %.4f, m = %.4f, gamma = %.4f (rms %.2g raw)\n", "RGB"[c], k.offset[c], k.multiplier[c], k.gamma[c], cal.rms_raw[c]);
+    std::printf("%c: o = %.4f, m = %.4f, gamma = %.4f (rms %.2g raw)\n", "RGB"[c], k.offset[c], k.multiplier[c],
+                k.gamma[c], cal.rms_raw[c]);
   std::printf("wrote %s\n", out.c_str());
   return 0;
 }
@@ -53,7 +55,8 @@ opened_device open_chart(const std::string& name) {
 }
 
 const device_registrar chart_registrar{{"sim:colour_checker", &open_chart}};
-const command_registrar calibrate_registrar{{"calibrate", "--scan CHART.png --out calib.json [--window F]", &calibrate}};
+const command_registrar calibrate_registrar{
+    {"calibrate", "--scan CHART.png --out calib.json [--window F]", &calibrate}};
 
 }  // namespace
 }  // namespace cli

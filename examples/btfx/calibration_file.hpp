@@ -51,7 +51,8 @@ inline btfx::colour_correction read_calibration(const std::string& path) {
   btfx::colour_correction k;
   auto three = [&](const char* key, std::array<double, 3>& out) {
     const btfx::json_value& a = doc.at(key);
-    if (a.size() != 3) btfx::fail(btfx::errc::format, path, ": \"", key, "\" must hold 3 numbers (R, G, B), it holds ", a.size());
+    if (a.size() != 3)
+      btfx::fail(btfx::errc::format, path, ": \"", key, "\" must hold 3 numbers (R, G, B), it holds ", a.size());
     for (size_t c = 0; c < 3; ++c) out[c] = a[c].as_number();
   };
   three("offset", k.offset);

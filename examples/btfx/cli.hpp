@@ -48,7 +48,9 @@ class args {
     }
   }
   bool has(const std::string& n) const { return values_.count(n) > 0; }
-  std::string get(const std::string& n, const std::string& fallback) const { return has(n) ? values_.at(n)[0] : fallback; }
+  std::string get(const std::string& n, const std::string& fallback) const {
+    return has(n) ? values_.at(n)[0] : fallback;
+  }
   std::string required(const std::string& n) const {
     if (!has(n)) btfx::fail(btfx::errc::invalid_argument, "missing --", n);
     return values_.at(n)[0];

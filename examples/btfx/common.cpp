@@ -24,8 +24,10 @@ opened_device open_device(const std::string& name) {
     if (name.rfind(o.prefix, 0) == 0 && (!best || o.prefix.size() > best->prefix.size())) best = &o;
   if (!best) {
     std::string known;
-    for (const auto& o : device_openers()) known += (known.empty() ? "" : ", ") + (o.prefix.empty() ? std::string("<SANE name>") : o.prefix + "NAME");
-    btfx::fail(btfx::errc::device, "no scan device '", name, "': this btfx knows ", known.empty() ? std::string("no devices") : known);
+    for (const auto& o : device_openers())
+      known += (known.empty() ? "" : ", ") + (o.prefix.empty() ? std::string("<SANE name>") : o.prefix + "NAME");
+    btfx::fail(btfx::errc::device, "no scan device '", name, "': this btfx knows ",
+               known.empty() ? std::string("no devices") : known);
   }
   return best->open(name);
 }
@@ -40,8 +42,7 @@ void make_folder(const std::string& dir) {
     if (i < dir.size()) partial += dir[i];
   }
   struct stat st {};
-  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
-    btfx::fail(btfx::errc::io, "'", dir, "' is not a folder");
+  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) btfx::fail(btfx::errc::io, "'", dir, "' is not a folder");
 }
 
 void write_text(const std::string& path, const std::string& text) {

@@ -41,8 +41,10 @@ std::optional<btfx::image<float>> match_distances(const std::string& report, ind
   }
   const std::filesystem::path side = btfx::match_distance_file(report);
   if (std::filesystem::exists(side)) return checked(btfx::read_image(side.string()), side.string());
-  note = "not shown: the report has only match-distance statistics; per-texel distances need match_distance.per_texel "
-         "or match_distance.map in it, or a side file " + side.filename().string();
+  note =
+      "not shown: the report has only match-distance statistics; per-texel distances need match_distance.per_texel "
+      "or match_distance.map in it, or a side file " +
+      side.filename().string();
   return std::nullopt;
 }
 }  // namespace
@@ -56,15 +58,17 @@ int compare(const std::vector<std::string>& argv) {
   const auto test = btfx::btf_file::read(a.positional()[1]).to_tsvd();
   if (ref.width() != test.width() || ref.height() != test.height() || ref.rows() != test.rows())
     btfx::fail(btfx::errc::invalid_argument, "btfx compare: the BTFs differ in layout (", ref.width(), "x",
-               ref.height(), ", ", ref.rows(), " rows vs ", test.width(), "x", test.height(), ", ", test.rows(), " rows)");
+               ref.height(), ", ", ref.rows(), " rows vs ", test.width(), "x", test.height(), ", ", test.rows(),
+               " rows)");
   comparison_input in;
   in.reference = &ref, in.test = &test;
   in.reference_name = a.positional()[0], in.test_name = a.positional()[1];
   in.threads = unsigned(a.integer("threads", 0, 0, 1024));
-  if (a.has("report")) in.match_distance = match_distances(a.get("report", ""), test.width(), test.height(), in.match_note);
+  if (a.has("report"))
+    in.match_distance = match_distances(a.get("report", ""), test.width(), test.height(), in.match_note);
   const comparison_summary s = write_comparison(dir, in);
-  std::printf("relative_error_percent: %.6f\nperceptual_ssim: %.6f\nperceptual_ssim_min: %.6f\n", s.relative_error_percent,
-              s.perceptual.mean_ssim, s.perceptual.min_ssim);
+  std::printf("relative_error_percent: %.6f\nperceptual_ssim: %.6f\nperceptual_ssim_min: %.6f\n",
+              s.relative_error_percent, s.perceptual.mean_ssim, s.perceptual.min_ssim);
   std::printf("texel_error_median_percent: %.6f\ntexel_error_p99_percent: %.6f\n", s.texel_error_median_percent,
               s.texel_error_p99_percent);
   std::printf("match_distance_map: %s\n", in.match_distance ? "yes" : "no");
@@ -74,7 +78,8 @@ int compare(const std::vector<std::string>& argv) {
 }
 
 namespace {
-const command_registrar compare_registrar{{"compare", "REF.btf TEST.btf --out DIR [--report R.json] [--threads T]", &compare}};
+const command_registrar compare_registrar{
+    {"compare", "REF.btf TEST.btf --out DIR [--report R.json] [--threads T]", &compare}};
 }  // namespace
 
 }  // namespace cli

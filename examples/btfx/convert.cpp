@@ -9,7 +9,8 @@ int convert(const std::vector<std::string>& argv) {
   const args a(argv, {"format", "precision", "k", "colour"});
   if (a.positional().size() != 2)
     btfx::fail(btfx::errc::invalid_argument,
-               "usage: btfx convert IN.btf OUT.btf [--format fmf|dfmf] [--precision f16|f32|f64] [--k K] [--colour rgb|ylog_u_over_y]");
+               "usage: btfx convert IN.btf OUT.btf [--format fmf|dfmf] [--precision f16|f32|f64] [--k K] [--colour "
+               "rgb|ylog_u_over_y]");
   const std::string in = a.positional()[0], out = a.positional()[1];
   btfx::require_not_an_input(out, {in});
   const btfx::btf_file b = btfx::btf_file::read(in);
@@ -27,7 +28,9 @@ int convert(const std::vector<std::string>& argv) {
 }
 
 namespace {
-const command_registrar convert_registrar{{"convert", "IN.btf OUT.btf [--format fmf|dfmf] [--precision f16|f32|f64] [--k K] [--colour rgb|ylog_u_over_y]", &convert}};
+const command_registrar convert_registrar{
+    {"convert", "IN.btf OUT.btf [--format fmf|dfmf] [--precision f16|f32|f64] [--k K] [--colour rgb|ylog_u_over_y]",
+     &convert}};
 }  // namespace
 
 }  // namespace cli

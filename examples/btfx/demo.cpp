@@ -36,15 +36,17 @@ int demo(const std::vector<std::string>& argv) {
   const auto e = btfx::relative_error(g.reference, r.btf);
   // Baseline: every output texel copies a random sample texel (the random_search policy).
   const auto e_random = btfx::relative_error(
-      g.reference, btfx::pixel_extrapolator<btfx::features<btfx::surface_descriptor, btfx::colour>, btfx::random_search>()
-                       .run(g.sample, g.scans)
-                       .btf);
+      g.reference,
+      btfx::pixel_extrapolator<btfx::features<btfx::surface_descriptor, btfx::colour>, btfx::random_search>()
+          .run(g.sample, g.scans)
+          .btf);
 
   // Pictures: reference | extrapolated under three lights, the scans, the sample.
   const btfx::direction view = btfx::direction::from_degrees(0, 0);
   for (double phi : {0.0, 90.0, 225.0}) {
     const auto light = btfx::direction::from_degrees(45, phi);
-    const auto pair = btfx::side_by_side({btfx::texture_view(g.reference, light, view), btfx::texture_view(r.btf, light, view)});
+    const auto pair =
+        btfx::side_by_side({btfx::texture_view(g.reference, light, view), btfx::texture_view(r.btf, light, view)});
     char name[64];
     std::snprintf(name, sizeof name, "/render_light45_%03d.png", int(phi));
     write_preview(pair, dir + name);
@@ -54,10 +56,12 @@ int demo(const std::vector<std::string>& argv) {
     char name[64];
     std::snprintf(name, sizeof name, "preview_scan_%03d.png", int(btfx::scan_orientations_deg[o]));
     write_preview(g.scans[o], dir + "/" + name);
-    in.extra_images.emplace_back(name, "constraint image I^S lit from φ = " + std::to_string(int(btfx::scan_orientations_deg[o])) +
-                                           "° (the scan, linear, auto-exposed)");
+    in.extra_images.emplace_back(
+        name, "constraint image I^S lit from φ = " + std::to_string(int(btfx::scan_orientations_deg[o])) +
+                  "° (the scan, linear, auto-exposed)");
   }
-  for (auto& f : write_feature_figures(dir, btfx::topview_images(g.sample, r.topview), g.scans)) in.extra_images.push_back(std::move(f));
+  for (auto& f : write_feature_figures(dir, btfx::topview_images(g.sample, r.topview), g.scans))
+    in.extra_images.push_back(std::move(f));
   write_preview(btfx::texture_view(g.sample, btfx::direction::from_degrees(45, 0), view), dir + "/preview_sample.png");
   in.extra_images.emplace_back("preview_sample.png", "the measured cut-out (sample.btf) under a light from (45°, 0°)");
   // The comparison page: renderings on a plane, sphere and roll, the per-texel error and the match distances.
@@ -93,8 +97,10 @@ int demo(const std::vector<std::string>& argv) {
   write_text(dir + "/report.json", j.str());
   std::printf("relative_error_percent: %.3f (random assignment: %.3f)\n", e.percent, e_random.percent);
   std::printf("perceptual_ssim: %.4f (worst view %.4f)\n", cs.perceptual.mean_ssim, cs.perceptual.min_ssim);
-  std::printf("btfx demo: wrote %s/ (index.html, report.json, view_*.png, sphere.png, cylinder.png: reference | extrapolated, error_map.png, match_distance.png, preview_*.png, *.btf) in %.1f s\n",
-              dir.c_str(), std::chrono::duration<double>(t3 - t0).count());
+  std::printf(
+      "btfx demo: wrote %s/ (index.html, report.json, view_*.png, sphere.png, cylinder.png: reference | extrapolated, "
+      "error_map.png, match_distance.png, preview_*.png, *.btf) in %.1f s\n",
+      dir.c_str(), std::chrono::duration<double>(t3 - t0).count());
   return 0;
 }
 

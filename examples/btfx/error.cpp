@@ -14,7 +14,8 @@ namespace cli {
 int error(const std::vector<std::string>& argv) {
   const args a(argv, {"threads", "sample"}, {"no-perceptual"});
   if (a.positional().size() != 2)
-    btfx::fail(btfx::errc::invalid_argument, "usage: btfx error REF.btf TEST.btf [--sample SAMPLE.btf] [--no-perceptual]");
+    btfx::fail(btfx::errc::invalid_argument,
+               "usage: btfx error REF.btf TEST.btf [--sample SAMPLE.btf] [--no-perceptual]");
   const btfx::btf_file ref = btfx::btf_file::read(a.positional()[0]);
   const btfx::btf_file test = btfx::btf_file::read(a.positional()[1]);
   // Linear pairs are compared in the compressed domain; a log-encoded FMF, a DFMF colour model other than
@@ -22,7 +23,8 @@ int error(const std::vector<std::string>& argv) {
   btfx::relative_error_result e;
   using btfx::btf_kind;
   if (ref.kind() == btf_kind::fmf && test.kind() == btf_kind::fmf) e = btfx::relative_error_any(ref.fmf(), test.fmf());
-  else if (ref.kind() == btf_kind::dfmf && test.kind() == btf_kind::dfmf) e = btfx::relative_error(ref.dfmf(), test.dfmf());
+  else if (ref.kind() == btf_kind::dfmf && test.kind() == btf_kind::dfmf)
+    e = btfx::relative_error(ref.dfmf(), test.dfmf());
   else if (ref.kind() == btf_kind::fmf) e = btfx::relative_error(ref.fmf(), test.dfmf());
   else e = btfx::relative_error(ref.dfmf(), test.fmf());
   std::printf("relative_error_percent: %.6f\n", e.percent);
@@ -49,7 +51,8 @@ int error(const std::vector<std::string>& argv) {
 }
 
 namespace {
-const command_registrar error_registrar{{"error", "REF.btf TEST.btf [--sample SAMPLE.btf] [--no-perceptual] [--threads T]", &error}};
+const command_registrar error_registrar{
+    {"error", "REF.btf TEST.btf [--sample SAMPLE.btf] [--no-perceptual] [--threads T]", &error}};
 }  // namespace
 
 }  // namespace cli

@@ -37,9 +37,10 @@ void show_progress(index_t done, index_t total) {
 
 int extrapolate(const std::vector<std::string>& argv) {
   const auto start = std::chrono::steady_clock::now();
-  const args a(argv, {"sample", "radius", "ws", "wc", "out", "report", "threads", "search", "seed", "format", "precision",
-                      "eps", "pca-components", "pca-candidates", "calibration", "scan-dpi", "texel-dpi", "debug-dir", "method",
-                      "tile-size", "tiles", "neighbours", "bandwidth", "metric"},
+  const args a(argv, {"sample",         "radius",         "ws",          "wc",         "out",       "report",
+                      "threads",        "search",         "seed",        "format",     "precision", "eps",
+                      "pca-components", "pca-candidates", "calibration", "scan-dpi",   "texel-dpi", "debug-dir",
+                      "method",         "tile-size",      "tiles",       "neighbours", "bandwidth", "metric"},
                {"register", "repair-defocus", "fine-descriptors", "quiet"}, {"scans"});
   const std::string sample_path = a.required("sample");
   btfx::extrapolation_output out;
@@ -56,7 +57,8 @@ int extrapolate(const std::vector<std::string>& argv) {
   if (e.search.eps < 0) btfx::fail(btfx::errc::invalid_argument, "--eps must be ≥ 0, got ", e.search.eps);
   e.tile_width = e.tile_height = a.integer("tile-size", 256, 1, 1 << 20);
   p.method = btfx::parse_extrapolation_method(a.get("method", "pixel"), "--method");
-  if ((a.has("neighbours") || a.has("bandwidth") || a.has("metric")) && p.method != btfx::extrapolation_method::knn_regression)
+  if ((a.has("neighbours") || a.has("bandwidth") || a.has("metric")) &&
+      p.method != btfx::extrapolation_method::knn_regression)
     btfx::fail(btfx::errc::invalid_argument, "--neighbours, --bandwidth and --metric need --method knn");
   const std::string metric = a.get("metric", "learned");
   if (metric != "learned" && metric != "euclidean")
@@ -95,31 +97,44 @@ int extrapolate(const std::vector<std::string>& argv) {
   btfx::prepared_scans prepared = btfx::prepare_scans(std::move(raw), sample, p);
   if (prepared.defocus)
     for (size_t o = 0; o < 4; ++o)
-      std::printf("defocus repair, scan %zu deg: %lld texels\n", o * 90, static_cast<long long>(prepared.defocus->blurred[o]));
+      std::printf("defocus repair, scan %zu deg: %lld texels\n", o * 90,
+                  static_cast<long long>(prepared.defocus->blurred[o]));
   if (a.has("debug-dir")) {
     const std::string debug = a.get("debug-dir", "");
     make_folder(debug);
-    for (size_t o = 0; o < 4; ++o) write_preview(prepared.images[o], debug + "/aligned_" + std::to_string(o * 90) + ".png");
+    for (size_t o = 0; o < 4; ++o)
+      write_preview(prepared.images[o], debug + "/aligned_" + std::to_string(o * 90) + ".png");
     write_feature_figures(debug, btfx::sample_topviews(sample, prepared), prepared.images);
   }
   const btfx::extrapolation_report r = btfx::extrapolate_to_file(sample, std::move(prepared), p, out);
 
   if (r.registration)
     for (size_t o = 1; o < 4; ++o)
-      std::printf("registered scan %zu deg: rotation %.3f deg, shift (%.2f, %.2f) px, feature correlation %.3f\n", o * 90,
-                  r.registration->transforms[o].rotation_deg, r.registration->transforms[o].dx,
+      std::printf("registered scan %zu deg: rotation %.3f deg, shift (%.2f, %.2f) px, feature correlation %.3f\n",
+                  o * 90, r.registration->transforms[o].rotation_deg, r.registration->transforms[o].dx,
                   r.registration->transforms[o].dy, r.registration->correlation[o]);
-  std::printf("extrapolated %lldx%lld texels from a %lldx%lld sample (R = %lld, w_s = %g, w_c = %g, %lld dimensions) in %.3f s -> %s\n",
-              (long long)r.width, (long long)r.height, (long long)r.sample_width, (long long)r.sample_height,
-              (long long)e.features.radius, e.features.w_s, e.features.w_c, (long long)r.dimensions, r.total_seconds, out.path.c_str());
+  std::printf(
+      "extrapolated %lldx%lld texels from a %lldx%lld sample (R = %lld, w_s = %g, w_c = %g, %lld dimensions) in %.3f s "
+      "-> %s\n",
+      (long long)r.width, (long long)r.height, (long long)r.sample_width, (long long)r.sample_height,
+      (long long)e.features.radius, e.features.w_s, e.features.w_c, (long long)r.dimensions, r.total_seconds,
+      out.path.c_str());
   if (r.split)
-    std::printf("part %lld of %lld: %lld tiles of %lld; join the parts with btfx merge\n", (long long)r.part, (long long)r.parts,
-                (long long)r.tile_count, (long long)r.grid_tiles);
+    std::printf("part %lld of %lld: %lld tiles of %lld; join the parts with btfx merge\n", (long long)r.part,
+                (long long)r.parts, (long long)r.tile_count, (long long)r.grid_tiles);
   return 0;
 }
 
 namespace {
-const command_registrar extrapolate_registrar{{"extrapolate", "--sample S.btf --scans A B C D [--radius R] [--ws W] [--wc W] [--method pixel|texture-optimisation|knn] [--neighbours K] [--bandwidth H] [--metric learned|euclidean] [--search default|kd|brute|pca|pca-exact|pca-reduced|naive|random] [--eps E] [--pca-components P] [--pca-candidates C] --out OUT.btf [--format fmf|dfmf] [--precision f16|f32|f64] [--report R.json] [--calibration calib.json] [--register] [--repair-defocus] [--scan-dpi N] [--fine-descriptors] [--texel-dpi N] [--debug-dir DIR] [--tile-size T] [--tiles I/N] [--threads N] [--quiet]", &extrapolate}};
+const command_registrar extrapolate_registrar{
+    {"extrapolate",
+     "--sample S.btf --scans A B C D [--radius R] [--ws W] [--wc W] [--method pixel|texture-optimisation|knn] "
+     "[--neighbours K] [--bandwidth H] [--metric learned|euclidean] [--search "
+     "default|kd|brute|pca|pca-exact|pca-reduced|naive|random] [--eps E] [--pca-components P] [--pca-candidates C] "
+     "--out OUT.btf [--format fmf|dfmf] [--precision f16|f32|f64] [--report R.json] [--calibration calib.json] "
+     "[--register] [--repair-defocus] [--scan-dpi N] [--fine-descriptors] [--texel-dpi N] [--debug-dir DIR] "
+     "[--tile-size T] [--tiles I/N] [--threads N] [--quiet]",
+     &extrapolate}};
 }  // namespace
 
 }  // namespace cli

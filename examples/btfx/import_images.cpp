@@ -1,4 +1,5 @@
-// btfx import-images: a folder of measured images (UBO2003 names or a sampling list) to a .btf (docs/cli.md#import-images).
+// btfx import-images: a folder of measured images (UBO2003 names or a sampling list) to a .btf
+// (docs/cli.md#import-images).
 #include "bonn_files.hpp"
 
 #include <btfx/io/image_folder.hpp>
@@ -41,7 +42,10 @@ int import_images(const std::vector<std::string>& argv) {
 }
 
 namespace {
-const command_registrar import_registrar{{"import-images", "DIR --sampling ubo2003|dome1|coarse|FILE --out OUT.btf [--k K] [--format fmf|dfmf] [--precision f16|f32|f64]", &import_images}};
+const command_registrar import_registrar{
+    {"import-images",
+     "DIR --sampling ubo2003|dome1|coarse|FILE --out OUT.btf [--k K] [--format fmf|dfmf] [--precision f16|f32|f64]",
+     &import_images}};
 }  // namespace
 
 }  // namespace cli

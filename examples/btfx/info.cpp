@@ -6,10 +6,10 @@
 namespace cli {
 
 namespace {
-void print_common(const std::string& path, const std::string& signature, std::uint32_t meta_size,
-                  std::uint32_t version, const btfx::btf_metadata& m, const btfx::angular_sampling& s, index_t w,
-                  index_t h) {
-  std::printf("file: %s\nsignature: %s\nmeta_size: %u\nversion: %u\n", path.c_str(), signature.c_str(), meta_size, version);
+void print_common(const std::string& path, const std::string& signature, std::uint32_t meta_size, std::uint32_t version,
+                  const btfx::btf_metadata& m, const btfx::angular_sampling& s, index_t w, index_t h) {
+  std::printf("file: %s\nsignature: %s\nmeta_size: %u\nversion: %u\n", path.c_str(), signature.c_str(), meta_size,
+              version);
   std::printf("measurement_setup: %s\nimage_sensor: %s\nlight_source: %s\n", m.measurement_setup.c_str(),
               m.image_sensor.c_str(), m.light_source.c_str());
   std::printf("ppmm: %g\nrgb_scale: %g %g %g\ncosine_flag: %d\n", double(m.ppmm), double(m.rgb_scale[0]),
@@ -24,9 +24,11 @@ void print_common(const std::string& path, const std::string& signature, std::ui
     std::printf("\n");
   }
   for (size_t v = 0; v < s.views.size(); ++v)
-    std::printf("view %zu: theta %.4f phi %.4f deg\n", v, btfx::rad_to_deg(s.views[v].theta), btfx::rad_to_deg(s.views[v].phi));
+    std::printf("view %zu: theta %.4f phi %.4f deg\n", v, btfx::rad_to_deg(s.views[v].theta),
+                btfx::rad_to_deg(s.views[v].phi));
   for (size_t l = 0; l < s.lights.size(); ++l)
-    std::printf("light %zu: theta %.4f phi %.4f deg\n", l, btfx::rad_to_deg(s.lights[l].theta), btfx::rad_to_deg(s.lights[l].phi));
+    std::printf("light %zu: theta %.4f phi %.4f deg\n", l, btfx::rad_to_deg(s.lights[l].theta),
+                btfx::rad_to_deg(s.lights[l].phi));
 }
 }  // namespace
 
@@ -47,7 +49,8 @@ int info(const std::vector<std::string>& argv) {
     for (size_t c = 0; c < h.channel_blocks.size(); ++c) {
       const auto& ch = h.channel_blocks[c];
       std::printf("channel %zu: scalar_size %d components %lld rows %lld cols %lld at byte %llu\n", c, ch.scalar_size,
-                  (long long)ch.components, (long long)ch.rows, (long long)ch.cols, (unsigned long long)ch.header_offset);
+                  (long long)ch.components, (long long)ch.rows, (long long)ch.cols,
+                  (unsigned long long)ch.header_offset);
     }
     return 0;
   }
@@ -58,9 +61,10 @@ int info(const std::vector<std::string>& argv) {
   if (h.header_version >= 0)
     std::printf("header_version: %d\ndynamic_range_log: %d\nheight_map: %lldx%lld\n", h.header_version,
                 m.dynamic_range_log ? 1 : 0, (long long)m.height_map_width, (long long)m.height_map_height);
-  std::printf("components: %lld (fields %u, %u)\nscalar_size: %d\nchannels: %lld\nrows: %lld\ncols: %lld\ndata_offset: %llu\n",
-              (long long)h.components, h.component_fields[0], h.component_fields[1], h.scalar_size,
-              (long long)h.channels, (long long)h.rows, (long long)h.cols, (unsigned long long)h.data_offset);
+  std::printf(
+      "components: %lld (fields %u, %u)\nscalar_size: %d\nchannels: %lld\nrows: %lld\ncols: %lld\ndata_offset: %llu\n",
+      (long long)h.components, h.component_fields[0], h.component_fields[1], h.scalar_size, (long long)h.channels,
+      (long long)h.rows, (long long)h.cols, (unsigned long long)h.data_offset);
   return 0;
 }
 

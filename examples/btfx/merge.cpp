@@ -11,7 +11,8 @@ int merge(const std::vector<std::string>& argv) {
   const args a(argv, {"out"});
   const std::string out = a.required("out");
   if (a.positional().empty())
-    btfx::fail(btfx::errc::invalid_argument, "usage: btfx merge PART... --out OUT.btf (the files of btfx extrapolate --tiles I/N)");
+    btfx::fail(btfx::errc::invalid_argument,
+               "usage: btfx merge PART... --out OUT.btf (the files of btfx extrapolate --tiles I/N)");
   btfx::require_not_an_input(out, a.positional());
   btfx::merge_btf_parts(a.positional(), out);
   std::printf("merged %zu parts -> %s\n", a.positional().size(), out.c_str());

@@ -30,7 +30,8 @@ void write_rendering(const btfx::image<float>& linear, const std::string& path, 
 namespace {
 std::string html_escape(const std::string& s) {
   std::string r;
-  for (const char c : s) r += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : c == '"' ? "&quot;" : std::string(1, c);
+  for (const char c : s)
+    r += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : c == '"' ? "&quot;" : std::string(1, c);
   return r;
 }
 std::string degrees(const btfx::direction& d) {
@@ -43,7 +44,9 @@ void write_pair(const btfx::image<float>& a, const btfx::image<float>& b, const 
   btfx::tone_mapping_params tone;
   tone.exposure = btfx::auto_exposure(a);
   const btfx::index_t f = std::max<btfx::index_t>(1, 256 / std::max<btfx::index_t>(1, a.width()));
-  btfx::write_png_srgb8(btfx::side_by_side({btfx::enlarge(btfx::tone_map(a, tone), f), btfx::enlarge(btfx::tone_map(b, tone), f)}, 6), path);
+  btfx::write_png_srgb8(
+      btfx::side_by_side({btfx::enlarge(btfx::tone_map(a, tone), f), btfx::enlarge(btfx::tone_map(b, tone), f)}, 6),
+      path);
 }
 double quantile(const btfx::image<float>& v, double q) {
   std::vector<float> x(v.planes().data(), v.planes().data() + v.texels());
@@ -53,7 +56,8 @@ double quantile(const btfx::image<float>& v, double q) {
 }
 }  // namespace
 
-std::vector<std::pair<std::string, std::string>> write_feature_figures(const std::string& dir, const btfx::image_set& topviews,
+std::vector<std::pair<std::string, std::string>> write_feature_figures(const std::string& dir,
+                                                                       const btfx::image_set& topviews,
                                                                        const btfx::image_set& scans) {
   std::vector<std::pair<std::string, std::string>> written;
   btfx::image_set aligned = scans;
@@ -65,8 +69,9 @@ std::vector<std::pair<std::string, std::string>> write_feature_figures(const std
     const btfx::plot fig = btfx::histogram_plot(topviews, scans, aligned, hp);
     btfx::write_png_srgb8(btfx::plot_image(fig), dir + "/" + stem + ".png");
     write_text(dir + "/" + stem + ".svg", btfx::plot_svg(fig));
-    written.emplace_back(stem + ".svg", std::string("Fig. 2, channel ") + "RGB"[c] +
-                                            ": histograms of the BTF's topview images, the scans before and after alignment (Eq. 1–2)");
+    written.emplace_back(
+        stem + ".svg", std::string("Fig. 2, channel ") + "RGB"[c] +
+                           ": histograms of the BTF's topview images, the scans before and after alignment (Eq. 1–2)");
   }
   btfx::write_png_srgb8(btfx::descriptor_figure(aligned), dir + "/descriptors_scans.png");
   written.emplace_back("descriptors_scans.png", "Fig. 3, scans: I₀ | n₁ | n₂ (Eq. 3–4)");
@@ -86,12 +91,16 @@ comparison_summary write_comparison(const std::string& dir, const comparison_inp
   s.perceptual = btfx::perceptual_error(ref, test, pp);
 
   std::ostringstream html;
-  html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>btfx compare</title>\n<style>"
-          "body{font-family:sans-serif;margin:2em;background:#fafafa}figure{display:inline-block;margin:0 1.5em 1.5em 0;"
-          "vertical-align:top}img{image-rendering:pixelated;border:1px solid #ccc}td,th{padding:2px 12px;text-align:left}"
-          "</style></head><body>\n<h1>" << html_escape(in.reference_name) << " (left) vs " << html_escape(in.test_name)
-       << " (right)</h1>\n<table>\n";
-  auto row = [&](const std::string& k, const std::string& v) { html << "<tr><th>" << k << "</th><td>" << html_escape(v) << "</td></tr>\n"; };
+  html
+      << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>btfx compare</title>\n<style>"
+         "body{font-family:sans-serif;margin:2em;background:#fafafa}figure{display:inline-block;margin:0 1.5em 1.5em 0;"
+         "vertical-align:top}img{image-rendering:pixelated;border:1px solid #ccc}td,th{padding:2px "
+         "12px;text-align:left}"
+         "</style></head><body>\n<h1>"
+      << html_escape(in.reference_name) << " (left) vs " << html_escape(in.test_name) << " (right)</h1>\n<table>\n";
+  auto row = [&](const std::string& k, const std::string& v) {
+    html << "<tr><th>" << k << "</th><td>" << html_escape(v) << "</td></tr>\n";
+  };
   char buf[160];
   std::snprintf(buf, sizeof buf, "%.3f %%", s.relative_error_percent);
   row("relative error e (Sec. 4.1)", buf);
@@ -105,8 +114,8 @@ comparison_summary write_comparison(const std::string& dir, const comparison_inp
   std::vector<std::pair<std::string, std::string>> figures = in.extra_images;
   for (size_t i = 0; i < conditions.size(); ++i) {
     const std::string name = "view_" + std::to_string(i) + ".png";
-    write_pair(btfx::render_condition(er, conditions[i], 256, in.threads), btfx::render_condition(et, conditions[i], 256, in.threads),
-               dir + "/" + name);
+    write_pair(btfx::render_condition(er, conditions[i], 256, in.threads),
+               btfx::render_condition(et, conditions[i], 256, in.threads), dir + "/" + name);
     std::snprintf(buf, sizeof buf, "plane, light %s, view %s, SSIM %.4f", degrees(conditions[i].light).c_str(),
                   degrees(conditions[i].view).c_str(), s.perceptual.per_condition[i]);
     figures.emplace_back(name, buf);
@@ -122,12 +131,14 @@ comparison_summary write_comparison(const std::string& dir, const comparison_inp
   rp.threads = in.threads;
   rp.tile_width = 2 * btfx::pi / 3;  // the tile repeats 3 times around
   const auto front = btfx::orthographic_camera::toward_origin(btfx::direction{}, 1.05, 1.05);
-  write_pair(btfx::render(er, front, btfx::sphere{}, lights, rp), btfx::render(et, front, btfx::sphere{}, lights, rp), dir + "/sphere.png");
+  write_pair(btfx::render(er, front, btfx::sphere{}, lights, rp), btfx::render(et, front, btfx::sphere{}, lights, rp),
+             dir + "/sphere.png");
   //! [render a sphere]
   figures.emplace_back("sphere.png", "sphere (orthographic), key light upper left, fill light lower right");
   const auto above = btfx::perspective_camera::toward_origin(btfx::direction::from_degrees(25, 90), 5.2, 35);
   const btfx::cylinder roll{{0, 0, 0}, 0.9, 2.2};
-  write_pair(btfx::render(er, above, roll, lights, rp), btfx::render(et, above, roll, lights, rp), dir + "/cylinder.png");
+  write_pair(btfx::render(er, above, roll, lights, rp), btfx::render(et, above, roll, lights, rp),
+             dir + "/cylinder.png");
   figures.emplace_back("cylinder.png", "cloth draped over a roll (perspective, seen from 25° above)");
 
   // Where the error is: per texel, from the factors.
@@ -140,7 +151,8 @@ comparison_summary write_comparison(const std::string& dir, const comparison_inp
   hp.unit = "%";
   btfx::write_png_srgb8(btfx::heat_map(texel, hp), dir + "/error_map.png");
   //! [error map]
-  std::snprintf(buf, sizeof buf, "per-texel relative ABRDF error ‖ref − test‖ / ‖ref‖ (median %.2f %%, 99th percentile %.2f %%)",
+  std::snprintf(buf, sizeof buf,
+                "per-texel relative ABRDF error ‖ref − test‖ / ‖ref‖ (median %.2f %%, 99th percentile %.2f %%)",
                 s.texel_error_median_percent, s.texel_error_p99_percent);
   figures.emplace_back("error_map.png", buf);
   if (in.match_distance) {
@@ -159,7 +171,8 @@ comparison_summary write_comparison(const std::string& dir, const comparison_inp
   for (const auto& [file, caption] : figures)
     html << "<figure><img src=\"" << html_escape(file) << "\" alt=\"" << html_escape(caption) << "\"><figcaption>"
          << html_escape(caption) << "</figcaption></figure>\n";
-  html << "<p>Renderings: btf_evaluator with 3-nearest directions and bilinear texels, tone-mapped with the exposure that "
+  html << "<p>Renderings: btf_evaluator with 3-nearest directions and bilinear texels, tone-mapped with the exposure "
+          "that "
           "puts the reference's 99th percentile at 0.9 (same exposure for both sides). See docs/rendering.md.</p>\n"
           "</body></html>\n";
   write_text(dir + "/index.html", html.str());

@@ -19,7 +19,8 @@ void write_rendering(const btfx::image<float>& linear, const std::string& path, 
 
 /// Writes Fig. 2 (histograms_{r,g,b}.png: BTF topview images | scans before | after histogram alignment) and
 /// Fig. 3 (descriptors_{scans,sample}.png: I₀ | n₁ | n₂) into `dir`; returns (file, caption) of each.
-std::vector<std::pair<std::string, std::string>> write_feature_figures(const std::string& dir, const btfx::image_set& topviews,
+std::vector<std::pair<std::string, std::string>> write_feature_figures(const std::string& dir,
+                                                                       const btfx::image_set& topviews,
                                                                        const btfx::image_set& scans);
 
 /// What `write_viewer` shows: one BTF, or two (A | B) with the per-texel error of B against A.
@@ -40,9 +41,9 @@ struct comparison_input {
   const btfx::tsvd_btf<float>* reference = nullptr;
   const btfx::tsvd_btf<float>* test = nullptr;
   std::string reference_name, test_name;
-  std::optional<btfx::image<float>> match_distance;  ///< per texel of the test, when known
-  std::string match_note;                            ///< why it is missing, for the page
-  std::vector<std::pair<std::string, std::string>> extra_images;  ///< (file in the folder, caption), shown first
+  std::optional<btfx::image<float>> match_distance;                ///< per texel of the test, when known
+  std::string match_note;                                          ///< why it is missing, for the page
+  std::vector<std::pair<std::string, std::string>> extra_images;   ///< (file in the folder, caption), shown first
   std::vector<std::pair<std::string, std::string>> extra_numbers;  ///< (name, value) rows of the summary table
   unsigned threads = 0;
 };

@@ -29,18 +29,22 @@ std::vector<double> numbers(const std::string& s, const std::string& what, size_
   std::vector<double> v;
   for (const auto& p : split(s, ',')) v.push_back(args::parse_real(p, what));
   if (v.size() < least || v.size() > most)
-    btfx::fail(btfx::errc::invalid_argument, what, " needs ", least, " to ", most, " comma-separated numbers, got '", s, "'");
+    btfx::fail(btfx::errc::invalid_argument, what, " needs ", least, " to ", most, " comma-separated numbers, got '", s,
+               "'");
   return v;
 }
-/// --light THETA,PHI[,I][+...] and --point-light X,Y,Z[,I][+...] ('+' joins lights: ';' would need quoting in shells and CMake).
+/// --light THETA,PHI[,I][+...] and --point-light X,Y,Z[,I][+...] ('+' joins lights: ';' would need quoting in shells
+/// and CMake).
 std::vector<btfx::scene_light> parse_lights(const args& a) {
   std::vector<btfx::scene_light> lights;
   if (a.has("light") || !a.has("point-light"))
     for (const auto& item : split(a.get("light", "23.5,0"), '+')) {
       const auto v = numbers(item, "--light", 2, 3);
       if (v[0] < 0 || v[0] > 90) btfx::fail(btfx::errc::invalid_argument, "--light θ must be in [0, 90]°, got ", v[0]);
-      if (v.size() > 2 && v[2] < 0) btfx::fail(btfx::errc::invalid_argument, "--light intensity must be ≥ 0, got ", v[2]);
-      lights.push_back(btfx::directional_light::from(btfx::direction::from_degrees(v[0], v[1]), v.size() > 2 ? v[2] : 1.0));
+      if (v.size() > 2 && v[2] < 0)
+        btfx::fail(btfx::errc::invalid_argument, "--light intensity must be ≥ 0, got ", v[2]);
+      lights.push_back(
+          btfx::directional_light::from(btfx::direction::from_degrees(v[0], v[1]), v.size() > 2 ? v[2] : 1.0));
     }
   if (a.has("point-light"))
     for (const auto& item : split(a.get("point-light", ""), '+')) {
@@ -64,13 +68,15 @@ template <class Evaluator, class Shape>
 btfx::image<float> render_shape(const Evaluator& ev, const Shape& shape, const scene_setup& s) {
   if (s.camera == "perspective") {
     const double distance = 1.08 * s.radius / std::sin(btfx::deg_to_rad(s.fov) / 2);
-    return btfx::render(ev, btfx::perspective_camera::toward_origin(s.view, distance, s.fov), shape, s.lights, s.params);
+    return btfx::render(ev, btfx::perspective_camera::toward_origin(s.view, distance, s.fov), shape, s.lights,
+                        s.params);
   }
   if (s.camera != "ortho")
     btfx::fail(btfx::errc::invalid_argument, "--camera must be ortho or perspective, got '", s.camera, "'");
   const double aspect = double(s.params.width) / double(s.params.height), r = 1.04 * s.radius;
-  return btfx::render(ev, btfx::orthographic_camera::toward_origin(s.view, aspect >= 1 ? r * aspect : r,
-                                                                   aspect >= 1 ? r : r / aspect, 4 * s.radius + 1),
+  return btfx::render(ev,
+                      btfx::orthographic_camera::toward_origin(s.view, aspect >= 1 ? r * aspect : r,
+                                                               aspect >= 1 ? r : r / aspect, 4 * s.radius + 1),
                       shape, s.lights, s.params);
 }
 
@@ -101,11 +107,13 @@ btfx::image<float> render_with(const Btf& btf, scene_setup s, double repeat) {
 }  // namespace
 
 int render(const std::vector<std::string>& argv) {
-  const args a(argv, {"light", "point-light", "view", "out", "exposure", "threads", "shape", "camera", "fov", "size",
-                      "supersampling", "repeat", "angular", "tone", "white"},
+  const args a(argv,
+               {"light", "point-light", "view", "out", "exposure", "threads", "shape", "camera", "fov", "size",
+                "supersampling", "repeat", "angular", "tone", "white"},
                {"progress"});
   if (a.positional().size() != 1)
-    btfx::fail(btfx::errc::invalid_argument, "usage: btfx render IN.btf --out IMG.png [--shape plane|sphere|cylinder] ...");
+    btfx::fail(btfx::errc::invalid_argument,
+               "usage: btfx render IN.btf --out IMG.png [--shape plane|sphere|cylinder] ...");
   scene_setup s;
   s.lights = parse_lights(a);
   s.view = args::parse_direction(a.get("view", "0,0"), "--view");
@@ -114,7 +122,8 @@ int render(const std::vector<std::string>& argv) {
   s.camera = a.get("camera", "ortho");
   s.fov = a.real("fov", 30);
   const double repeat = a.real("repeat", s.shape == "plane" ? 1 : 3);
-  if (!(repeat > 0) || repeat > 1e6) btfx::fail(btfx::errc::invalid_argument, "--repeat must be in (0, 1e6], got ", repeat);
+  if (!(repeat > 0) || repeat > 1e6)
+    btfx::fail(btfx::errc::invalid_argument, "--repeat must be in (0, 1e6], got ", repeat);
   btfx::tone_mapping_params tone;
   const std::string exposure = a.get("exposure", "1");
   if (exposure != "auto") tone.exposure = args::parse_real(exposure, "--exposure");
@@ -131,7 +140,8 @@ int render(const std::vector<std::string>& argv) {
   const bool dfmf = in.kind() == btfx::btf_kind::dfmf;
   const index_t tex_w = in.width(), tex_h = in.height();
   // Size: a plane seen from above gets one pixel per texel by default, the curved shapes 384².
-  const std::string size = a.get("size", s.shape == "plane" ? std::to_string(tex_w) + "x" + std::to_string(tex_h) : "384");
+  const std::string size =
+      a.get("size", s.shape == "plane" ? std::to_string(tex_w) + "x" + std::to_string(tex_h) : "384");
   const auto wh = split(size, 'x');
   if (wh.size() > 2) btfx::fail(btfx::errc::invalid_argument, "--size must be N or WxH, got '", size, "'");
   s.params.width = index_t(args::parse_integer(wh[0], "--size", 1, 16384));
@@ -143,16 +153,15 @@ int render(const std::vector<std::string>& argv) {
       std::printf("render: %lld of %lld rows\n", (long long)done, (long long)rows);
       std::fflush(stdout);
     };
-  const btfx::image<float> img =
-      dfmf ? (angular == "knn" ? render_with<btfx::knn_directions<3>>(in.dfmf(), s, repeat)
-                               : render_with<btfx::nearest_direction>(in.dfmf(), s, repeat))
-           : (angular == "knn" ? render_with<btfx::knn_directions<3>>(in.fmf(), s, repeat)
-                               : render_with<btfx::nearest_direction>(in.fmf(), s, repeat));
+  const btfx::image<float> img = dfmf ? (angular == "knn" ? render_with<btfx::knn_directions<3>>(in.dfmf(), s, repeat)
+                                                          : render_with<btfx::nearest_direction>(in.dfmf(), s, repeat))
+                                      : (angular == "knn" ? render_with<btfx::knn_directions<3>>(in.fmf(), s, repeat)
+                                                          : render_with<btfx::nearest_direction>(in.fmf(), s, repeat));
   if (exposure == "auto") tone.exposure = btfx::auto_exposure(img);
   write_rendering(img, out, tone);
   std::printf("rendered %s as a %s (%s camera, %zu light(s), %s directions, exposure %g) %lldx%lld -> %s\n",
-              a.positional()[0].c_str(), s.shape.c_str(), s.camera.c_str(), s.lights.size(), angular.c_str(), tone.exposure,
-              (long long)img.width(), (long long)img.height(), out.c_str());
+              a.positional()[0].c_str(), s.shape.c_str(), s.camera.c_str(), s.lights.size(), angular.c_str(),
+              tone.exposure, (long long)img.width(), (long long)img.height(), out.c_str());
   return 0;
 }
 

@@ -80,26 +80,31 @@ int scan_set(const std::vector<std::string>& argv) {
   cli_scan_device dev{d};
   const auto set = btfx::four_orientation_scan(dev, r, [&](double deg) { place_sample(d, deg); });
   make_folder(dir);
-  std::string json = "{\n  \"device\": " + btfx::json_writer::quoted(d.name) + ",\n  \"request\": {\"dpi\": " +
-                     std::to_string(r.dpi) + ", \"depth\": " + std::to_string(r.depth) + ", \"area_mm\": [" +
-                     std::to_string(r.x_mm) + ", " + std::to_string(r.y_mm) + ", " + std::to_string(r.width_mm) +
-                     ", " + std::to_string(r.height_mm) + "]},\n  \"scans\": [";
+  std::string json = "{\n  \"device\": " + btfx::json_writer::quoted(d.name) +
+                     ",\n  \"request\": {\"dpi\": " + std::to_string(r.dpi) +
+                     ", \"depth\": " + std::to_string(r.depth) + ", \"area_mm\": [" + std::to_string(r.x_mm) + ", " +
+                     std::to_string(r.y_mm) + ", " + std::to_string(r.width_mm) + ", " + std::to_string(r.height_mm) +
+                     "]},\n  \"scans\": [";
   for (size_t o = 0; o < 4; ++o) {
     char name[32];
     std::snprintf(name, sizeof name, "scan_%03d.png", int(btfx::scan_orientations_deg[o]));
     btfx::write_image(set.images[o], dir + "/" + name);
-    json += std::string(o ? "," : "") + "\n    {\"orientation_deg\": " + std::to_string(int(btfx::scan_orientations_deg[o])) +
+    json += std::string(o ? "," : "") +
+            "\n    {\"orientation_deg\": " + std::to_string(int(btfx::scan_orientations_deg[o])) +
             ", \"file\": " + btfx::json_writer::quoted(name) + ", \"options\": " + set.record.options[o] + "}";
   }
   json += "\n  ]\n}\n";
   write_text(dir + "/scan_set.json", json);
-  std::printf("scanned %s four times at %.0f dpi: %lldx%lld, wrote %s/{scan_000,scan_090,scan_180,scan_270}.png and scan_set.json\n",
-              d.name.c_str(), r.dpi, (long long)set.images[0].width(), (long long)set.images[0].height(), dir.c_str());
+  std::printf(
+      "scanned %s four times at %.0f dpi: %lldx%lld, wrote %s/{scan_000,scan_090,scan_180,scan_270}.png and "
+      "scan_set.json\n",
+      d.name.c_str(), r.dpi, (long long)set.images[0].width(), (long long)set.images[0].height(), dir.c_str());
   return 0;
 }
 
 const command_registrar scan_registrar{
-    {"scan", "--device NAME [--orientation 0|90|180|270] [--dpi N] [--depth 8|16] [--area X,Y,W,H] --out FILE.png", &scan}};
+    {"scan", "--device NAME [--orientation 0|90|180|270] [--dpi N] [--depth 8|16] [--area X,Y,W,H] --out FILE.png",
+     &scan}};
 const command_registrar scan_set_registrar{
     {"scan-set", "--device NAME [--dpi N] [--depth 8|16] [--area X,Y,W,H] --out DIR", &scan_set}};
 

@@ -31,7 +31,11 @@ opened_device open_sim(const std::string& device) {
         btfx::json_writer j;
         j.begin_object()
             .value("material", scene_type::name())
-            .value("effects", std::string(ideal ? "none (ideal)" : "misplacement, illumination_falloff, defocus, sensor_noise, colour_response, quantisation"))
+            .value(
+                "effects",
+                std::string(
+                    ideal ? "none (ideal)"
+                          : "misplacement, illumination_falloff, defocus, sensor_noise, colour_response, quantisation"))
             .value("rendering_effects", btfx::sim::scene_effects_t<scene_type>::names())
             .value("size_texels", (long long)p.size)
             .value("texel_dpi", p.texel_dpi)

@@ -9,7 +9,9 @@
 
 namespace cli {
 
-const std::vector<std::string> simulate_options{"material", "size", "sample-size", "k", "sampling", "seed", "threads", "effects", "supersampling", "photo", "photo-scale", "relief", "out"};
+const std::vector<std::string> simulate_options{
+    "material", "size",          "sample-size", "k",           "sampling", "seed", "threads",
+    "effects",  "supersampling", "photo",       "photo-scale", "relief",   "out"};
 
 simulation simulate_into(const args& a, const std::string& dir) {
   btfx::sim::ground_truth_params p;
@@ -71,13 +73,18 @@ int simulate(const std::vector<std::string>& argv) {
               s.material.c_str(), (long long)t.reference.width(), (long long)t.reference.height(),
               (long long)t.sample.width(), (long long)t.sample.height(), (long long)t.reference.components(),
               t.reference.sampling().name.c_str(), (long long)t.reference.sampling().light_count());
-  std::printf("scans at theta_i = %.1f deg under the topmost view; wrote %s/{reference.btf,sample.btf,scan_*.png,scan_*.pfm}\n",
-              btfx::rad_to_deg(t.topview.light_theta), dir.c_str());
+  std::printf(
+      "scans at theta_i = %.1f deg under the topmost view; wrote %s/{reference.btf,sample.btf,scan_*.png,scan_*.pfm}\n",
+      btfx::rad_to_deg(t.topview.light_theta), dir.c_str());
   return 0;
 }
 
 namespace {
-const command_registrar simulate_registrar{{"simulate", "--material NAME|photo --photo FILE [--photo-scale S] [--relief R] [--size N] [--sample-size M] [--k K] [--sampling coarse|dome1|ubo2003] [--effects scene|local|all] [--supersampling S] [--seed S] --out DIR | --list", &simulate}};
+const command_registrar simulate_registrar{
+    {"simulate",
+     "--material NAME|photo --photo FILE [--photo-scale S] [--relief R] [--size N] [--sample-size M] [--k K] "
+     "[--sampling coarse|dome1|ubo2003] [--effects scene|local|all] [--supersampling S] [--seed S] --out DIR | --list",
+     &simulate}};
 }  // namespace
 
 }  // namespace cli

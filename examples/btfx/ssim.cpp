@@ -13,7 +13,8 @@ btfx::image<float> ssim_luma(const btfx::image<float>& img) {
   btfx::image<float> y(img.width(), img.height(), 1);
   for (index_t t = 0; t < img.texels(); ++t) {
     const auto& p = img.planes();
-    y.planes()(t, 0) = img.channels() < 3 ? 255 * p(t, 0) : 255 * (0.2126f * p(t, 0) + 0.7152f * p(t, 1) + 0.0722f * p(t, 2));
+    y.planes()(t, 0) =
+        img.channels() < 3 ? 255 * p(t, 0) : 255 * (0.2126f * p(t, 0) + 0.7152f * p(t, 1) + 0.0722f * p(t, 2));
   }
   return y;
 }
@@ -27,7 +28,7 @@ double ssim_mean_luma(const btfx::image<float>& y) {
 btfx::image<float> ssim_top_left(const btfx::image<float>& img, index_t w, index_t h, const std::string& name) {
   if (img.width() < w || img.height() < h)
     btfx::fail(btfx::errc::invalid_argument, "--crop: '", name, "' is ", img.width(), "x", img.height(),
-                       ", smaller than the other image's ", w, "x", h);
+               ", smaller than the other image's ", w, "x", h);
   btfx::image<float> out(w, h, img.channels());
   for (index_t y = 0; y < h; ++y)
     for (index_t x = 0; x < w; ++x)
@@ -43,7 +44,8 @@ int ssim(const std::vector<std::string>& argv) {
   const auto ib = btfx::read_image(a.positional()[1]);
   if (a.has("crop")) ia = ssim_top_left(ia, ib.width(), ib.height(), a.positional()[0]);
   const auto ya = ssim_luma(ia), yb = ssim_luma(ib);
-  std::printf("ssim: %.6f\nmean_luma_a: %.4f\nmean_luma_b: %.4f\n", btfx::ssim(ya, yb).mean, ssim_mean_luma(ya), ssim_mean_luma(yb));
+  std::printf("ssim: %.6f\nmean_luma_a: %.4f\nmean_luma_b: %.4f\n", btfx::ssim(ya, yb).mean, ssim_mean_luma(ya),
+              ssim_mean_luma(yb));
   return 0;
 }
 

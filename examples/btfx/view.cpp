@@ -27,9 +27,9 @@ std::string write_viewer(const std::string& dir, const viewer_input& in) {
     write_text(dir + "/" + file, btfx::viewer_data_script(d, key, btfs[i].second));
     scripts += "<script src=\"" + file + "\"></script>\n";
     char buf[256];
-    std::snprintf(buf, sizeof buf, "%s%s: %lld of %lld components, mip %d (%lldx%lld), %.1f MiB of textures", i ? "; " : "",
-                  key.c_str(), (long long)d.components, (long long)d.source_components, d.mip, (long long)d.width,
-                  (long long)d.height, d.texture_bytes() / (1 << 20));
+    std::snprintf(buf, sizeof buf, "%s%s: %lld of %lld components, mip %d (%lldx%lld), %.1f MiB of textures",
+                  i ? "; " : "", key.c_str(), (long long)d.components, (long long)d.source_components, d.mip,
+                  (long long)d.width, (long long)d.height, d.texture_bytes() / (1 << 20));
     summary += buf;
   }
   html.replace(at, viewer_data_marker.size(), scripts);
@@ -40,7 +40,8 @@ std::string write_viewer(const std::string& dir, const viewer_input& in) {
 int view(const std::vector<std::string>& argv) {
   const args a(argv, {"out", "components", "mip", "budget-mb", "threads"});
   if (a.positional().empty() || a.positional().size() > 2)
-    btfx::fail(btfx::errc::invalid_argument, "usage: btfx view A.btf [B.btf] --out DIR [--components K] [--mip L] [--budget-mb M]");
+    btfx::fail(btfx::errc::invalid_argument,
+               "usage: btfx view A.btf [B.btf] --out DIR [--components K] [--mip L] [--budget-mb M]");
   const std::string dir = a.required("out");
   viewer_input in;
   in.lod.max_components = index_t(a.integer("components", 0, 0, 4096));
@@ -62,7 +63,8 @@ int view(const std::vector<std::string>& argv) {
     }
   }
   const std::string summary = write_viewer(dir, in);
-  std::printf("viewer: %s\nwrote %s/index.html (open it in a browser with WebGL2; no network needed)\n", summary.c_str(), dir.c_str());
+  std::printf("viewer: %s\nwrote %s/index.html (open it in a browser with WebGL2; no network needed)\n",
+              summary.c_str(), dir.c_str());
   return 0;
 }
 

@@ -36,7 +36,8 @@ struct gradient_magnitude {
       for (btfx::index_t t = 0; t < w * h; ++t) {
         const btfx::index_t x = t % w, y = t / w, last = im.channels() - 1;  // gray images: R = G = B
         lightness(t) = btfx::cielab_lightness(im(x, y, 0), im(x, y, std::min<btfx::index_t>(1, last)),
-                                              im(x, y, std::min<btfx::index_t>(2, last))) / 100.0;
+                                              im(x, y, std::min<btfx::index_t>(2, last))) /
+                       100.0;
       }
       for (btfx::index_t y = 0; y < h; ++y)
         for (btfx::index_t x = 0; x < w; ++x) {

@@ -48,8 +48,8 @@ class copy_stand_camera {
     // into the glass frame (to_sample_frame at 180° − α is the inverse of to_sample_frame at α).
     const auto& s = material_->sampling();
     const size_t o = size_t(orientation_ / 90.0);
-    const btfx::image<float> in_sample_frame = btfx::texture_view(
-        *material_, s.lights[size_t(topview_.lights[o])], s.views[size_t(topview_.view)]);
+    const btfx::image<float> in_sample_frame =
+        btfx::texture_view(*material_, s.lights[size_t(topview_.lights[o])], s.views[size_t(topview_.view)]);
     return btfx::to_sample_frame(in_sample_frame, 180.0 - orientation_);
   }
 

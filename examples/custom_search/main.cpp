@@ -33,7 +33,8 @@ class l1_brute_force {
 
   void query(const btfx::constraint_matrix& q, const btfx::search_params& p, btfx::match_result& out) const {
     if (data_ == nullptr || q.cols() != data_->cols())
-      throw btfx::error(btfx::errc::invalid_argument, "l1_brute_force: build() first, with vectors of the queries' length");
+      throw btfx::error(btfx::errc::invalid_argument,
+                        "l1_brute_force: build() first, with vectors of the queries' length");
     out.index.assign(size_t(q.rows()), 0);
     out.distance.assign(size_t(q.rows()), 0.0);
     // Queries are independent: split them over threads; each writes only its own entries.

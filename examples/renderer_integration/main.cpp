@@ -43,7 +43,7 @@ int main(int argc, char** argv) try {
     for (long px = 0; px < size; ++px) {
       // Orthographic ray through the pixel centre onto the unit sphere (world y up, x right).
       const double x = (double(px) + 0.5) / double(size) * 2.2 - 1.1, y = 1.1 - (double(py) + 0.5) / double(size) * 2.2;
-      if (x * x + y * y >= 1) continue;  // background stays black
+      if (x * x + y * y >= 1) continue;                             // background stays black
       const Eigen::Vector3d n(x, y, std::sqrt(1 - x * x - y * y));  // hit point = normal
 
       // Texture coordinates about the y axis: u = longitude, v = colatitude (v grows down, like image rows).
@@ -62,7 +62,8 @@ int main(int argc, char** argv) try {
       lit_sum += double(rgb.sum()) / 3;
     }
 
-  const bool background_black = picture(0, 0, 0) == 0 && picture(btfx::index_t(size - 1), btfx::index_t(size - 1), 1) == 0;
+  const bool background_black =
+      picture(0, 0, 0) == 0 && picture(btfx::index_t(size - 1), btfx::index_t(size - 1), 1) == 0;
   const double mean = lit > 0 ? lit_sum / double(lit) : 0;
   std::printf("shaded %ld of %ld pixels, mean lit value %.4f -> %s\n", lit, size * size, mean, argv[2]);
   if (lit < size * size / 4 || !(mean > 1e-3) || !background_black) {

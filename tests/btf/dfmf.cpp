@@ -15,9 +15,9 @@ namespace {
 btfx::angular_sampling four_dirs() {
   // Contains a topview ring: θ = 22° at φ = 0, 90, 180, 270° plus the top view.
   return btfx::angular_sampling::symmetric(
-      "five", {btfx::direction::from_degrees(0, 0), btfx::direction::from_degrees(22, 0),
-               btfx::direction::from_degrees(22, 90), btfx::direction::from_degrees(22, 180),
-               btfx::direction::from_degrees(22, 270)});
+      "five",
+      {btfx::direction::from_degrees(0, 0), btfx::direction::from_degrees(22, 0), btfx::direction::from_degrees(22, 90),
+       btfx::direction::from_degrees(22, 180), btfx::direction::from_degrees(22, 270)});
 }
 
 /// A random rank-k TSVD BTF with positive values (an offset component), from an exact SVD.
@@ -35,9 +35,7 @@ btfx::tsvd_btf<double> random_tsvd(index_t k, index_t w, index_t h, unsigned see
   return btfx::make_tsvd_btf<double>(btfx::exact_svd::compress(btfx::make_matrix_source(m), p), s, w, h, 3);
 }
 
-Eigen::MatrixXd dense(const btfx::tsvd_btf<double>& b) {
-  return b.eigen_abrdfs() * b.eigen_textures().transpose();
-}
+Eigen::MatrixXd dense(const btfx::tsvd_btf<double>& b) { return b.eigen_abrdfs() * b.eigen_textures().transpose(); }
 Eigen::MatrixXd dense_decoded(const btfx::dfmf_btf<double>& d) {
   const btfx::dfmf_column_source<double> src(d);
   Eigen::MatrixXd m(src.rows(), src.cols());
@@ -105,7 +103,8 @@ TEST_CASE("TSVD → DFMF (RGB) is exact and its truncation is Eckart–Young per
   for (index_t c = 0; c < 3; ++c) {
     const auto& p = d.channel(c);
     // Orthonormal U_c, and SxV columns of norm σ.
-    CHECK((p.eigen_abrdfs().transpose() * p.eigen_abrdfs() - Eigen::MatrixXd::Identity(p.components(), p.components())).norm() < 1e-12);
+    CHECK((p.eigen_abrdfs().transpose() * p.eigen_abrdfs() - Eigen::MatrixXd::Identity(p.components(), p.components()))
+              .norm() < 1e-12);
     for (index_t i = 0; i < p.components(); ++i) CHECK(p.eigen_textures().col(i).norm() == Approx(p.sigma()(i)));
   }
   btfx::dfmf_conversion_params cp;

@@ -19,7 +19,8 @@ using btfx::index_t;
 namespace {
 btfx::tsvd_btf<float> leather_btf() {
   const auto map = btfx::sim::surface_map::of(btfx::sim::leather{}, 0, 0, 4, 3);
-  const btfx::sim::dome_simulator<btfx::sim::shading<btfx::sim::lambert, btfx::sim::ggx_specular>> dome(map, btfx::angular_sampling::coarse());
+  const btfx::sim::dome_simulator<btfx::sim::shading<btfx::sim::lambert, btfx::sim::ggx_specular>> dome(
+      map, btfx::angular_sampling::coarse());
   btfx::compression_params p;
   p.components = 6;
   return btfx::make_tsvd_btf<float>(btfx::exact_svd::compress(dome, p), dome.sampling(), 4, 3);
@@ -80,7 +81,8 @@ TEST_CASE("dfmf_evaluator: model 11 interpolates decoded values, not log-domain 
   const auto d = as_dfmf(leather_btf(), btfx::colour_model::ylog_u_over_y, true);
   const btfx::dfmf_evaluator<float, btfx::nearest_direction, btfx::bilinear_texels> ev(d);
   const Eigen::Vector3d wi = d.sampling().lights[5].vector(), wo = d.sampling().views[2].vector();
-  const auto a = ev.eval((0.5) / 4, 0.5 / 3, wi, wo), b = ev.eval(1.5 / 4, 0.5 / 3, wi, wo), mid = ev.eval(1.0 / 4, 0.5 / 3, wi, wo);
+  const auto a = ev.eval((0.5) / 4, 0.5 / 3, wi, wo), b = ev.eval(1.5 / 4, 0.5 / 3, wi, wo),
+             mid = ev.eval(1.0 / 4, 0.5 / 3, wi, wo);
   CHECK(((a + b) / 2 - mid).abs().maxCoeff() < 1e-5f * std::max(1.f, mid.abs().maxCoeff()));
 }
 

@@ -14,7 +14,8 @@ using btfx::index_t;
 namespace {
 btfx::tsvd_btf<float> small_btf() {
   const auto map = btfx::sim::surface_map::of(btfx::sim::leather{}, 0, 0, 6, 5);
-  const btfx::sim::dome_simulator<btfx::sim::shading<btfx::sim::lambert, btfx::sim::ggx_specular>> dome(map, btfx::angular_sampling::coarse());
+  const btfx::sim::dome_simulator<btfx::sim::shading<btfx::sim::lambert, btfx::sim::ggx_specular>> dome(
+      map, btfx::angular_sampling::coarse());
   btfx::compression_params p;
   p.components = 6;
   return btfx::make_tsvd_btf<float>(btfx::exact_svd::compress(dome, p), dome.sampling(), 6, 5);
@@ -108,7 +109,8 @@ btfx::angular_sampling custom_sampling() {
   return btfx::angular_sampling::symmetric("custom40", d);
 }
 std::vector<btfx::angular_sampling> samplings() {
-  return {btfx::angular_sampling::dome1(), btfx::angular_sampling::ubo2003(), btfx::angular_sampling::coarse(), custom_sampling()};
+  return {btfx::angular_sampling::dome1(), btfx::angular_sampling::ubo2003(), btfx::angular_sampling::coarse(),
+          custom_sampling()};
 }
 Eigen::Vector2d parabolic(const Eigen::Vector3d& w) { return {w.x() / (1 + w.z()), w.y() / (1 + w.z())}; }
 double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
@@ -116,7 +118,8 @@ double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::V
 }
 /// Convex hull (Andrew's monotone chain), counter-clockwise: an independent reference for the mesh.
 std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> p) {
-  std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  std::sort(p.begin(), p.end(),
+            [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
   std::vector<Eigen::Vector2d> h(2 * p.size());
   size_t k = 0;
   for (size_t i = 0; i < p.size(); ++i) {
@@ -160,7 +163,8 @@ TEST_CASE("the direction lookup grid finds the same nearest directions as a full
       if (r.idx[0] != all[0].second && all[1].first - all[0].first > 1e-5) ++mismatches;
       const auto k = knn.weigh(w);
       for (int a = 0; a < k.used; ++a)
-        if ((w - smp.lights[size_t(k.idx[size_t(a)])].vector()).norm() > all[size_t(k.used - 1)].first + 1e-5) ++mismatches;
+        if ((w - smp.lights[size_t(k.idx[size_t(a)])].vector()).norm() > all[size_t(k.used - 1)].first + 1e-5)
+          ++mismatches;
     }
     INFO(smp.name);
     CHECK(mismatches == 0);
@@ -182,22 +186,27 @@ TEST_CASE("barycentric: the mesh is a Delaunay triangulation covering the hull",
       area += 0.5 * cross2(a, b, c);
       // circumcentre; no point strictly inside the circumcircle (co-circular rings sit on it)
       const double dd = 2 * (a.x() * (b.y() - c.y()) + b.x() * (c.y() - a.y()) + c.x() * (a.y() - b.y()));
-      const Eigen::Vector2d o((a.squaredNorm() * (b.y() - c.y()) + b.squaredNorm() * (c.y() - a.y()) + c.squaredNorm() * (a.y() - b.y())) / dd,
-                              (a.squaredNorm() * (c.x() - b.x()) + b.squaredNorm() * (a.x() - c.x()) + c.squaredNorm() * (b.x() - a.x())) / dd);
+      const Eigen::Vector2d o(
+          (a.squaredNorm() * (b.y() - c.y()) + b.squaredNorm() * (c.y() - a.y()) + c.squaredNorm() * (a.y() - b.y())) /
+              dd,
+          (a.squaredNorm() * (c.x() - b.x()) + b.squaredNorm() * (a.x() - c.x()) + c.squaredNorm() * (b.x() - a.x())) /
+              dd);
       const double r = (a - o).norm();
       for (const auto& p : pts)
         if ((p - o).norm() < r * (1 - 1e-7)) ++not_delaunay;
     }
     const auto hull = convex_hull(pts);
     double hull_area = 0;
-    for (size_t i = 0; i < hull.size(); ++i) hull_area += 0.5 * cross2(Eigen::Vector2d(0, 0), hull[i], hull[(i + 1) % hull.size()]);
+    for (size_t i = 0; i < hull.size(); ++i)
+      hull_area += 0.5 * cross2(Eigen::Vector2d(0, 0), hull[i], hull[(i + 1) % hull.size()]);
     CHECK(not_delaunay == 0);
     CHECK(area == Approx(hull_area).epsilon(1e-9));
     CHECK(mesh.hull_edges().size() == hull.size());
   }
 }
 
-TEST_CASE("barycentric weights: non-negative, sum to 1, reproduce the point, clamp to the hull", "[btf][eval][barycentric]") {
+TEST_CASE("barycentric weights: non-negative, sum to 1, reproduce the point, clamp to the hull",
+          "[btf][eval][barycentric]") {
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> u01(0, 1);
   for (const auto& smp : samplings()) {
@@ -223,7 +232,7 @@ TEST_CASE("barycentric weights: non-negative, sum to 1, reproduce the point, cla
       const Eigen::Vector2d q = parabolic(w);
       bool inside = true;
       for (size_t e = 0; e < hull.size(); ++e) inside = inside && cross2(hull[e], hull[(e + 1) % hull.size()], q) >= 0;
-      if (inside) worst_point = std::max(worst_point, (at - q).norm());                              // barycentric
+      if (inside) worst_point = std::max(worst_point, (at - q).norm());                     // barycentric
       else worst_clamp = std::max(worst_clamp, (at - nearest_on_polygon(hull, q)).norm());  // nearest hull point
     }
     CHECK(lowest >= 0.f);
@@ -262,7 +271,9 @@ TEST_CASE("barycentric interpolation is continuous, also across the hull boundar
     return worst;
   };
   auto azimuth = [](int i) { return btfx::direction::from_degrees(35, 0.05 * i).vector(); };
-  auto elevation = [](int i) { return btfx::direction::from_degrees(-89.9 + 0.025 * i, 10).vector(); };  // through the pole, past 67.5°
+  auto elevation = [](int i) {
+    return btfx::direction::from_degrees(-89.9 + 0.025 * i, 10).vector();
+  };  // through the pole, past 67.5°
   const float az = largest_step(ev, azimuth), el = largest_step(ev, elevation);
   const float az_nn = largest_step(nn, azimuth), el_nn = largest_step(nn, elevation);
   INFO("azimuth sweep " << az << " vs nearest " << az_nn << "; elevation sweep " << el << " vs nearest " << el_nn);
@@ -286,14 +297,15 @@ TEST_CASE("half storage evaluates like its float copy", "[btf][eval][half]") {
   const btfx::btf_evaluator<float, btfx::barycentric_directions, btfx::bilinear_texels> orig(btf);
   float worst = 0, rounding = 0;
   for (int i = 0; i < 200; ++i) {
-    const Eigen::Vector3d wi = btfx::direction::from_degrees(0.3 * i, 7.0 * i).vector(), wo = btfx::direction::from_degrees(60 - 0.25 * i, -3.0 * i).vector();
+    const Eigen::Vector3d wi = btfx::direction::from_degrees(0.3 * i, 7.0 * i).vector(),
+                          wo = btfx::direction::from_degrees(60 - 0.25 * i, -3.0 * i).vector();
     const double u = 0.013 * i, v = 0.7 - 0.011 * i;
     worst = std::max(worst, (eh.eval(u, v, wi, wo) - ef.eval(u, v, wi, wo)).abs().maxCoeff());
     rounding = std::max(rounding, (eh.eval(u, v, wi, wo) - orig.eval(u, v, wi, wo)).abs().maxCoeff());
   }
   CHECK(worst < 1e-5f);
-  CHECK(rounding > 0.f);     // f16 did round …
-  CHECK(rounding < 7e-3f);   // … by about 2^-11 of each of the 7 products
+  CHECK(rounding > 0.f);    // f16 did round …
+  CHECK(rounding < 7e-3f);  // … by about 2^-11 of each of the 7 products
   CHECK(sizeof(btfx::half) == 2);
   // The half evaluator keeps its own widened U: a copy that outlives the original still evaluates it, and
   // hoisted directions (pointing into that U) give the per-sample result bit for bit.
@@ -302,7 +314,8 @@ TEST_CASE("half storage evaluates like its float copy", "[btf][eval][half]") {
   const half_nearest copy = *original;
   original.reset();
   const btfx::btf_evaluator<float, btfx::nearest_direction, btfx::nearest_texel> nf(back);
-  const Eigen::Vector3d wi = btfx::direction::from_degrees(35, 80).vector(), wo = btfx::direction::from_degrees(10, 190).vector();
+  const Eigen::Vector3d wi = btfx::direction::from_degrees(35, 80).vector(),
+                        wo = btfx::direction::from_degrees(10, 190).vector();
   const auto d = copy.directions(wi, wo);
   for (int i = 0; i < 20; ++i) {
     const double u = 0.05 * i, v = 0.9 - 0.04 * i;
@@ -311,7 +324,8 @@ TEST_CASE("half storage evaluates like its float copy", "[btf][eval][half]") {
   }
 }
 
-TEST_CASE("grazing light: a Lambertian BTF stays albedo · cos θ_i beyond the lowest ring, continuously", "[btf][eval][grazing]") {
+TEST_CASE("grazing light: a Lambertian BTF stays albedo · cos θ_i beyond the lowest ring, continuously",
+          "[btf][eval][grazing]") {
   // A flat Lambertian sample on the coarse sampling (lowest ring 67.5°): every measured value is a · cos θ_l.
   struct flat {
     btfx::sim::surface_point at(double, double) const {
@@ -334,7 +348,8 @@ TEST_CASE("grazing light: a Lambertian BTF stays albedo · cos θ_i beyond the l
     const double expect = 0.6 * std::cos(theta * btfx::pi / 180);
     INFO("θ_i = " << theta);
     CHECK(bary.eval(0.5, 0.5, btfx::direction::from_degrees(theta, 0).vector(), wo)(0) == Approx(expect).epsilon(1e-4));
-    CHECK(nearest.eval(0.5, 0.5, btfx::direction::from_degrees(theta, 45).vector(), wo)(0) == Approx(expect).epsilon(1e-4));
+    CHECK(nearest.eval(0.5, 0.5, btfx::direction::from_degrees(theta, 45).vector(), wo)(0) ==
+          Approx(expect).epsilon(1e-4));
   }
   // A sweep across the lowest ring and on to the horizon, between two ring lights (φ = 20°): steps as small
   // as the cosine's own (0.6 · sin θ · Δθ ≤ 1.1e-4 per 0.01°), no jump where the clamp begins.

@@ -18,7 +18,9 @@ Eigen::MatrixXd rank_r(index_t rows, index_t cols, index_t r, unsigned seed) {
   return Eigen::MatrixXd::Random(rows, r) * Eigen::MatrixXd::Random(r, cols);
 }
 Eigen::MatrixXd reconstruction(const btfx::svd_factors& f) { return f.u * f.sigma.asDiagonal() * f.v.transpose(); }
-double reconstruction_error(const Eigen::MatrixXd& s, const btfx::svd_factors& f) { return (s - reconstruction(f)).norm(); }
+double reconstruction_error(const Eigen::MatrixXd& s, const btfx::svd_factors& f) {
+  return (s - reconstruction(f)).norm();
+}
 /// Compresses in memory (the zero-copy view) and streamed in blocks of 7 columns; both must agree.
 template <class Policy>
 btfx::svd_factors compress(const Eigen::MatrixXd& s, index_t k) {
@@ -75,7 +77,8 @@ TEST_CASE("randomized_svd refuses NaN or Inf in the measurement matrix, naming t
   }
 }
 
-TEMPLATE_TEST_CASE("k larger than the matrix is clamped to min(rows, cols)", "[btf][hard]", btfx::exact_svd, btfx::randomized_svd) {
+TEMPLATE_TEST_CASE("k larger than the matrix is clamped to min(rows, cols)", "[btf][hard]", btfx::exact_svd,
+                   btfx::randomized_svd) {
   const Eigen::MatrixXd s = rank_r(6, 9, 6, 2);
   const auto f = compress<TestType>(s, 50);
   CHECK(f.u.cols() == 6);
@@ -83,7 +86,8 @@ TEMPLATE_TEST_CASE("k larger than the matrix is clamped to min(rows, cols)", "[b
   CHECK(reconstruction_error(s, f) < 1e-10 * s.norm());
 }
 
-TEMPLATE_TEST_CASE("an all-zero matrix gives σ = 0 and finite factors", "[btf][hard]", btfx::exact_svd, btfx::randomized_svd) {
+TEMPLATE_TEST_CASE("an all-zero matrix gives σ = 0 and finite factors", "[btf][hard]", btfx::exact_svd,
+                   btfx::randomized_svd) {
   const Eigen::MatrixXd s = Eigen::MatrixXd::Zero(12, 10);
   const auto f = compress<TestType>(s, 3);
   CHECK(f.sigma.isZero(0));
@@ -91,7 +95,8 @@ TEMPLATE_TEST_CASE("an all-zero matrix gives σ = 0 and finite factors", "[btf][
   CHECK(f.v.allFinite());
 }
 
-TEMPLATE_TEST_CASE("a 1-texel BTF compresses, reconstructs and evaluates", "[btf][hard]", btfx::exact_svd, btfx::randomized_svd) {
+TEMPLATE_TEST_CASE("a 1-texel BTF compresses, reconstructs and evaluates", "[btf][hard]", btfx::exact_svd,
+                   btfx::randomized_svd) {
   const auto smp = btfx::angular_sampling::coarse();
   const Eigen::MatrixXd s = rank_r(3 * smp.light_count() * smp.view_count(), 1, 1, 3).cwiseAbs();
   const auto f = compress<TestType>(s, 4);
@@ -122,7 +127,8 @@ TEMPLATE_TEST_CASE("a 1-direction BTF: every query gives the one measured direct
   }
 }
 
-TEST_CASE("two or three collinear directions: barycentric clamps to the line through them", "[btf][hard][barycentric]") {
+TEST_CASE("two or three collinear directions: barycentric clamps to the line through them",
+          "[btf][hard][barycentric]") {
   // θ = 20°, 40°, 60° at φ = 0: collinear in parabolic coordinates, no triangle.
   const std::vector<btfx::direction> d{btfx::direction::from_degrees(20, 0), btfx::direction::from_degrees(40, 0),
                                        btfx::direction::from_degrees(60, 0)};

@@ -17,8 +17,11 @@ btfx::tsvd_btf<float> random_btf(index_t w, index_t h, index_t k, unsigned seed)
   M u = M::Random(3 * smp.light_count() * smp.view_count(), k), vs = M::Random(w * h, k);
   return btfx::tsvd_btf<float>(u, btfx::tsvd_btf<float>::vector::Ones(k), vs, smp, w, h);
 }
-float gap(const Eigen::Array3f& a, const Eigen::Array3f& b) { return (a - b).abs().maxCoeff() / std::max(1e-3f, b.abs().maxCoeff()); }
-const Eigen::Vector3d mip_wi = btfx::direction::from_degrees(35, 70).vector(), mip_wo = btfx::direction::from_degrees(20, 250).vector();
+float gap(const Eigen::Array3f& a, const Eigen::Array3f& b) {
+  return (a - b).abs().maxCoeff() / std::max(1e-3f, b.abs().maxCoeff());
+}
+const Eigen::Vector3d mip_wi = btfx::direction::from_degrees(35, 70).vector(),
+                      mip_wo = btfx::direction::from_degrees(20, 250).vector();
 }  // namespace
 
 TEST_CASE("mip pyramid: a level-L texel evaluates to the mean of the finer texels' evaluations", "[btf][mip]") {
@@ -36,16 +39,19 @@ TEST_CASE("mip pyramid: a level-L texel evaluates to the mean of the finer texel
           int n = 0;  // the level-0 texels under (x, y): the edge ones of odd sizes cover fewer
           for (index_t yy = y * s; yy < std::min((y + 1) * s, h); ++yy)
             for (index_t xx = x * s; xx < std::min((x + 1) * s, w); ++xx, ++n)
-              mean += texel.eval((double(xx) + 0.5) / double(w), (double(yy) + 0.5) / double(h), mip_wi, mip_wo).cast<double>();
+              mean += texel.eval((double(xx) + 0.5) / double(w), (double(yy) + 0.5) / double(h), mip_wi, mip_wo)
+                          .cast<double>();
           if (w % 2 == 0)  // odd sizes: a coarse texel is the mean of means, equal only for the power-of-two case
-            worst = std::max(worst, gap(pyr.eval_level(level, (double(x) + 0.5) / double(lw), (double(y) + 0.5) / double(lh), mip_wi, mip_wo),
+            worst = std::max(worst, gap(pyr.eval_level(level, (double(x) + 0.5) / double(lw),
+                                                       (double(y) + 0.5) / double(lh), mip_wi, mip_wo),
                                         (mean / n).cast<float>()));
         }
     }
     INFO(w << "×" << h);
     CHECK(worst < 1e-5f);
     // The top level is the texture mean, `eval_mean` (exact for 8 × 8).
-    if (w == 8) CHECK(gap(pyr.eval_level(pyr.levels() - 1, 0.3, 0.9, mip_wi, mip_wo), ev.eval_mean(mip_wi, mip_wo)) < 1e-5f);
+    if (w == 8)
+      CHECK(gap(pyr.eval_level(pyr.levels() - 1, 0.3, 0.9, mip_wi, mip_wo), ev.eval_mean(mip_wi, mip_wo)) < 1e-5f);
     CHECK(pyr.width(pyr.levels() - 1) == 1);
     CHECK(pyr.height(pyr.levels() - 1) == 1);
   }
@@ -70,7 +76,8 @@ TEST_CASE("mip pyramid: footprints 0, NaN and Inf; anisotropic probes; wrap vs c
       // 8 texels along x, 1 along y: isotropic = level 3; anisotropic = 8 bilinear probes one texel apart
       const btfx::footprint f{u, v, 8.0 / 16, 0, 0, 1.0 / 16};
       Eigen::Array3d probes(0, 0, 0);
-      for (int i = 0; i < 8; ++i) probes += ev.eval(u + ((i + 0.5) / 8 - 0.5) * 0.5, v, mip_wi, mip_wo).cast<double>() / 8;
+      for (int i = 0; i < 8; ++i)
+        probes += ev.eval(u + ((i + 0.5) / 8 - 0.5) * 0.5, v, mip_wi, mip_wo).cast<double>() / 8;
       CHECK(gap(wrap.eval(f, mip_wi, mip_wo), probes.cast<float>()) < 1e-5f);
       CHECK(gap(isotropic.eval(f, mip_wi, mip_wo), wrap.eval_level(3, u, v, mip_wi, mip_wo)) < 1e-5f);
     }

@@ -141,9 +141,9 @@ void check_chi2(const Sampler& sampler, const char* what, int tests) {
   unsigned seed = 1;
   for (const Eigen::Vector3d& wo : test_views()) {
     double stat = 0;
-    const double p = chi2_p_value([&](double a, double b) { return sampler.sample(0.3, 0.6, wo, a, b).wi; },
-                                  [&](const Eigen::Vector3d& wi) { return sampler.pdf(0.3, 0.6, wi, wo); }, 400000,
-                                  seed++, &stat);
+    const double p =
+        chi2_p_value([&](double a, double b) { return sampler.sample(0.3, 0.6, wo, a, b).wi; },
+                     [&](const Eigen::Vector3d& wi) { return sampler.pdf(0.3, 0.6, wi, wo); }, 400000, seed++, &stat);
     INFO(what << ", view " << wo.transpose() << ": χ² = " << stat << ", p = " << p);
     CHECK(p > sidak(tests));
   }
@@ -160,7 +160,8 @@ TEST_CASE("equal-area map: square ↔ hemisphere round trip, constant Jacobian 2
       REQUIRE(std::abs(w.norm() - 1) < 1e-12);
       REQUIRE(w.z() >= 0);
       worst = std::max(worst, (btfx::detail::hemisphere_to_square(w) - Eigen::Vector2d(s, t)).norm());
-      const Eigen::Vector3d ds = btfx::detail::square_to_hemisphere(s + h, t) - w, dt = btfx::detail::square_to_hemisphere(s, t + h) - w;
+      const Eigen::Vector3d ds = btfx::detail::square_to_hemisphere(s + h, t) - w,
+                            dt = btfx::detail::square_to_hemisphere(s, t + h) - w;
       worst_jacobian = std::max(worst_jacobian, std::abs(ds.cross(dt).norm() / (h * h) / (2 * btfx::pi) - 1));
     }
   CHECK(worst < 1e-12);
@@ -207,9 +208,9 @@ TEST_CASE("χ²: the test rejects a sampler whose pdf is off by a little", "[btf
   const btfx::btf_sampler<decltype(ev)> s(ev);
   const Eigen::Vector3d wo = btfx::direction::from_degrees(40, 30).vector();
   // the true pdf tilted by ±5 % towards +x (still normalised: the tilt integrates to 0)
-  const double p = chi2_p_value([&](double a, double b) { return s.sample(0.3, 0.6, wo, a, b).wi; },
-                                [&](const Eigen::Vector3d& wi) { return s.pdf(0.3, 0.6, wi, wo) * (1 + 0.05 * wi.x()); },
-                                400000, 9);
+  const double p =
+      chi2_p_value([&](double a, double b) { return s.sample(0.3, 0.6, wo, a, b).wi; },
+                   [&](const Eigen::Vector3d& wi) { return s.pdf(0.3, 0.6, wi, wo) * (1 + 0.05 * wi.x()); }, 400000, 9);
   CHECK(p < 1e-6);
 }
 
@@ -295,9 +296,9 @@ TEST_CASE("BTF sampling lowers pixel variance against cosine sampling on a gloss
     const auto [mc, sc] = stats(cs, var_cos);
     worst_mean_gap = std::max(worst_mean_gap, std::abs(mb - mc) / std::sqrt(sb * sb + sc * sc + 1e-30));
   }
-  WARN("glossy (F0 0.5, GGX α 0.15–0.25), Dome I, barycentric + bilinear, " << pixels << " pixels × " << spp
-       << " samples: mean pixel variance BTF " << var_btf << ", cosine " << var_cos << ", reduction "
-       << var_cos / var_btf << "×; largest mean gap " << worst_mean_gap << " σ");
+  WARN("glossy (F0 0.5, GGX α 0.15–0.25), Dome I, barycentric + bilinear, "
+       << pixels << " pixels × " << spp << " samples: mean pixel variance BTF " << var_btf << ", cosine " << var_cos
+       << ", reduction " << var_cos / var_btf << "×; largest mean gap " << worst_mean_gap << " σ");
   CHECK(var_btf < 0.5 * var_cos);
   CHECK(worst_mean_gap < 5);  // both estimate the same integral
 }

@@ -155,7 +155,8 @@ TEST_CASE("half storage: U and VΣ in f16, values within f16 rounding, half the 
       worst = std::max(worst, std::abs(h.value(r, t) - full.value(r, t)));
       // each factor rounds by ≤ 2^-11 relative
       bound = std::max(bound, 2.1 * std::ldexp(1.0, -11) *
-                                  (full.eigen_abrdfs().row(r).cwiseAbs().cast<double>().dot(full.eigen_textures().row(t).cwiseAbs().cast<double>())));
+                                  (full.eigen_abrdfs().row(r).cwiseAbs().cast<double>().dot(
+                                      full.eigen_textures().row(t).cwiseAbs().cast<double>())));
     }
   CHECK(worst > 0);
   CHECK(worst <= bound);
@@ -183,7 +184,7 @@ TEST_CASE("crop keeps the region's eigen-texture rows, U and Σ", "[btf][tsvd][c
     }
   CHECK(c.metadata().height_map_width == 4);
   CHECK(btf.crop(0, 0, 7, 5).eigen_textures() == btf.eigen_textures());
-  CHECK_THROWS_AS(btf.crop(4, 0, 4, 5), btfx::error);   // 4 + 4 > 7
+  CHECK_THROWS_AS(btf.crop(4, 0, 4, 5), btfx::error);  // 4 + 4 > 7
   CHECK_THROWS_AS(btf.crop(0, -1, 2, 2), btfx::error);
   CHECK_THROWS_AS(btf.crop(0, 0, 0, 2), btfx::error);
   CHECK_THROWS_WITH(btf.crop(0, 3, 2, 3), Catch::Contains("7×5"));

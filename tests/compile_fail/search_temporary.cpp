@@ -6,8 +6,8 @@
 int main() {
   btfx::constraint_matrix data = btfx::constraint_matrix::Random(16, 3);
   btfx::kd_search kd;
-  kd.build(data);                        // fine: data outlives kd
+  kd.build(data);  // fine: data outlives kd
   btfx::pca_reduced<> reduced;
-  reduced.build(data * 2.f);             // an expression: converted to a temporary matrix, refused
+  reduced.build(data * 2.f);                     // an expression: converted to a temporary matrix, refused
   reduced.build(btfx::constraint_matrix(data));  // a temporary, refused
 }

@@ -10,9 +10,7 @@
 namespace fs = std::filesystem;
 
 namespace {
-void write_file(const std::string& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
+void write_file(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 }  // namespace
 
 TEST_CASE("same_file: one file by device and inode, through symbolic and hard links", "[core][atomic_file]") {

@@ -18,7 +18,8 @@ btfx::image<float> random_image(index_t w, index_t h, std::uint64_t seed) {
 }
 }  // namespace
 
-TEST_CASE("resample applies the low-pass followed by linear interpolation at the texel centres", "[features][resample]") {
+TEST_CASE("resample applies the low-pass followed by linear interpolation at the texel centres",
+          "[features][resample]") {
   // Independent reference: the filter as an image (low_pass) sampled bilinearly at (i + ½) f − ½.
   for (const auto& [from, to] : {std::pair<double, double>{1200, 300}, {900, 300}, {600, 400}, {300, 300}}) {
     const auto img = random_image(37, 29, 5);
@@ -30,8 +31,9 @@ TEST_CASE("resample applies the low-pass followed by linear interpolation at the
     for (index_t y = 0; y < r.height(); ++y)
       for (index_t x = 0; x < r.width(); ++x)
         for (index_t c = 0; c < 2; ++c)
-          worst = std::max(worst, std::abs(double(r(x, y, c)) - btfx::detail::bilinear(blurred, (double(x) + 0.5) * f - 0.5,
-                                                                                         (double(y) + 0.5) * f - 0.5, c)));
+          worst =
+              std::max(worst, std::abs(double(r(x, y, c)) - btfx::detail::bilinear(blurred, (double(x) + 0.5) * f - 0.5,
+                                                                                   (double(y) + 0.5) * f - 0.5, c)));
     CAPTURE(from, to);
     CHECK(worst < 2e-6);
   }
@@ -54,7 +56,9 @@ TEST_CASE("resampling weights are a partition of unity and refuse bad input", "[
 
 TEST_CASE("cubic interpolation is exact at samples and for quadratics", "[features][resample]") {
   btfx::image<float> q(12, 10, 1);
-  auto poly = [](double x, double y) { return 0.3 + 0.02 * x - 0.01 * y + 0.004 * x * x + 0.003 * x * y - 0.002 * y * y; };
+  auto poly = [](double x, double y) {
+    return 0.3 + 0.02 * x - 0.01 * y + 0.004 * x * x + 0.003 * x * y - 0.002 * y * y;
+  };
   for (index_t y = 0; y < 10; ++y)
     for (index_t x = 0; x < 12; ++x) q(x, y, 0) = float(poly(double(x), double(y)));
   for (double x : {2.0, 3.25, 5.5, 7.9})

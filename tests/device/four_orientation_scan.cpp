@@ -53,9 +53,10 @@ TEST_CASE("four_orientation_scan with a callback; mismatched scans are an error"
   CHECK(asked == std::vector<double>{0, 90, 180, 270});
   CHECK(set.record.options[0].empty());
   turntable_device d;
-  CHECK_THROWS_WITH(btfx::four_orientation_scan(d, {}, [&](double deg) {
-                      d.turn_sample(deg);
-                      d.width = deg > 100 ? 6 : 5;  // the user moved the scan area
-                    }),
+  CHECK_THROWS_WITH(btfx::four_orientation_scan(d, {},
+                                                [&](double deg) {
+                                                  d.turn_sample(deg);
+                                                  d.width = deg > 100 ? 6 : 5;  // the user moved the scan area
+                                                }),
                     Catch::Contains("turntable") && Catch::Contains("one grid"));
 }

@@ -21,7 +21,8 @@ TEST_CASE("the simulated chart shows Table 1a's greys through the scanner's resp
   }
   // The lid and the card.
   CHECK(img(1, 1, 0) == Approx(btfx::colour_response::encode(p.response, 0, p.background)).margin(1.0 / 65535));
-  CHECK(img(p.margin_px + 1, p.margin_px + 1, 2) == Approx(btfx::colour_response::encode(p.response, 2, p.card)).margin(1.0 / 65535));
+  CHECK(img(p.margin_px + 1, p.margin_px + 1, 2) ==
+        Approx(btfx::colour_response::encode(p.response, 2, p.card)).margin(1.0 / 65535));
   // Colour patches are not grey: red (2, 2) has R > G.
   CHECK(btfx::colour_checker_patch(2, 2)[0] > 3 * btfx::colour_checker_patch(2, 2)[1]);
 }
@@ -33,5 +34,10 @@ TEST_CASE("the simulated chart's noise follows the seed", "[sim][calibration]") 
   p.seed = 2;
   const auto c = btfx::sim::colour_checker_scan(p);
   CHECK(a.planes() != c.planes());
-  CHECK_THROWS_AS(btfx::sim::colour_checker_scan([] { btfx::sim::colour_checker_params q; q.patch_px = 1; return q; }()), btfx::error);
+  CHECK_THROWS_AS(btfx::sim::colour_checker_scan([] {
+                    btfx::sim::colour_checker_params q;
+                    q.patch_px = 1;
+                    return q;
+                  }()),
+                  btfx::error);
 }

@@ -42,8 +42,10 @@ static_assert(btfx::scan_device<btfx::simulated_scanner<sim::leather>>);
 // Scanner effects that are not listed hold no state and are not applied.
 static_assert(!btfx::simulated_scanner<sim::leather>::has_effect<btfx::sensor_noise>);
 static_assert(btfx::realistic_scanner<sim::leather>::has_effect<btfx::sensor_noise>);
-static_assert(sizeof(btfx::simulated_scanner<sim::leather, btfx::quantisation>) == sizeof(btfx::simulated_scanner<sim::leather>));
-static_assert(sizeof(btfx::simulated_scanner<sim::leather, btfx::sensor_noise>) > sizeof(btfx::simulated_scanner<sim::leather>));
+static_assert(sizeof(btfx::simulated_scanner<sim::leather, btfx::quantisation>) ==
+              sizeof(btfx::simulated_scanner<sim::leather>));
+static_assert(sizeof(btfx::simulated_scanner<sim::leather, btfx::sensor_noise>) >
+              sizeof(btfx::simulated_scanner<sim::leather>));
 
 TEST_CASE("a scan at orientation alpha, rotated back, is lit from phi = alpha", "[device][simulated_scanner]") {
   btfx::simulated_scanner_params p;
@@ -53,20 +55,23 @@ TEST_CASE("a scan at orientation alpha, rotated back, is lit from phi = alpha", 
                x270 = mean(scan_at(faces_x, 270));
   CHECK(x0 > 1.2 * x180);
   CHECK(x90 == Approx(x270).epsilon(1e-4));
-  const double t90 = mean(scan_at(faces_top, 90)), t270 = mean(scan_at(faces_top, 270)), t0 = mean(scan_at(faces_top, 0)),
-               t180 = mean(scan_at(faces_top, 180));
+  const double t90 = mean(scan_at(faces_top, 90)), t270 = mean(scan_at(faces_top, 270)),
+               t0 = mean(scan_at(faces_top, 0)), t180 = mean(scan_at(faces_top, 180));
   CHECK(t90 > 1.2 * t270);
   CHECK(t0 == Approx(t180).epsilon(1e-4));
 }
 
-TEST_CASE("an ideal scanner with a point lamp reproduces the topview image of the dome", "[device][simulated_scanner]") {
+TEST_CASE("an ideal scanner with a point lamp reproduces the topview image of the dome",
+          "[device][simulated_scanner]") {
   btfx::simulated_scanner_params p;
   p.size = 24;
   p.lamp_samples = 1;
   p.lamp_theta_deg = 23.5;
   btfx::simulated_scanner<sim::leather> scanner(sim::leather{}, p);
-  const auto map = sim::surface_map::of(sim::leather{}, 0, 0, 24, 24, 0, sim::leather::effects::halo(sim::leather{}.effect_settings()));
-  const sim::dome_simulator<sim::leather::effects> dome(map, btfx::angular_sampling{}, 0, sim::leather{}.effect_settings());
+  const auto map = sim::surface_map::of(sim::leather{}, 0, 0, 24, 24, 0,
+                                        sim::leather::effects::halo(sim::leather{}.effect_settings()));
+  const sim::dome_simulator<sim::leather::effects> dome(map, btfx::angular_sampling{}, 0,
+                                                        sim::leather{}.effect_settings());
   for (double alpha : btfx::scan_orientations_deg) {
     INFO("alpha = " << alpha);
     const auto scan = scan_at(scanner, alpha);
@@ -76,7 +81,8 @@ TEST_CASE("an ideal scanner with a point lamp reproduces the topview image of th
   }
 }
 
-TEST_CASE("the realistic scanner gives 16-bit codes, differs per scan and is reproducible", "[device][simulated_scanner]") {
+TEST_CASE("the realistic scanner gives 16-bit codes, differs per scan and is reproducible",
+          "[device][simulated_scanner]") {
   btfx::simulated_scanner_params p;
   p.size = 32;
   btfx::realistic_scanner<sim::woven_cloth> a(sim::woven_cloth{}, p), b(sim::woven_cloth{}, p);
@@ -107,8 +113,11 @@ TEST_CASE("BTFX_REQUIRE_SCAN_DEVICE names the missing member", "[device][scan_de
   };
   CHECK(btfx::detail::has_scan_acquire<no_name>::value);
   CHECK_FALSE(btfx::detail::has_scan_name<no_name>::value);
-  CHECK(std::strcmp(BTFX_SCAN_DEVICE_NEEDS_ACQUIRE, "btfx: not a ScanDevice: it needs the member "
-                                                    "`image<float> acquire(const scan_request&)` (docs/concepts.md#scandevice)") == 0);
-  CHECK(std::strcmp(BTFX_SCAN_DEVICE_NEEDS_NAME,
-                    "btfx: not a ScanDevice: it needs the member `std::string name() const` (docs/concepts.md#scandevice)") == 0);
+  CHECK(std::strcmp(BTFX_SCAN_DEVICE_NEEDS_ACQUIRE,
+                    "btfx: not a ScanDevice: it needs the member "
+                    "`image<float> acquire(const scan_request&)` (docs/concepts.md#scandevice)") == 0);
+  CHECK(std::strcmp(
+            BTFX_SCAN_DEVICE_NEEDS_NAME,
+            "btfx: not a ScanDevice: it needs the member `std::string name() const` (docs/concepts.md#scandevice)") ==
+        0);
 }

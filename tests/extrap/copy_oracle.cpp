@@ -10,7 +10,9 @@
 using btfx::index_t;
 
 namespace {
-btfx::sim::ground_truth<float> oracle_truth() { return btfx_test::small_ground_truth(40, 20, btfx::sim::woven_cloth{}); }
+btfx::sim::ground_truth<float> oracle_truth() {
+  return btfx_test::small_ground_truth(40, 20, btfx::sim::woven_cloth{});
+}
 /// The decoded ABRDF of texel t (all rows), in double.
 Eigen::VectorXd decoded_abrdf(const btfx::tsvd_btf<float>& b, index_t t) {
   return b.eigen_abrdfs().cast<double>() * b.eigen_textures().row(t).transpose().cast<double>();

@@ -105,13 +105,15 @@ TEST_CASE("defocus repair restores the extrapolation error of sharp scans and le
     CHECK(d.blurred[o] > 100);
     bool untouched = true;
     for (index_t t = 0; t < gp.size * gp.size; ++t)
-      if (!d.mask[size_t(t)]) untouched = untouched && (s.blurred[o].planes().row(t) - before[o].planes().row(t)).norm() == 0;
+      if (!d.mask[size_t(t)])
+        untouched = untouched && (s.blurred[o].planes().row(t) - before[o].planes().row(t)).norm() == 0;
     CHECK(untouched);
     CHECK(s.blurred[o].all_finite());
   }
   using eq5 = btfx::features<btfx::surface_descriptor, btfx::colour>;
   auto error = [&](const btfx::image_set& scans) {
-    return btfx::relative_error(truth.reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, scans, {}).btf).percent;
+    return btfx::relative_error(truth.reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, scans, {}).btf)
+        .percent;
   };
   const double sharp = error(s.sharp), blurred = error(before), repaired = error(s.blurred);
   CAPTURE(sharp, blurred, repaired);

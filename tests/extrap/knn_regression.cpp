@@ -23,7 +23,8 @@ btfx::knn_result knn_with(Search& s, const btfx::constraint_matrix& data, const 
   return r;
 }
 template <class Search>
-void require_knn_equals_naive(Search s, const btfx::constraint_matrix& data, const btfx::constraint_matrix& q, index_t k) {
+void require_knn_equals_naive(Search s, const btfx::constraint_matrix& data, const btfx::constraint_matrix& q,
+                              index_t k) {
   btfx::naive_search naive;
   const auto ref = knn_with(naive, data, q, k);
   for (unsigned threads : {1u, 2u, 3u}) {
@@ -53,7 +54,8 @@ TEST_CASE("kd and default k nearest equal the naive reference", "[extrap][knn]")
     require_knn_equals_naive(btfx::kd_search{}, random_points(700, 12, 1), random_points(200, 12, 2), k);
     require_knn_equals_naive(btfx::kd_search{}, random_points(500, 6, 5, 0.25f), random_points(200, 6, 6, 0.25f), k);
     require_knn_equals_naive(btfx::kd_search{}, leather_vectors(24, 0, 0), leather_vectors(24, 0, 100), k);
-    require_knn_equals_naive(btfx::default_search{}, random_points(300, 40, 7, 0.5f), random_points(60, 40, 8, 0.5f), k);
+    require_knn_equals_naive(btfx::default_search{}, random_points(300, 40, 7, 0.5f), random_points(60, 40, 8, 0.5f),
+                             k);
   }
   // The nearest of the k nearest is the policy's 1-NN.
   btfx::kd_search kd;
@@ -98,7 +100,8 @@ TEST_CASE("K-nearest regression: K = 1 is Eq. 6, rows are exact weighted means, 
   btfx::extrapolation_params tiled = p;
   tiled.tile_width = tiled.tile_height = 17;
   tiled.search.threads = 2;
-  CHECK(btfx::knn_regression_extrapolator<>(kp).run(g.sample, g.scans, tiled).btf.eigen_textures() == k6.btf.eigen_textures());
+  CHECK(btfx::knn_regression_extrapolator<>(kp).run(g.sample, g.scans, tiled).btf.eigen_textures() ==
+        k6.btf.eigen_textures());
   // Each row is a convex combination of sample rows: inside their per-component range, and not Eq. 6's row
   // everywhere (the neighbours do get weight).
   const auto& s = g.sample.eigen_textures();

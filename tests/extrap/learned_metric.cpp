@@ -47,7 +47,8 @@ TEST_CASE("learned metric: matching follows the constraints that predict the row
   learned.build(sample.c);
   btfx::match_result ml;
   learned.query(queries.c, {}, ml);
-  const double e_euclid = copy_error(me, sample.rows, queries.rows), e_learned = copy_error(ml, sample.rows, queries.rows);
+  const double e_euclid = copy_error(me, sample.rows, queries.rows),
+               e_learned = copy_error(ml, sample.rows, queries.rows);
   CHECK(e_learned < 0.1 * e_euclid);
   CHECK(learned.metric().lambda > 0);
   CHECK(learned.metric().transform.rows() == 6);
@@ -65,7 +66,8 @@ TEST_CASE("learned metric: matching follows the constraints that predict the row
   }
 }
 
-TEST_CASE("learned metric: constant and duplicate features stay finite, wrong sizes are refused", "[extrap][learned_metric]") {
+TEST_CASE("learned metric: constant and duplicate features stay finite, wrong sizes are refused",
+          "[extrap][learned_metric]") {
   auto p = informative_and_noise(300, 3);
   btfx::constraint_matrix dup(300, 8);
   dup << p.c, p.c.col(0), p.c.col(0);  // two copies of an informative feature: a singular Gram matrix
@@ -88,10 +90,12 @@ TEST_CASE("learned metric behind Eq. 6 and K-nearest regression on a simulated m
   using features = btfx::features<btfx::surface_descriptor, btfx::colour>;
   btfx::pixel_extrapolator<features, btfx::learned_metric<>> ex{btfx::learned_metric<>(g.sample.eigen_textures())};
   const auto r = ex.run(g.sample, g.scans);
-  btfx::knn_regression_extrapolator<features, btfx::learned_metric<>> kx({}, btfx::learned_metric<>(g.sample.eigen_textures()));
+  btfx::knn_regression_extrapolator<features, btfx::learned_metric<>> kx(
+      {}, btfx::learned_metric<>(g.sample.eigen_textures()));
   const auto rk = kx.run(g.sample, g.scans);
   const auto bounds = btfx::copy_bounds(g.reference, g.sample);
-  for (double e : {btfx::relative_error(g.reference, r.btf).percent, btfx::relative_error(g.reference, rk.btf).percent}) {
+  for (double e :
+       {btfx::relative_error(g.reference, r.btf).percent, btfx::relative_error(g.reference, rk.btf).percent}) {
     CHECK(std::isfinite(e));
     CHECK(e > bounds.oracle_percent);
     CHECK(e < 0.8 * bounds.random_percent);

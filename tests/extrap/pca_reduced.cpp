@@ -25,7 +25,8 @@ TEST_CASE("pca_reduced keeping every component equals the exact search", "[extra
   for (size_t j = 0; j < got.index.size(); ++j) CHECK(got.distance[j] == Approx(ref.distance[j]).epsilon(1e-6));
 }
 
-TEST_CASE("pca_reduced to 99 % of the variance matches in few dimensions, reporting full distances", "[extrap][pca_reduced]") {
+TEST_CASE("pca_reduced to 99 % of the variance matches in few dimensions, reporting full distances",
+          "[extrap][pca_reduced]") {
   const auto data = leather_vectors(32, 2, 0), q = leather_vectors(32, 2, 40);  // 350 dimensions
   btfx::pca_reduced<> reduced;  // kd_search on the components holding 99 % of C^B's variance
   btfx::naive_search naive;

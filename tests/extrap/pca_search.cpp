@@ -10,7 +10,8 @@ using btfx::index_t;
 using namespace btfx_test;
 
 namespace {
-btfx::pca_search certified(index_t components, index_t candidates = 4, index_t block = 16, index_t sample_block = 1024) {
+btfx::pca_search certified(index_t components, index_t candidates = 4, index_t block = 16,
+                           index_t sample_block = 1024) {
   btfx::pca_params p;
   p.components = components;
   p.candidates = candidates;
@@ -57,13 +58,14 @@ TEST_CASE("principal components: orthonormal, ordered, and the variance of known
 TEST_CASE("certified PCA search equals the naive reference on random data", "[extrap][search][pca]") {
   const auto data = random_points(700, 40, 21), q = random_points(150, 40, 22);
   require_equals_naive(certified(4), data, q);
-  require_equals_naive(certified(40, 1, 7), data, q);  // all components, one candidate, odd block
+  require_equals_naive(certified(40, 1, 7), data, q);      // all components, one candidate, odd block
   require_equals_naive(certified(4, 4, 16, 45), data, q);  // sample blocks that split the 64-bound chunks
   const auto data_hi = random_points(300, 350, 23), q_hi = random_points(60, 350, 24);
   require_equals_naive(certified(16), data_hi, q_hi);
 }
 
-TEST_CASE("certified PCA search equals the naive reference on texture-like data, R = 1 and R = 2", "[extrap][search][pca]") {
+TEST_CASE("certified PCA search equals the naive reference on texture-like data, R = 1 and R = 2",
+          "[extrap][search][pca]") {
   const auto data1 = leather_vectors(20, 1, 0), q1 = leather_vectors(16, 1, 100);
   require_equals_naive(certified(8), data1, q1);
   const auto data2 = leather_vectors(20, 2, 0), q2 = leather_vectors(14, 2, 100);
@@ -78,7 +80,8 @@ TEST_CASE("certified PCA search equals the naive reference on texture-like data,
   for (size_t j = 0; j < self.index.size(); ++j) CHECK(self.distance[j] == 0.0);
 }
 
-TEST_CASE("certified PCA search equals the naive reference on duplicate-heavy data (ties to the lower index)", "[extrap][search][pca]") {
+TEST_CASE("certified PCA search equals the naive reference on duplicate-heavy data (ties to the lower index)",
+          "[extrap][search][pca]") {
   const auto data = random_points(500, 30, 25, 0.5f), q = random_points(120, 30, 26, 0.5f);
   require_equals_naive(certified(3), data, q);
   // Every sample row repeated: the lower copy must win.

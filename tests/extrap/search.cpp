@@ -23,7 +23,8 @@ TEST_CASE("exact policies equal the naive reference on random data", "[extrap][s
   require_equals_naive(btfx::default_search{}, data_hi, q_hi);
 }
 
-TEST_CASE("exact policies equal the naive reference on duplicate-heavy data (ties to the lower index)", "[extrap][search]") {
+TEST_CASE("exact policies equal the naive reference on duplicate-heavy data (ties to the lower index)",
+          "[extrap][search]") {
   const auto data = random_points(500, 6, 5, 0.25f), q = random_points(300, 6, 6, 0.25f);
   require_equals_naive(btfx::kd_search{}, data, q);
   require_equals_naive(btfx::brute_force_search(50, 64), data, q);
@@ -114,7 +115,8 @@ TEST_CASE("built search policies survive moves and copies (the KD-tree refers to
   }
   // A prepared extrapolator moved into another object, the original destroyed, still matches.
   const auto g = btfx_test::leather_topviews(24, 0);
-  using extrapolator = btfx::pixel_extrapolator<btfx::features<btfx::surface_descriptor, btfx::colour>, btfx::kd_search>;
+  using extrapolator =
+      btfx::pixel_extrapolator<btfx::features<btfx::surface_descriptor, btfx::colour>, btfx::kd_search>;
   std::optional<extrapolator> first(std::in_place);
   first->prepare(g, g);
   const extrapolator ex(std::move(*first));

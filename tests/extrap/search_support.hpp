@@ -17,7 +17,8 @@ namespace btfx_test {
 
 /// The ground truth of Sec. 4.1 at test size: a size² material, its sample² cut-out, k = 8.
 template <class Scene = btfx::sim::leather>
-btfx::sim::ground_truth<float> small_ground_truth(btfx::index_t size = 48, btfx::index_t sample = 24, const Scene& scene = {}) {
+btfx::sim::ground_truth<float> small_ground_truth(btfx::index_t size = 48, btfx::index_t sample = 24,
+                                                  const Scene& scene = {}) {
   btfx::sim::ground_truth_params gp;
   gp.size = size;
   gp.sample_size = sample;

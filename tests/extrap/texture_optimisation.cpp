@@ -28,7 +28,8 @@ btfx::extrapolation_params with_threads(unsigned t) {
 }
 }  // namespace
 
-TEST_CASE("texture optimisation: deterministic, finite, convex combinations of sample rows", "[extrap][texture_optimisation]") {
+TEST_CASE("texture optimisation: deterministic, finite, convex combinations of sample rows",
+          "[extrap][texture_optimisation]") {
   for (const std::string scene : {"leather", "woven_cloth"}) {
     const auto g = small_truth(scene, 64, 32);
     btfx::texture_optimisation_extrapolator<> to;
@@ -53,7 +54,8 @@ TEST_CASE("texture optimisation: deterministic, finite, convex combinations of s
   }
 }
 
-TEST_CASE("texture optimisation beats random assignment and moves off the pixel-wise start", "[extrap][texture_optimisation]") {
+TEST_CASE("texture optimisation beats random assignment and moves off the pixel-wise start",
+          "[extrap][texture_optimisation]") {
   const auto g = small_truth("leather", 64, 32);
   btfx::texture_optimisation_extrapolator<> to;
   const auto r = to.run(g.sample, g.scans);

@@ -128,8 +128,7 @@ TEST_CASE("tile constraint vectors equal the whole image's, from global statisti
     const auto colour_stats = btfx::measure_global_statistics<F>(topviews, g.scans, p);
     const btfx::constraint_matrix cc = btfx::tile_constraint_vectors(g.scans, colour_stats, p, t);
     const btfx::constraint_matrix wc = F::compute(aligned, p);
-    for (index_t j = 0; j < t.texels(); ++j)
-      REQUIRE(cc.row(j) == wc.row(t.x + j % t.width + 37 * (t.y + j / t.width)));
+    for (index_t j = 0; j < t.texels(); ++j) REQUIRE(cc.row(j) == wc.row(t.x + j % t.width + 37 * (t.y + j / t.width)));
   }
 }
 
@@ -141,7 +140,8 @@ TEST_CASE("tiles crop a set's given lightness with its images (L* computed befor
   btfx::image_set scans = g.scans;
   for (size_t o = 0; o < 4; ++o) {
     scans.lightness[o] = btfx::lightness_image(g.scans[o], &f);
-    for (index_t t = 0; t < scans.lightness[o].texels(); ++t) scans.lightness[o].planes()(t, 0) += float((t * 7 + index_t(o)) % 5);
+    for (index_t t = 0; t < scans.lightness[o].texels(); ++t)
+      scans.lightness[o].planes()(t, 0) += float((t * 7 + index_t(o)) % 5);
   }
   btfx::image_set aligned = scans;
   btfx::apply_histogram_alignment(aligned, f);
@@ -152,10 +152,17 @@ TEST_CASE("tiles crop a set's given lightness with its images (L* computed befor
   const btfx::constraint_matrix c = btfx::tile_constraint_vectors(scans, stats, p, t);
   double worst = 0;
   for (index_t j = 0; j < t.texels(); ++j)
-    worst = std::max(worst, double((c.row(j) - whole.row(t.x + j % t.width + 37 * (t.y + j / t.width))).cwiseAbs().maxCoeff()));
+    worst = std::max(
+        worst, double((c.row(j) - whole.row(t.x + j % t.width + 37 * (t.y + j / t.width))).cwiseAbs().maxCoeff()));
   CHECK(worst < 1e-5);
   // The perturbed lightness is what they used: without it the descriptor columns differ.
-  const btfx::constraint_matrix own = F::compute([&] { btfx::image_set a = aligned; a.lightness = {}; return a; }(), p);
+  const btfx::constraint_matrix own = F::compute(
+      [&] {
+        btfx::image_set a = aligned;
+        a.lightness = {};
+        return a;
+      }(),
+      p);
   CHECK((own - whole).cwiseAbs().maxCoeff() > 0.1f);
 }
 
@@ -164,33 +171,37 @@ TEST_CASE("run_tiles hands results over in tile order for any thread count", "[e
   for (unsigned threads : {1u, 2u, 3u, 7u, 40u}) {
     std::vector<index_t> seen;
     std::atomic<int> inner_max{0};
-    btfx::run_tiles(g, 3, 22, threads,
-                    [&](const btfx::tile& t, unsigned inner) {
-                      inner_max = std::max(inner_max.load(), int(inner));
-                      return t.x + 1000 * t.y;
-                    },
-                    [&](const btfx::tile& t, index_t v) {
-                      CHECK(v == t.x + 1000 * t.y);
-                      seen.push_back(v);
-                    });
+    btfx::run_tiles(
+        g, 3, 22, threads,
+        [&](const btfx::tile& t, unsigned inner) {
+          inner_max = std::max(inner_max.load(), int(inner));
+          return t.x + 1000 * t.y;
+        },
+        [&](const btfx::tile& t, index_t v) {
+          CHECK(v == t.x + 1000 * t.y);
+          seen.push_back(v);
+        });
     REQUIRE(seen.size() == 19);
     for (index_t i = 3; i < 22; ++i) CHECK(seen[size_t(i - 3)] == g[i].x + 1000 * g[i].y);
     CHECK(inner_max.load() >= 1);
   }
   // An empty range does nothing; an exception in work or sink reaches the caller after the workers stop.
-  btfx::run_tiles(g, 5, 5, 2, [](const btfx::tile&, unsigned) { return 0; }, [](const btfx::tile&, int) { FAIL("sink called"); });
-  CHECK_THROWS_WITH(btfx::run_tiles(g, 0, g.size(), 2,
-                                    [](const btfx::tile& t, unsigned) {
-                                      if (t.y == 10) throw std::runtime_error("tile failed");
-                                      return 0;
-                                    },
-                                    [](const btfx::tile&, int) {}),
+  btfx::run_tiles(
+      g, 5, 5, 2, [](const btfx::tile&, unsigned) { return 0; }, [](const btfx::tile&, int) { FAIL("sink called"); });
+  CHECK_THROWS_WITH(btfx::run_tiles(
+                        g, 0, g.size(), 2,
+                        [](const btfx::tile& t, unsigned) {
+                          if (t.y == 10) throw std::runtime_error("tile failed");
+                          return 0;
+                        },
+                        [](const btfx::tile&, int) {}),
                     "tile failed");
   int sunk = 0;
-  CHECK_THROWS_WITH(btfx::run_tiles(g, 0, g.size(), 2, [](const btfx::tile&, unsigned) { return 0; },
-                                    [&](const btfx::tile&, int) {
-                                      if (++sunk == 4) throw std::runtime_error("disk full");
-                                    }),
+  CHECK_THROWS_WITH(btfx::run_tiles(
+                        g, 0, g.size(), 2, [](const btfx::tile&, unsigned) { return 0; },
+                        [&](const btfx::tile&, int) {
+                          if (++sunk == 4) throw std::runtime_error("disk full");
+                        }),
                     "disk full");
   CHECK(sunk == 4);
 }
@@ -267,7 +278,8 @@ TEST_CASE("the progressive writer writes what write_fmf and write_dfmf write", "
         m.index.push_back(whole.matches.index[at]);
       }
       for (index_t c = 0; c < d.channels(); ++c)
-        w.write_tile(c, t.x, t.y, t.width, t.height, btfx::copy_eigen_texture_rows<float>(d.channel(c).eigen_textures(), m));
+        w.write_tile(c, t.x, t.y, t.width, t.height,
+                     btfx::copy_eigen_texture_rows<float>(d.channel(c).eigen_textures(), m));
     }
     w.commit();
   }
@@ -379,8 +391,10 @@ TEST_CASE("a job split into parts merges into the one-process file", "[extrap][t
   CHECK_THROWS_WITH(btfx::merge_btf_parts({parts[0], other, parts[2]}, out), Catch::Contains("different jobs"));
   const auto bytes = bytes_of(parts[1]);
   const std::string cut = btfx_test::data_path("parts_cut.part");
-  std::ofstream(cut, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size() - 9));
-  CHECK_THROWS_WITH(btfx::merge_btf_parts({parts[0], cut, parts[2]}, out), Catch::Contains("not a complete btfx part file"));
+  std::ofstream(cut, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size() - 9));
+  CHECK_THROWS_WITH(btfx::merge_btf_parts({parts[0], cut, parts[2]}, out),
+                    Catch::Contains("not a complete btfx part file"));
   CHECK_THROWS_WITH(btfx::merge_btf_parts({ref}, out), Catch::Contains("signature !BTFXPART1 missing"));
   CHECK_FALSE(std::filesystem::exists(out));
   CHECK(btfx_test::temporaries("parts_merged").empty());

@@ -12,7 +12,8 @@ using btfx::index_t;
 
 namespace {
 // m and γ within 1 %, o within ±0.002 of the scanner's response (the bound the issue asks for).
-void check_recovers(const btfx::colour_calibration& cal, const btfx::colour_response::params& truth, double m_scale = 1.0) {
+void check_recovers(const btfx::colour_calibration& cal, const btfx::colour_response::params& truth,
+                    double m_scale = 1.0) {
   for (size_t c = 0; c < 3; ++c) {
     INFO("channel " << c << ": o " << cal.correction.offset[c] << " m " << cal.correction.multiplier[c] << " γ "
                     << cal.correction.gamma[c] << " rms " << cal.rms_raw[c]);
@@ -28,7 +29,8 @@ TEST_CASE("the fit recovers Table 1b exactly from noiseless grey values", "[feat
   btfx::colour_calibration_params p;
   for (index_t c = 0; c < 3; ++c) {
     std::array<double, 6> raw{};
-    for (size_t s = 0; s < 6; ++s) raw[s] = btfx::colour_response::encode(truth, c, btfx::colour_checker_grey_reflectance[s]);
+    for (size_t s = 0; s < 6; ++s)
+      raw[s] = btfx::colour_response::encode(truth, c, btfx::colour_checker_grey_reflectance[s]);
     double o, m, g, rms;
     std::array<bool, 6> used{true, true, true, true, true, true};
     btfx::fit_colour_channel(raw, btfx::colour_checker_grey_reflectance, used, p, o, m, g, rms, c);
@@ -79,7 +81,8 @@ TEST_CASE("calibration applies Table 1b's correction to a scan", "[features][cal
     for (index_t c = 0; c < 3; ++c) CHECK(scan(x, 0, c) == Approx(v[x]).epsilon(1e-5));
 }
 
-TEST_CASE("calibration hard cases: saturated whites, flat scans, NaN pixels, too few patches", "[features][calibration][hard]") {
+TEST_CASE("calibration hard cases: saturated whites, flat scans, NaN pixels, too few patches",
+          "[features][calibration][hard]") {
   SECTION("saturated bright patches are left out; the rest still fits") {
     btfx::sim::colour_checker_params p;
     p.illumination = 1.5;  // white and N8 clip in every channel
@@ -110,8 +113,8 @@ TEST_CASE("calibration hard cases: saturated whites, flat scans, NaN pixels, too
   SECTION("greys that get darker with reflectance are refused") {
     std::array<double, 6> raw{0.9, 0.8, 0.6, 0.5, 0.3, 0.1};
     double o, m, g, rms;
-    CHECK_THROWS_WITH(btfx::fit_colour_channel(raw, btfx::colour_checker_grey_reflectance, {true, true, true, true, true, true},
-                                               {}, o, m, g, rms),
+    CHECK_THROWS_WITH(btfx::fit_colour_channel(raw, btfx::colour_checker_grey_reflectance,
+                                               {true, true, true, true, true, true}, {}, o, m, g, rms),
                       Catch::Contains("do not get brighter"));
   }
   SECTION("a correction with a non-positive gamma is refused when applied") {

@@ -30,7 +30,6 @@ btfx::image<float> crop(const btfx::image<float>& im, index_t x0, index_t y0, in
   return out;
 }
 
-
 struct cross_device_errors {
   double cross = 0, unrepaired = 0, truth = 0, random = 0;
   // With the surface descriptor (w_s = 1): its L̃ from the texels, from the scans before downsampling, and the
@@ -80,8 +79,8 @@ btfx::sim::woven_cloth greige_cloth() {
 }
 
 template <class Scene>
-cross_device_errors run_cross_device(const Scene& base, const std::string& label, double scan_dpi, std::uint64_t seed = 1,
-                                     bool descriptors = false) {
+cross_device_errors run_cross_device(const Scene& base, const std::string& label, double scan_dpi,
+                                     std::uint64_t seed = 1, bool descriptors = false) {
   const scene_setup<Scene>& S = setup(base, label, seed);
   const auto& gp = S.gp;
   const auto& truth = S.truth;
@@ -126,7 +125,9 @@ cross_device_errors run_cross_device(const Scene& base, const std::string& label
       for (double y : {0.0, double(s[0].height() - 1)}) {
         const Eigen::Vector2d q(x, y);
         e.registration_texels = std::max(
-            e.registration_texels, (found.transforms[o].apply(q, c) - btfx_test::expected_position(placed[0], placed[o], q, c, pitch)).norm() / f);
+            e.registration_texels,
+            (found.transforms[o].apply(q, c) - btfx_test::expected_position(placed[0], placed[o], q, c, pitch)).norm() /
+                f);
       }
   btfx::registration_result reg = found;
   const btfx::rigid_transform to_scan0 = btfx_test::true_transform(placed[0], c, pitch);
@@ -135,8 +136,10 @@ cross_device_errors run_cross_device(const Scene& base, const std::string& label
     for (size_t o = 0; o < 4; ++o)
       for (index_t i : {m, gp.size - 1 - m})
         for (index_t j : {m, gp.size - 1 - m}) {
-          const Eigen::Vector2d q = reg.transforms[o].apply({(double(i) + 0.5) * f - 0.5, (double(j) + 0.5) * f - 0.5}, c);
-          if (q.x() < 0 || q.y() < 0 || q.x() > double(s[o].width() - 1) || q.y() > double(s[o].height() - 1)) return false;
+          const Eigen::Vector2d q =
+              reg.transforms[o].apply({(double(i) + 0.5) * f - 0.5, (double(j) + 0.5) * f - 0.5}, c);
+          if (q.x() < 0 || q.y() < 0 || q.x() > double(s[o].width() - 1) || q.y() > double(s[o].height() - 1))
+            return false;
         }
     return true;
   };
@@ -163,13 +166,16 @@ cross_device_errors run_cross_device(const Scene& base, const std::string& label
   const btfx::extrapolation_params p;  // R = 0, w_s = 0, w_c = 1: the paper's setting for Sec. 4.2
   e.width = w;
   e.blurred = defocus.blurred;
-  e.unrepaired = btfx::relative_error(reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, unrepaired, p).btf).percent;
-  e.cross = btfx::relative_error(reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, reg.images, p).btf).percent;
+  e.unrepaired =
+      btfx::relative_error(reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, unrepaired, p).btf).percent;
+  e.cross =
+      btfx::relative_error(reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, reg.images, p).btf).percent;
   e.truth = btfx::relative_error(reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, straight, p).btf).percent;
-  e.random = btfx::relative_error(reference, btfx::pixel_extrapolator<eq5, btfx::random_search>(btfx::random_search(seed))
-                                                 .run(truth.sample, reg.images, p)
-                                                 .btf)
-                 .percent;
+  e.random =
+      btfx::relative_error(reference, btfx::pixel_extrapolator<eq5, btfx::random_search>(btfx::random_search(seed))
+                                          .run(truth.sample, reg.images, p)
+                                          .btf)
+          .percent;
   if (descriptors) {
     btfx::image_set fine = reg.images;
     const auto fa = btfx::histogram_alignment_factors(sample_topviews, fine);
@@ -177,16 +183,21 @@ cross_device_errors run_cross_device(const Scene& base, const std::string& label
     btfx::repair_lightness(fine, defocus, fa);
     btfx::extrapolation_params pd;
     pd.features.w_s = 1;
-    e.descriptor = btfx::relative_error(reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, reg.images, pd).btf).percent;
-    e.fine_descriptor = btfx::relative_error(reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, fine, pd).btf).percent;
-    e.descriptor_truth = btfx::relative_error(reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, straight, pd).btf).percent;
-    std::printf("  with w_s = 1: e = %.2f %%, L* before downsampling %.2f %%, ground truth %.2f %%\n", e.descriptor, e.fine_descriptor,
-                e.descriptor_truth);
+    e.descriptor =
+        btfx::relative_error(reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, reg.images, pd).btf).percent;
+    e.fine_descriptor =
+        btfx::relative_error(reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, fine, pd).btf).percent;
+    e.descriptor_truth =
+        btfx::relative_error(reference, btfx::pixel_extrapolator<eq5>().run(truth.sample, straight, pd).btf).percent;
+    std::printf("  with w_s = 1: e = %.2f %%, L* before downsampling %.2f %%, ground truth %.2f %%\n", e.descriptor,
+                e.fine_descriptor, e.descriptor_truth);
   }
-  std::printf("cross-device %s at %.0f dpi, seed %llu: %lldx%lld texels, e = %.2f %% (without defocus repair %.2f %%; ground truth "
-              "%.2f %%, random %.2f %%), ratio %.3f, registration error %.3f texel, hue %d%d%d\n",
-              label.c_str(), scan_dpi, (unsigned long long)seed, (long long)w, (long long)h, e.cross, e.unrepaired, e.truth, e.random,
-              e.cross / e.truth, e.registration_texels, int(e.hue[1]), int(e.hue[2]), int(e.hue[3]));
+  std::printf(
+      "cross-device %s at %.0f dpi, seed %llu: %lldx%lld texels, e = %.2f %% (without defocus repair %.2f %%; ground "
+      "truth "
+      "%.2f %%, random %.2f %%), ratio %.3f, registration error %.3f texel, hue %d%d%d\n",
+      label.c_str(), scan_dpi, (unsigned long long)seed, (long long)w, (long long)h, e.cross, e.unrepaired, e.truth,
+      e.random, e.cross / e.truth, e.registration_texels, int(e.hue[1]), int(e.hue[2]), int(e.hue[3]));
   return e;
 }
 }  // namespace
@@ -204,7 +215,7 @@ TEST_CASE("raw 1200 dpi scans → calibrate → register → extrapolate: ≤ 1.
   CAPTURE(seed, e.cross, e.unrepaired, e.truth, e.random);
   CHECK(e.width >= 48);
   CHECK(e.cross <= 0.6 * e.random);
-  CHECK(e.cross <= 1.25 * e.truth);  // the target of issues 6 and 18 (Sec. 4.2), every scan misplaced
+  CHECK(e.cross <= 1.25 * e.truth);      // the target of issues 6 and 18 (Sec. 4.2), every scan misplaced
   CHECK(e.registration_texels <= 0.15);  // issue 18: measured 0.08–0.13 on seeds 1–6
   // The defocus spot is in every scan and the repair is what meets the bound.
   for (index_t b : e.blurred) CHECK(b > 200);
@@ -220,7 +231,8 @@ TEST_CASE("raw 1200 dpi scans → calibrate → register → extrapolate: ≤ 1.
 // At 300 dpi the registration warps on the texel grid itself (a sub-texel shift interpolates between texels,
 // a low-pass the sample's texels do not have): e = 25.3 % against 10.4 % (2.44×; with the 0° scan exact 25.6 %,
 // 2.35× with one registration pass), 14.6 % with misplacement alone.
-TEST_CASE("raw 300 dpi scans → calibrate → register → extrapolate: ≤ 0.6× random assignment", "[features][cross_device]") {
+TEST_CASE("raw 300 dpi scans → calibrate → register → extrapolate: ≤ 0.6× random assignment",
+          "[features][cross_device]") {
   const auto e = run_cross_device(btfx::sim::leather{}, "leather", 300);
   CAPTURE(e.cross, e.unrepaired, e.truth, e.random);
   CHECK(e.width >= 48);

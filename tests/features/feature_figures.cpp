@@ -16,7 +16,8 @@ btfx::image_set ramp_set(float scale) {
     s[o] = btfx::image<float>(16, 8, 3);
     for (index_t y = 0; y < 8; ++y)
       for (index_t x = 0; x < 16; ++x)
-        for (index_t c = 0; c < 3; ++c) s[o](x, y, c) = scale * (0.2f + 0.01f * float(x) + 0.02f * float(o == 0 ? x : y));
+        for (index_t c = 0; c < 3; ++c)
+          s[o](x, y, c) = scale * (0.2f + 0.01f * float(x) + 0.02f * float(o == 0 ? x : y));
   }
   return s;
 }

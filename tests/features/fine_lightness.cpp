@@ -37,7 +37,8 @@ double ncc(const btfx::image<float>& a, const btfx::image<float>& b) {
 const std::vector<double> unit{1.0, 1.0, 1.0};
 }  // namespace
 
-TEST_CASE("fine lightness is the mean L* of a texel's pixels, not the L* of its mean colour", "[features][fine_lightness]") {
+TEST_CASE("fine lightness is the mean L* of a texel's pixels, not the L* of its mean colour",
+          "[features][fine_lightness]") {
   // Black (L* 0) and white (L* 100) pixels: the texel's mean colour is grey 0.5, L* 76.07; its mean L* is 50.
   const btfx::image_set fine = stripes(64, 64);
   const auto l = btfx::fine_lightness(fine, 1200, 300, unit);
@@ -60,20 +61,22 @@ TEST_CASE("where a texel is uniform, fine and texel L* agree", "[features][fine_
   // A slow colour ramp: no sub-texel contrast, so the order of L* and the low-pass does not matter.
   btfx::image<float> im(96, 64, 3);
   for (index_t y = 0; y < 64; ++y)
-    for (index_t x = 0; x < 96; ++x) im(x, y, 0) = 0.1f + 0.004f * float(x), im(x, y, 1) = 0.2f + 0.003f * float(y), im(x, y, 2) = 0.3f;
+    for (index_t x = 0; x < 96; ++x)
+      im(x, y, 0) = 0.1f + 0.004f * float(x), im(x, y, 1) = 0.2f + 0.003f * float(y), im(x, y, 2) = 0.3f;
   const btfx::image_set s{{im, im, im, im}};
   const auto fine = btfx::fine_lightness(s, 1200, 300, unit);
   const btfx::image<float> coarse = btfx::lightness_image(btfx::resample(im, 1200, 300));
   double worst = 0;
-  for (index_t t = 0; t < coarse.texels(); ++t) worst = std::max(worst, std::abs(double(fine[0].planes()(t, 0) - coarse.planes()(t, 0))));
+  for (index_t t = 0; t < coarse.texels(); ++t)
+    worst = std::max(worst, std::abs(double(fine[0].planes()(t, 0) - coarse.planes()(t, 0))));
   CHECK(worst < 0.05);  // L* units (0 … 100)
 }
 
 TEST_CASE("fine lightness follows the registration of misplaced relief scans", "[features][fine_lightness]") {
   btfx::simulated_scanner_params sp;
   sp.size = 48;
-  btfx::simulated_scanner<btfx::sim::leather, btfx::misplacement, btfx::illumination_falloff, btfx::sensor_noise> scanner(
-      btfx::sim::leather{}, sp);
+  btfx::simulated_scanner<btfx::sim::leather, btfx::misplacement, btfx::illumination_falloff, btfx::sensor_noise>
+      scanner(btfx::sim::leather{}, sp);
   btfx::scan_request req;
   req.dpi = 1200;
   const btfx::image_set raw = btfx::four_orientation_scan(scanner, req, [&](double phi) { scanner.place(phi); }).images;
@@ -93,10 +96,13 @@ TEST_CASE("fine lightness follows the registration of misplaced relief scans", "
   for (size_t o = 1; o < 4; ++o) CHECK(ncc(unregistered[o], btfx::lightness_image(r.images[o])) < 0.9);
 }
 
-TEST_CASE("fine lightness refuses bad factors and scans other than those registered", "[features][fine_lightness][hard]") {
+TEST_CASE("fine lightness refuses bad factors and scans other than those registered",
+          "[features][fine_lightness][hard]") {
   const btfx::image_set fine = stripes(32, 32);
-  CHECK_THROWS_WITH(btfx::fine_lightness(fine, 1200, 300, {1.0, 1.0}), Catch::Contains("2 alignment factors for scans of 3 channels"));
-  CHECK_THROWS_WITH(btfx::fine_lightness(fine, 1200, 300, {1.0, 0.0, 1.0}), Catch::Contains("f_1 = 0 must be finite and positive"));
+  CHECK_THROWS_WITH(btfx::fine_lightness(fine, 1200, 300, {1.0, 1.0}),
+                    Catch::Contains("2 alignment factors for scans of 3 channels"));
+  CHECK_THROWS_WITH(btfx::fine_lightness(fine, 1200, 300, {1.0, 0.0, 1.0}),
+                    Catch::Contains("f_1 = 0 must be finite and positive"));
   CHECK_THROWS_WITH(btfx::fine_lightness(fine, 1200, 300, {1.0, std::numeric_limits<double>::quiet_NaN(), 1.0}),
                     Catch::Contains("must be finite and positive"));
   btfx::registration_result r;
@@ -127,10 +133,12 @@ TEST_CASE("the surface descriptor uses a set's lightness; the set checks it", "[
 
   btfx::image_set partial = stripes(16, 12);
   partial.lightness[2] = btfx::lightness_image(partial[2]);
-  CHECK_THROWS_WITH(btfx::validate_image_set(partial, "scan"), Catch::Contains("lightness 180° is given but lightness 0° is not"));
+  CHECK_THROWS_WITH(btfx::validate_image_set(partial, "scan"),
+                    Catch::Contains("lightness 180° is given but lightness 0° is not"));
   btfx::image_set wrong = s;
   wrong.lightness[1] = btfx::image<float>(15, 12, 1, 50.f);
-  CHECK_THROWS_WITH(btfx::validate_image_set(wrong, "scan"), Catch::Contains("lightness 90° is 15x12x1 but must be 16x12x1"));
+  CHECK_THROWS_WITH(btfx::validate_image_set(wrong, "scan"),
+                    Catch::Contains("lightness 90° is 15x12x1 but must be 16x12x1"));
   btfx::image_set nan = s;
   {
     btfx_test::fp_traps_off traps;

@@ -50,8 +50,8 @@ struct flat_sheet {
 
 /// Four misplaced (unless `misplaced` is false), noisy 1200 dpi scans of `scene` and where the scanner placed them.
 template <class Scene>
-btfx::image_set placed_scans(const Scene& scene, std::uint64_t seed, index_t texels, std::array<btfx::sample_placement, 4>& placed,
-                             bool misplaced = true) {
+btfx::image_set placed_scans(const Scene& scene, std::uint64_t seed, index_t texels,
+                             std::array<btfx::sample_placement, 4>& placed, bool misplaced = true) {
   btfx::simulated_scanner_params sp;
   sp.size = texels;
   sp.seed = seed;
@@ -69,8 +69,8 @@ btfx::image_set placed_scans(const Scene& scene, std::uint64_t seed, index_t tex
 }
 
 /// The largest distance (scan pixels) between where `r` and the placements put nine pixels of scan 0 in scan o.
-double worst_error(const btfx::registration_result& r, const std::array<btfx::sample_placement, 4>& placed, const btfx::image<float>& first,
-                   size_t o) {
+double worst_error(const btfx::registration_result& r, const std::array<btfx::sample_placement, 4>& placed,
+                   const btfx::image<float>& first, size_t o) {
   const double pitch = 25.4 / 1200;
   const Eigen::Vector2d c(0.5 * double(first.width() - 1), 0.5 * double(first.height() - 1));
   double worst = 0;
@@ -91,8 +91,9 @@ void check_registration(const Scene& scene, std::uint64_t seed) {
   const auto r = btfx::register_scans(raw, 1200, 300, three_threads);
   for (size_t o = 1; o < 4; ++o) {
     const double worst = worst_error(r, placed, raw[0], o);
-    INFO(Scene::name() << " scan " << o * 90 << "°: rotation " << r.transforms[o].rotation_deg << "°, shift (" << r.transforms[o].dx
-                       << ", " << r.transforms[o].dy << ") px, NCC " << r.correlation[o] << ", worst error " << worst << " px");
+    INFO(Scene::name() << " scan " << o * 90 << "°: rotation " << r.transforms[o].rotation_deg << "°, shift ("
+                       << r.transforms[o].dx << ", " << r.transforms[o].dy << ") px, NCC " << r.correlation[o]
+                       << ", worst error " << worst << " px");
     // Measured: 0.05 px on ideal scans; 0.2–1.0 px with misplacement and noise (docs/calibration.md): within a
     // quarter of a texel at 300 dpi, the grid the features are matched on.
     CHECK(worst <= 0.3 * r.factor);
@@ -129,7 +130,8 @@ btfx::image_set scans_at_1200_dpi(Scanner& a) {
 
 }  // namespace
 
-TEST_CASE("registration recovers the misplacement of relief scans lit from four sides within 0.3 texel", "[features][registration]") {
+TEST_CASE("registration recovers the misplacement of relief scans lit from four sides within 0.3 texel",
+          "[features][registration]") {
   SECTION("leather") { check_registration(btfx::sim::leather{}, 7u); }
   SECTION("cobblestones") { check_registration(btfx::sim::cobblestones{}, 3u); }
 }
@@ -167,7 +169,8 @@ TEST_CASE("a uniformly grey material registers on the same-light cue", "[feature
   const auto r = btfx::register_scans(raw, 1200, 300);
   for (size_t o = 1; o < 4; ++o) {
     const double worst = worst_error(r, placed, raw[0], o);
-    CAPTURE(seed, misplaced, o, worst, r.transforms[o].dx, r.transforms[o].dy, r.transforms[o].rotation_deg, r.correlation[o]);
+    CAPTURE(seed, misplaced, o, worst, r.transforms[o].dx, r.transforms[o].dy, r.transforms[o].rotation_deg,
+            r.correlation[o]);
     CHECK_FALSE(r.hue[o]);
     CHECK(worst <= (misplaced ? 0.15 : 0.1) * r.factor);  // the issue's targets: 0.15 texel, a bias of 0.1 texel
     CHECK(r.correlation[o] > 0.9);
@@ -175,7 +178,8 @@ TEST_CASE("a uniformly grey material registers on the same-light cue", "[feature
   // Hue alone refuses it with the clear message.
   btfx::registration_params hue_only;
   hue_only.same_light = btfx::registration_params::same_light_use::never;
-  CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300, hue_only), Catch::Contains("hue correlation") && Catch::Contains("do not overlap"));
+  CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300, hue_only),
+                    Catch::Contains("hue correlation") && Catch::Contains("do not overlap"));
 }
 
 // Neither hue nor relief: nothing to register on, refused rather than registered anywhere.
@@ -184,7 +188,8 @@ TEST_CASE("a flat uniform sheet is refused as not matching", "[features][registr
   sp.size = 48;
   btfx::simulated_scanner<flat_sheet, btfx::illumination_falloff, btfx::sensor_noise> a(flat_sheet{}, sp);
   btfx::image_set raw = scans_at_1200_dpi(a);
-  CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300), Catch::Contains("same-light correlation") && Catch::Contains("do not overlap"));
+  CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300),
+                    Catch::Contains("same-light correlation") && Catch::Contains("do not overlap"));
 }
 
 TEST_CASE("registration refuses scans that do not show the same area", "[features][registration][hard]") {
@@ -213,14 +218,17 @@ TEST_CASE("registration refuses scans that do not show the same area", "[feature
       btfx_test::fp_traps_off guard;
       raw[1](3, 4, 2) = std::numeric_limits<float>::quiet_NaN();
     }
-    CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300), Catch::Contains("scan 90°: pixel (3, 4) channel 2 is not finite"));
+    CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300),
+                      Catch::Contains("scan 90°: pixel (3, 4) channel 2 is not finite"));
   }
   SECTION("a chroma knee out of range") {
     btfx::registration_params p;
     p.chroma_knee = -0.1;
     CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300, p), Catch::Contains("chroma knee -0.1"));
   }
-  SECTION("texels finer than the scan") { CHECK_THROWS_WITH(btfx::register_scans(raw, 300, 1200), Catch::Contains("at least as fine")); }
+  SECTION("texels finer than the scan") {
+    CHECK_THROWS_WITH(btfx::register_scans(raw, 300, 1200), Catch::Contains("at least as fine"));
+  }
   SECTION("without misplacement the transforms are the identity") {
     const auto r = btfx::register_scans(raw, 1200, 300);
     for (size_t o = 1; o < 4; ++o) {
@@ -241,7 +249,8 @@ TEST_CASE("resampling to the texel pitch low-passes and keeps constants", "[feat
   REQUIRE(r.width() == 16);
   REQUIRE(r.height() == 8);
   for (index_t y = 1; y < 7; ++y)
-    for (index_t x = 1; x < 15; ++x) CHECK(r(x, y, 0) == Approx(0.5 + 0.002 * ((double(x) + 0.5) * 4 - 0.5)).margin(2e-3));
+    for (index_t x = 1; x < 15; ++x)
+      CHECK(r(x, y, 0) == Approx(0.5 + 0.002 * ((double(x) + 0.5) * 4 - 0.5)).margin(2e-3));
   const btfx::image<float> flat(10, 10, 3, 0.3f);
   const auto f = btfx::resample(flat, 600, 200);
   CHECK(f.width() == 3);

@@ -102,7 +102,8 @@ TEST_CASE("hard: k larger than the rank", "[hard][btf]") {
 
 TEST_CASE("hard: badly scaled measurement matrices through compression", "[hard][btf]") {
   Eigen::MatrixXd s = rank_two(75, 50);  // 3 channels × 5 lights × 5 views, 10 × 5 texels
-  s += 0.01 * Eigen::MatrixXd::NullaryExpr(75, 50, [](index_t r, index_t c) { return std::cos(double(r * 7 + c * 3)); });
+  s +=
+      0.01 * Eigen::MatrixXd::NullaryExpr(75, 50, [](index_t r, index_t c) { return std::cos(double(r * 7 + c * 3)); });
   btfx::compression_params p;
   p.components = 6;
   const auto ref = btfx::exact_svd::compress(btfx::make_matrix_source(s), p);
@@ -115,7 +116,9 @@ TEST_CASE("hard: badly scaled measurement matrices through compression", "[hard]
       CHECK(f.u.allFinite());
       for (index_t i = 0; i < 3; ++i) CHECK(f.sigma(i) == Approx(ref.sigma(i) * scale).epsilon(1e-6));
       // As a float BTF (VΣ holds σ ≈ 1e30 · 50: inside float range) the error against itself is 0.
-      const auto b = btfx::make_tsvd_btf<float>(f, btfx::angular_sampling::symmetric("x", btfx::angular_sampling::from_rings({{0, 1, 0}, {30, 4, 0}})), 10, 5, 3);
+      const auto b = btfx::make_tsvd_btf<float>(
+          f, btfx::angular_sampling::symmetric("x", btfx::angular_sampling::from_rings({{0, 1, 0}, {30, 4, 0}})), 10, 5,
+          3);
       CHECK(b.eigen_textures().allFinite());
       CHECK(btfx::relative_error(b, b).percent == 0.0);
     }
@@ -141,7 +144,8 @@ TEST_CASE("hard: 1x1 and 1-direction BTFs", "[hard][btf]") {
   CHECK(r.btf.texels() == 15);
   for (index_t t = 0; t < 15; ++t) CHECK(r.btf.eigen_textures().row(t) == one.eigen_textures().row(0));
   const btfx::btf_evaluator<float, btfx::knn_directions<3>, btfx::bilinear_texels> ev(one);
-  const auto rgb = ev.eval(0.7, 0.2, btfx::direction::from_degrees(30, 40).vector(), btfx::direction::from_degrees(10, 200).vector());
+  const auto rgb = ev.eval(0.7, 0.2, btfx::direction::from_degrees(30, 40).vector(),
+                           btfx::direction::from_degrees(10, 200).vector());
   CHECK(rgb.isFinite().all());
   CHECK(btfx::relative_error(one, one).percent == 0.0);
 
@@ -153,7 +157,8 @@ TEST_CASE("hard: 1x1 and 1-direction BTFs", "[hard][btf]") {
   vs << 1, 0, 0, 1, 1, 1, 2, 0;
   const btfx::tsvd_btf<float> b(u, Eigen::VectorXf::Ones(2), vs, dir, 2, 2, 3);
   for (const auto& ev1 : {btfx::btf_evaluator<float, btfx::knn_directions<3>, btfx::nearest_texel>(b)}) {
-    const auto v = ev1.eval(0.75, 0.25, btfx::direction::from_degrees(60, 10).vector(), btfx::direction::from_degrees(80, -90).vector());
+    const auto v = ev1.eval(0.75, 0.25, btfx::direction::from_degrees(60, 10).vector(),
+                            btfx::direction::from_degrees(80, -90).vector());
     CHECK(v.isFinite().all());
     CHECK(v(0) == Approx(b.value(0, 1)));  // texel (1, 0)
   }
@@ -182,7 +187,9 @@ TEST_CASE("hard: float and double BTFs give the same matches on well-separated d
   const auto rd = ex.run(d, permuted_topviews(d, perm));
   CHECK(rf.matches.index == perm);
   CHECK(rd.matches.index == perm);
-  CHECK(btfx::relative_error(rd.btf, d.with_eigen_textures(btfx::copy_eigen_texture_rows<double>(d.eigen_textures(), rd.matches), 9, 7)).percent == 0.0);
+  CHECK(btfx::relative_error(
+            rd.btf, d.with_eigen_textures(btfx::copy_eigen_texture_rows<double>(d.eigen_textures(), rd.matches), 9, 7))
+            .percent == 0.0);
 }
 
 TEST_CASE("hard: bad directions and coordinates for eval, eval_cos, sample and pdf", "[hard][btf][sampling]") {
@@ -192,8 +199,8 @@ TEST_CASE("hard: bad directions and coordinates for eval, eval_cos, sample and p
   const btfx::btf_sampler<decltype(ev)> s(ev);
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   const Eigen::Vector3d good = btfx::direction::from_degrees(30, 40).vector(), normal(0, 0, 1);
-  const std::vector<Eigen::Vector3d> bad{{nan, 0, 1}, {0, 0, nan}, {inf, 0, 1}, {0, 0, inf}, {0, 0, 0},
-                                         {0.3, 0.2, -0.5}, {1, 0, 0}, {0, 0, -inf}};
+  const std::vector<Eigen::Vector3d> bad{{nan, 0, 1}, {0, 0, nan},      {inf, 0, 1}, {0, 0, inf},
+                                         {0, 0, 0},   {0.3, 0.2, -0.5}, {1, 0, 0},   {0, 0, -inf}};
   for (const Eigen::Vector3d& w : bad) {
     INFO("direction " << w.transpose());
     CHECK(ev.eval(0.3, 0.4, w, good).allFinite());  // eval: the normal's value for non-finite or zero ω

@@ -132,7 +132,8 @@ TEST_CASE("hard: NaN and Inf pixels give a clear error naming the image and pixe
     CHECK_THAT(a.second, Catch::Contains("scan image 90°: pixel (3, 2) channel 1 is not finite"));
     const auto b = hard::error_of([&] { ex.match(sample, random_set(6, 5, 7)); });
     CHECK_THAT(b.second, Catch::Contains("sample topview image 180°: pixel (1, 1) channel 0"));
-    CHECK(hard::error_of([&] { both_features::compute(scans, with_descriptor().features); }).first == errc::invalid_input);
+    CHECK(hard::error_of([&] { both_features::compute(scans, with_descriptor().features); }).first ==
+          errc::invalid_input);
     // Histogram alignment alone screens the means: f_c = 1 for the channel with the bad pixel, no trap.
     const auto f = btfx::histogram_alignment_factors(sample, random_set(4, 4, 9));
     CHECK(f[0] == 1.0);
@@ -140,7 +141,8 @@ TEST_CASE("hard: NaN and Inf pixels give a clear error naming the image and pixe
   }
 }
 
-TEST_CASE("hard: HDR highlights and values near 1e-30 and 1e30 through alignment, features and matching", "[hard][images]") {
+TEST_CASE("hard: HDR highlights and values near 1e-30 and 1e30 through alignment, features and matching",
+          "[hard][images]") {
   btfx::pixel_extrapolator<> ex;
   const auto sample = random_set(10, 10, 10);
   auto scans = random_set(14, 14, 11);

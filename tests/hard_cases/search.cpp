@@ -23,7 +23,8 @@ void check_exact_policies(const btfx::constraint_matrix& data, const btfx::const
   btfx::kd_search kd;
   btfx::brute_force_search brute(7, 13);  // small blocks: several GEMM blocks per query block
   btfx::default_search def;
-  const auto a = btfx_test::search_with(kd, data, q), b = btfx_test::search_with(brute, data, q), c = btfx_test::search_with(def, data, q);
+  const auto a = btfx_test::search_with(kd, data, q), b = btfx_test::search_with(brute, data, q),
+             c = btfx_test::search_with(def, data, q);
   CHECK(a.index == ref.index);
   CHECK(a.distance == ref.distance);
   CHECK(b.index == ref.index);
@@ -101,7 +102,8 @@ TEST_CASE("hard: exact policies match naive at 2^-100 and 2^100 (values near 1e-
     btfx::brute_force_search brute;
     const auto got = btfx_test::search_with(brute, d, q);
     CHECK(got.index == ref.index);
-    for (size_t j = 0; j < got.distance.size(); ++j) CHECK(got.distance[j] == Approx(ref.distance[j] * double(s)).epsilon(1e-12));
+    for (size_t j = 0; j < got.distance.size(); ++j)
+      CHECK(got.distance[j] == Approx(ref.distance[j] * double(s)).epsilon(1e-12));
   }
 }
 
@@ -188,11 +190,13 @@ TEST_CASE("hard: bad search parameters and misuse give a clear error", "[hard][s
   CHECK(hard::error_of([&] { btfx::naive_search{}.query(data, {}, r); }).first == errc::invalid_argument);
   const btfx::constraint_matrix no_dims(10, 0), no_rows(0, 4);
   CHECK_THAT(hard::error_of([&] { btfx::kd_search{}.build(no_dims); }).second, Catch::Contains("no dimensions"));
-  CHECK_THAT(hard::error_of([&] { btfx::brute_force_search{}.build(no_dims); }).second, Catch::Contains("no dimensions"));
+  CHECK_THAT(hard::error_of([&] { btfx::brute_force_search{}.build(no_dims); }).second,
+             Catch::Contains("no dimensions"));
   CHECK_THAT(hard::error_of([&] { btfx::kd_search{}.build(no_rows); }).second, Catch::Contains("no sample"));
   btfx::kd_search kd;
   kd.build(data);
-  CHECK_THAT(hard::error_of([&] { kd.query(btfx_test::random_points(3, 5, 1), {}, r); }).second, Catch::Contains("dimensions"));
+  CHECK_THAT(hard::error_of([&] { kd.query(btfx_test::random_points(3, 5, 1), {}, r); }).second,
+             Catch::Contains("dimensions"));
   // No queries is not an error: an empty result.
   kd.query(no_rows, {}, r);
   CHECK(r.index.empty());

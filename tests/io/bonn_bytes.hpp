@@ -76,9 +76,9 @@ inline void put_tiny_common(bytes& b, const std::string& signature, std::size_t 
   put_char80(b, "gonioreflectometer");
   put_char80(b, "camera");
   put_char80(b, "led");
-  put_f32(b, 12.5f);                                      // ppmm
+  put_f32(b, 12.5f);                                     // ppmm
   put_f32(b, 1.0f), put_f32(b, 0.5f), put_f32(b, 2.0f);  // rgb_scale
-  put_u32(b, 1);                                          // cosine flag
+  put_u32(b, 1);                                         // cosine flag
   put_sized(b, "<x/>");
   put_u32(b, 3);
   put_sized(b, "R"), put_sized(b, "G"), put_sized(b, "B");

@@ -38,5 +38,6 @@ TEST_CASE("btf_file reads either layout by its signature and writes either, conv
   a.write(btfx_test::data_path("btf_file.k2.btf"), o);
   CHECK(btfx::btf_file::read(btfx_test::data_path("btf_file.k2.btf")).fmf().components() == 2);
   CHECK(btfx::parse_btf_kind("dfmf") == btfx::btf_kind::dfmf);
-  CHECK_THROWS_WITH(btfx::parse_btf_kind("exr", "--format"), Catch::Contains("--format must be fmf or dfmf, got 'exr'"));
+  CHECK_THROWS_WITH(btfx::parse_btf_kind("exr", "--format"),
+                    Catch::Contains("--format must be fmf or dfmf, got 'exr'"));
 }

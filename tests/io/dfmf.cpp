@@ -36,8 +36,8 @@ struct dtiny_spec {
   std::string signature = "!DFMF08FCR";
   std::int32_t model = 11;
   std::uint8_t scalar_size[3] = {4, 4, 4};
-  std::uint32_t k0 = 2;                   // channel 0's K field
-  std::int64_t rows = -1, cols = -1;      // channel 1's fields; -1: consistent
+  std::uint32_t k0 = 2;               // channel 0's K field
+  std::int64_t rows = -1, cols = -1;  // channel 1's fields; -1: consistent
 };
 
 bytes build_dtiny(const dtiny_spec& s = {}) {
@@ -162,7 +162,8 @@ TEST_CASE("a hand-made DFMF08FCR file decodes field by field", "[io][dfmf]") {
         double c[3];
         for (int ch = 0; ch < 3; ++ch) {
           c[ch] = 0;
-          for (int i = 0; i < dtiny::k[ch]; ++i) c[ch] += double(dtiny::u(ch, l + 2 * v, i)) * double(dtiny::sxv(ch, t, i));
+          for (int i = 0; i < dtiny::k[ch]; ++i)
+            c[ch] += double(dtiny::u(ch, l + 2 * v, i)) * double(dtiny::sxv(ch, t, i));
           CHECK(d.stored_value(ch, t, l, v) == Approx(c[ch]).epsilon(1e-14));
         }
         double rgb[3];
@@ -205,8 +206,10 @@ TEMPLATE_TEST_CASE("DFMF round trips for every scalar size, version and colour m
         CHECK(out.metadata().cosine_included == m.cosine_included);
         for (int c = 0; c < 3; ++c) {
           // The tiny values are dyadic: exact in every scalar size.
-          CHECK(out.channel(c).eigen_abrdfs().template cast<double>() == in.channel(c).eigen_abrdfs().template cast<double>());
-          CHECK(out.channel(c).eigen_textures().template cast<double>() == in.channel(c).eigen_textures().template cast<double>());
+          CHECK(out.channel(c).eigen_abrdfs().template cast<double>() ==
+                in.channel(c).eigen_abrdfs().template cast<double>());
+          CHECK(out.channel(c).eigen_textures().template cast<double>() ==
+                in.channel(c).eigen_textures().template cast<double>());
         }
         CHECK(btfx::encode_dfmf(out, o) == b);  // and back to the same bytes
       }

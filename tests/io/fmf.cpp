@@ -40,8 +40,8 @@ bytes build_tiny(const tiny_spec& s = {}) {
   put_tiny_common(b, s.signature, s.lights);
   if (s.signature == "!FMF12FCER") {
     put_u8(b, std::uint8_t(s.header_version));
-    put_u32(b, 0);              // dynamic range flag
-    put_u32(b, 2), put_u32(b, 1);  // height map 2×1
+    put_u32(b, 0);                           // dynamic range flag
+    put_u32(b, 2), put_u32(b, 1);            // height map 2×1
     put_u16(b, 0x3c00), put_u16(b, 0xc000);  // f16 1.0, -2.0
   }
   const auto rows = s.rows >= 0 ? std::uint32_t(s.rows) : std::uint32_t(3 * s.lights * tiny::dirs);
@@ -129,11 +129,18 @@ TEST_CASE("f16 conversion matches known IEEE binary16 bit patterns", "[io][fmf]"
     std::uint16_t h;
     float f;
   };
-  const std::vector<pattern> exact = {
-      {0x0000, 0.0f},          {0x3c00, 1.0f},           {0xc000, -2.0f},        {0x3555, 0.333251953125f},
-      {0x7bff, 65504.0f},      {0xfbff, -65504.0f},      {0x0400, std::ldexp(1.0f, -14)},
-      {0x0001, std::ldexp(1.0f, -24)},                   {0x03ff, 1023 * std::ldexp(1.0f, -24)},
-      {0x8001, -std::ldexp(1.0f, -24)},                  {0x7c00, inf},          {0xfc00, -inf}};
+  const std::vector<pattern> exact = {{0x0000, 0.0f},
+                                      {0x3c00, 1.0f},
+                                      {0xc000, -2.0f},
+                                      {0x3555, 0.333251953125f},
+                                      {0x7bff, 65504.0f},
+                                      {0xfbff, -65504.0f},
+                                      {0x0400, std::ldexp(1.0f, -14)},
+                                      {0x0001, std::ldexp(1.0f, -24)},
+                                      {0x03ff, 1023 * std::ldexp(1.0f, -24)},
+                                      {0x8001, -std::ldexp(1.0f, -24)},
+                                      {0x7c00, inf},
+                                      {0xfc00, -inf}};
   for (const auto& [h, f] : exact) {
     CAPTURE(h, f);
     CHECK(half_to_float(h) == f);
@@ -142,15 +149,15 @@ TEST_CASE("f16 conversion matches known IEEE binary16 bit patterns", "[io][fmf]"
   CHECK(float_to_half(-0.0f) == 0x8000);
   CHECK(std::signbit(half_to_float(0x8000)));
   // Rounding to nearest, ties to even.
-  CHECK(float_to_half(1.0f + std::ldexp(1.0f, -11)) == 0x3c00);      // tie, down to even
-  CHECK(float_to_half(1.0f + 3 * std::ldexp(1.0f, -11)) == 0x3c02);  // tie, up to even
+  CHECK(float_to_half(1.0f + std::ldexp(1.0f, -11)) == 0x3c00);                          // tie, down to even
+  CHECK(float_to_half(1.0f + 3 * std::ldexp(1.0f, -11)) == 0x3c02);                      // tie, up to even
   CHECK(float_to_half(1.0f + std::ldexp(1.0f, -11) + std::ldexp(1.0f, -20)) == 0x3c01);  // just above a tie
   CHECK(float_to_half(65519.0f) == 0x7bff);
   CHECK(float_to_half(65520.0f) == 0x7c00);  // rounds to inf
   CHECK(float_to_half(1e10f) == 0x7c00);
-  CHECK(float_to_half(std::ldexp(1.0f, -25)) == 0x0000);       // tie between 0 and the smallest subnormal
+  CHECK(float_to_half(std::ldexp(1.0f, -25)) == 0x0000);  // tie between 0 and the smallest subnormal
   CHECK(float_to_half(std::ldexp(1.1f, -25)) == 0x0001);
-  CHECK(float_to_half(3 * std::ldexp(1.0f, -25)) == 0x0002);   // 1.5 units: tie, up to even
+  CHECK(float_to_half(3 * std::ldexp(1.0f, -25)) == 0x0002);                      // 1.5 units: tie, up to even
   CHECK(float_to_half(std::ldexp(1.0f, -14) - std::ldexp(1.0f, -25)) == 0x0400);  // into the normals
   CHECK(float_to_half(std::ldexp(1.0f, -40)) == 0x0000);
   CHECK(float_to_half(-std::ldexp(1.0f, -40)) == 0x8000);
@@ -220,7 +227,8 @@ TEST_CASE("a hand-made FMF12FCER file decodes field by field", "[io][fmf]") {
         for (int l = 0; l < 2; ++l)
           for (int c = 0; c < 3; ++c) {
             const int row = c + 3 * (l + 2 * v), texel = x + tiny::width * y;
-            const double expect = double(tiny::u(row, 0)) * tiny::sxv(texel, 0) + double(tiny::u(row, 1)) * tiny::sxv(texel, 1);
+            const double expect =
+                double(tiny::u(row, 0)) * tiny::sxv(texel, 0) + double(tiny::u(row, 1)) * tiny::sxv(texel, 1);
             CHECK(btf.value(x, y, c, l, v) == expect);
           }
 
@@ -270,10 +278,10 @@ TEMPLATE_TEST_CASE("round trips for every signature and scalar size", "[io][fmf]
     btfx::fmf_signature signature;
     int scalar_size;
   };
-  const std::vector<variant> variants = {
-      {btfx::fmf_signature::fmf12fcer, 2}, {btfx::fmf_signature::fmf12fcer, 4}, {btfx::fmf_signature::fmf12fcer, 8},
-      {btfx::fmf_signature::fmf06fc, 4},   {btfx::fmf_signature::fmf06fcr, 4},  {btfx::fmf_signature::fmf06fcr, 2},
-      {btfx::fmf_signature::fmf06fc, 8}};
+  const std::vector<variant> variants = {{btfx::fmf_signature::fmf12fcer, 2}, {btfx::fmf_signature::fmf12fcer, 4},
+                                         {btfx::fmf_signature::fmf12fcer, 8}, {btfx::fmf_signature::fmf06fc, 4},
+                                         {btfx::fmf_signature::fmf06fcr, 4},  {btfx::fmf_signature::fmf06fcr, 2},
+                                         {btfx::fmf_signature::fmf06fc, 8}};
   unsigned seed = 10;
   for (const variant& var : variants) {
     const bool rotations = var.signature != btfx::fmf_signature::fmf06fc;
@@ -403,7 +411,7 @@ TEST_CASE("strict reading: each layout problem names its field and byte offset",
     bytes b = good;
     // View 1's copy of light 0's φ: after nV (4), view 0 (8 + 4 + 16), view 1's θ, φ, nL (12) and light 0's θ (4).
     const std::size_t at = tiny::views_at + 4 + 28 + 12 + 4;
-    set_u32(b, at, 0x3f800000u);  // 1.0f instead of 0
+    set_u32(b, at, 0x3f800000u);                                                 // 1.0f instead of 0
     const std::string where = "'light list' at byte " + std::to_string(at - 4);  // the light's first byte
     expect_fmf_error(b, errc::format, {where.c_str(), "light 0 of view 1"});
   }
@@ -481,10 +489,10 @@ TEST_CASE("strict reading: huge counts in small files never allocate", "[io][fmf
   };
   const std::size_t xml_at = tiny::sig_len + 4 + 4 + 240 + 4 + 12 + 4;
   const std::size_t hm_at = tiny::views_at + 60 + 8 + 40 + 1 + 4;
-  for (const patch& p : {patch{xml_at, "'xml'"}, patch{xml_at + 8, "'channel count'"},
-                         patch{xml_at + 12, "'channel name'"}, patch{tiny::views_at, "'view count'"},
-                         patch{tiny::views_at + 12, "'light count'"}, patch{tiny::views_at + 60 + 8, "'rotation count'"},
-                         patch{hm_at, "'height map'"}}) {
+  for (const patch& p :
+       {patch{xml_at, "'xml'"}, patch{xml_at + 8, "'channel count'"}, patch{xml_at + 12, "'channel name'"},
+        patch{tiny::views_at, "'view count'"}, patch{tiny::views_at + 12, "'light count'"},
+        patch{tiny::views_at + 60 + 8, "'rotation count'"}, patch{hm_at, "'height map'"}}) {
     bytes b = good;
     set_u32(b, p.at, 0xffffffffu);
     if (p.at == hm_at) set_u32(b, p.at + 4, 0xffffffffu);

@@ -19,8 +19,8 @@ void pat_be32(std::vector<unsigned char>& b, std::uint32_t v) {
   for (int s = 24; s >= 0; s -= 8) b.push_back(static_cast<unsigned char>(v >> s));
 }
 /// A pattern file: header (five words, "GPAT", a NUL-terminated name) and `raster`.
-std::vector<unsigned char> pat_file(std::uint32_t w, std::uint32_t h, std::uint32_t bpp, const std::vector<unsigned char>& raster,
-                                   std::uint32_t version = 1) {
+std::vector<unsigned char> pat_file(std::uint32_t w, std::uint32_t h, std::uint32_t bpp,
+                                    const std::vector<unsigned char>& raster, std::uint32_t version = 1) {
   const std::string name = "test";
   std::vector<unsigned char> b;
   pat_be32(b, std::uint32_t(24 + name.size() + 1));
@@ -55,7 +55,8 @@ TEST_CASE("GIMP patterns decode to v / 255, RGB and grey, through read_image too
 TEST_CASE("GIMP patterns with a bad header or a short raster are refused with the file named", "[io][gimp_pattern]") {
   const std::string path = data_path("io_pattern_bad.pat");
   io_test::write_bytes(path, pat_file(4, 4, 3, std::vector<unsigned char>(47)));
-  CHECK_THROWS_MATCHES(btfx::read_gimp_pattern(path), btfx::error, is_error(errc::format, {"io_pattern_bad.pat", "truncated"}));
+  CHECK_THROWS_MATCHES(btfx::read_gimp_pattern(path), btfx::error,
+                       is_error(errc::format, {"io_pattern_bad.pat", "truncated"}));
   io_test::write_bytes(path, pat_file(1, 1, 3, {1, 2, 3}, 2));
   CHECK_THROWS_MATCHES(btfx::read_gimp_pattern(path), btfx::error, is_error(errc::format, {"version 2"}));
   io_test::write_bytes(path, pat_file(1, 1, 7, std::vector<unsigned char>(7)));

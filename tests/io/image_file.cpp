@@ -71,11 +71,14 @@ TEST_CASE("write_image and read_image round trip every extension", "[io][image]"
     double maxval;  // 0: float file, compared bit for bit
     const char* magic;
   };
-  const io_case cases[] = {
-      {"io_file_gray16.png", 1, 16, 65535, "\x89PNG"}, {"io_file_rgba8.PNG", 4, 8, 255, "\x89PNG"},
-      {"io_file_gray.pgm", 1, 16, 65535, "P5"},        {"io_file_rgb8.ppm", 3, 8, 255, "P6"},
-      {"io_file_gray.pnm", 1, 8, 255, "P5"},           {"io_file_rgb.pnm", 3, 16, 65535, "P6"},
-      {"io_file_gray.pfm", 1, 16, 0, "Pf"},            {"io_file_rgb.PFM", 3, 16, 0, "PF"}};
+  const io_case cases[] = {{"io_file_gray16.png", 1, 16, 65535, "\x89PNG"},
+                           {"io_file_rgba8.PNG", 4, 8, 255, "\x89PNG"},
+                           {"io_file_gray.pgm", 1, 16, 65535, "P5"},
+                           {"io_file_rgb8.ppm", 3, 8, 255, "P6"},
+                           {"io_file_gray.pnm", 1, 8, 255, "P5"},
+                           {"io_file_rgb.pnm", 3, 16, 65535, "P6"},
+                           {"io_file_gray.pfm", 1, 16, 0, "Pf"},
+                           {"io_file_rgb.PFM", 3, 16, 0, "PF"}};
   for (const io_case& k : cases) {
     INFO(k.name);
     const std::string path = data_path(k.name);
@@ -104,14 +107,16 @@ TEST_CASE("read_image recognises files by their content, not their extension", "
 TEST_CASE("read_image and write_image reject what they cannot handle", "[io][image]") {
   const std::string missing = data_path("io_file_missing.png");
   std::remove(missing.c_str());
-  CHECK_THROWS_MATCHES(btfx::read_image(missing), btfx::error, is_error(errc::io, {"cannot open", "io_file_missing.png"}));
+  CHECK_THROWS_MATCHES(btfx::read_image(missing), btfx::error,
+                       is_error(errc::io, {"cannot open", "io_file_missing.png"}));
 
   CHECK_THROWS_MATCHES(btfx::read_image(data_path("")), btfx::error, is_error(errc::io, {"not a regular file"}));
 
   const std::string gif = data_path("io_file_gif.png");
   io_test::write_bytes(gif, {'G', 'I', 'F', '8', '9', 'a', 1, 0, 1, 0});
-  CHECK_THROWS_MATCHES(btfx::read_image(gif), btfx::error,
-                       is_error(errc::format, {"io_file_gif.png", "not a PNG, binary PGM/PPM (P5/P6), PFM or GIMP pattern file"}));
+  CHECK_THROWS_MATCHES(
+      btfx::read_image(gif), btfx::error,
+      is_error(errc::format, {"io_file_gif.png", "not a PNG, binary PGM/PPM (P5/P6), PFM or GIMP pattern file"}));
   io_test::write_bytes(gif, {});
   CHECK_THROWS_MATCHES(btfx::read_image(gif), btfx::error, is_error(errc::format, {"the file is empty"}));
   io_test::write_bytes(gif, {'P', '2', '\n'});
@@ -119,8 +124,9 @@ TEST_CASE("read_image and write_image reject what they cannot handle", "[io][ima
 
   const auto rgb = coded_image(4, 3, 3, 255);
   for (const std::string ext : {".tif", ".jpeg"})
-    CHECK_THROWS_MATCHES(btfx::write_image(rgb, data_path("io_file_unknown" + ext)), btfx::error,
-                         is_error(errc::invalid_argument, {"io_file_unknown" + ext, "unknown image extension '" + ext + "'"}));
+    CHECK_THROWS_MATCHES(
+        btfx::write_image(rgb, data_path("io_file_unknown" + ext)), btfx::error,
+        is_error(errc::invalid_argument, {"io_file_unknown" + ext, "unknown image extension '" + ext + "'"}));
   CHECK_THROWS_MATCHES(btfx::write_image(rgb, data_path("io_file_no_extension")), btfx::error,
                        is_error(errc::invalid_argument, {"io_file_no_extension", "no extension"}));
   CHECK_THROWS_MATCHES(btfx::write_image(rgb, data_path("io_file_rgb_as.pgm")), btfx::error,

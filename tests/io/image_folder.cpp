@@ -48,13 +48,15 @@ TEST_CASE("UBO2003 names parse with the separators and decimals the sets use", "
 
 TEST_CASE("an image folder imports to a BTF whose values are the sRGB-decoded pixels", "[io][image_folder]") {
   const std::string dir = btfx_test::data_path("folder_list");
-  write_folder(dir, 3, [](index_t l, index_t v) { return "img_" + std::to_string(l) + "_" + std::to_string(v) + ".png"; });
+  write_folder(dir, 3,
+               [](index_t l, index_t v) { return "img_" + std::to_string(l) + "_" + std::to_string(v) + ".png"; });
   {
     std::ofstream list(dir + "/sampling.txt");
     list << "# theta_l phi_l theta_v phi_v file\n";
     for (index_t v = 0; v < 3; ++v)
       for (index_t l = 0; l < 3; ++l)
-        list << thetas[l] << " " << phis[l] << " " << thetas[v] << " " << phis[v] << " img_" << l << "_" << v << ".png\n";
+        list << thetas[l] << " " << phis[l] << " " << thetas[v] << " " << phis[v] << " img_" << l << "_" << v
+             << ".png\n";
   }
   const btfx::image_folder f = btfx::read_sampling_list(dir + "/sampling.txt");
   REQUIRE(f.sampling.light_count() == 3);
@@ -89,7 +91,8 @@ TEST_CASE("an image folder imports to a BTF whose values are the sRGB-decoded pi
   for (index_t i = 0; i < 9; ++i) CHECK(std::filesystem::path(g.paths[size_t(i)]).filename() == ubo_name(i % 3, i / 3));
   std::filesystem::remove(ubo + "/" + ubo_name(1, 2));
   CHECK_THROWS_WITH(btfx::find_ubo2003_images(ubo, f.sampling), Contains("no image for light 1") && Contains("view 2"));
-  CHECK_THROWS_WITH(btfx::find_ubo2003_images(ubo, btfx::angular_sampling::ubo2003()), Contains("not in the 'ubo2003' sampling"));
+  CHECK_THROWS_WITH(btfx::find_ubo2003_images(ubo, btfx::angular_sampling::ubo2003()),
+                    Contains("not in the 'ubo2003' sampling"));
   std::filesystem::remove_all(ubo);
   std::filesystem::remove_all(dir);
 }

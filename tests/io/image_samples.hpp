@@ -42,8 +42,9 @@ inline index_t code_mismatches(const btfx::image<float>& img, index_t w, index_t
         const double expected = double(code(x, y, c) * step) / maxval;
         const double v = double(img(x, y, c));  // screen NaN first: the comparison would trap
         if (!std::isfinite(v) || !(std::abs(v - expected) <= 0.25 / maxval)) {
-          if (bad == 0) UNSCOPED_INFO("first mismatch at (" << x << ", " << y << ", " << c << "): " << img(x, y, c)
-                                                            << " instead of " << expected);
+          if (bad == 0)
+            UNSCOPED_INFO("first mismatch at (" << x << ", " << y << ", " << c << "): " << img(x, y, c)
+                                                << " instead of " << expected);
           ++bad;
         }
       }

@@ -31,7 +31,8 @@ std::string nested(int depth) { return std::string(std::size_t(depth), '[') + st
 }  // namespace
 
 TEST_CASE("json_reader: scalars, arrays and objects", "[io][json]") {
-  const auto v = parse_json(R"( {"a": 1.5, "b": [true, false, null, "x"], "c": {}, "d": [], "e": -0, "f": 2E+3} )", "t");
+  const auto v =
+      parse_json(R"( {"a": 1.5, "b": [true, false, null, "x"], "c": {}, "d": [], "e": -0, "f": 2E+3} )", "t");
   REQUIRE(v.is_object());
   CHECK(v.size() == 6);
   CHECK(v.at("a").as_number() == 1.5);
@@ -77,7 +78,8 @@ TEST_CASE("json_reader: string escapes and UTF-8", "[io][json]") {
   CHECK(parse_json(R"("\uD83D\uDE00")", "t").as_string() == "\xF0\x9F\x98\x80");  // U+1F600 from a surrogate pair
   CHECK(parse_json(R"("\uDBFF\uDFFF")", "t").as_string() == "\xF4\x8F\xBF\xBF");  // U+10FFFF, the largest
   CHECK(parse_json(R"("a\u0000b")", "t").as_string() == std::string("a\0b", 3));
-  CHECK(parse_json("\"\xC3\xA9\xE2\x82\xAC\xF0\x9F\x98\x80\"", "t").as_string() == "\xC3\xA9\xE2\x82\xAC\xF0\x9F\x98\x80");
+  CHECK(parse_json("\"\xC3\xA9\xE2\x82\xAC\xF0\x9F\x98\x80\"", "t").as_string() ==
+        "\xC3\xA9\xE2\x82\xAC\xF0\x9F\x98\x80");
   // Keys are decoded as well.
   CHECK(parse_json(R"({"\u0067amma": 2.2})", "t").at("gamma").as_number() == 2.2);
 }
@@ -129,7 +131,8 @@ TEST_CASE("json_reader: what json_writer writes reads back", "[io][json]") {
 
 TEST_CASE("json_reader: syntax errors name the source, line and column", "[io][json]") {
   CHECK_THAT(parse_error(""), Catch::Contains("'t.json':1:1: expected a JSON value, found the end of the text"));
-  CHECK_THAT(parse_error("{\n  \"a\": 1,\n  \"b\" 2\n}"), Catch::Contains("'t.json':3:7: expected ':' after the member name, found '2'"));
+  CHECK_THAT(parse_error("{\n  \"a\": 1,\n  \"b\" 2\n}"),
+             Catch::Contains("'t.json':3:7: expected ':' after the member name, found '2'"));
   CHECK_THAT(parse_error("[1, 2,]"), Catch::Contains("'t.json':1:7: trailing comma"));
   CHECK_THAT(parse_error("{\"a\": 1,}"), Catch::Contains("'t.json':1:9: trailing comma"));
   CHECK_THAT(parse_error("[1 2]"), Catch::Contains("'t.json':1:4: expected ',' or ']' in an array, found '2'"));
@@ -162,12 +165,14 @@ TEST_CASE("json_reader: bad strings are refused", "[io][json]") {
   CHECK_THAT(parse_error(R"("\u12")"), Catch::Contains("1:6: \\u escape needs four hex digits, found '\"'"));
   CHECK_THAT(parse_error(R"("\u12)"), Catch::Contains("cut off by the end of the text"));
   CHECK_THAT(parse_error(R"("\uDE00")"), Catch::Contains("lone low surrogate U+DE00"));
-  CHECK_THAT(parse_error(R"("\uD83D")"), Catch::Contains("high surrogate U+D83D must be followed by a \\u low surrogate"));
+  CHECK_THAT(parse_error(R"("\uD83D")"),
+             Catch::Contains("high surrogate U+D83D must be followed by a \\u low surrogate"));
   CHECK_THAT(parse_error(R"("\uD83Dx")"), Catch::Contains("must be followed"));
   CHECK_THAT(parse_error(R"("\uD83D\u0041")"), Catch::Contains("followed by U+0041, not a low surrogate"));
   CHECK_THAT(parse_error("\"\\"), Catch::Contains("escape cut off"));
   // Ill-formed UTF-8: a stray continuation byte, an overlong '/', an encoded surrogate, beyond U+10FFFF, cut off.
-  for (const char* bad : {"\"\x80\"", "\"\xC0\xAF\"", "\"\xED\xA0\x80\"", "\"\xF4\x90\x80\x80\"", "\"\xE2\x82\"", "\"\xFF\""})
+  for (const char* bad :
+       {"\"\x80\"", "\"\xC0\xAF\"", "\"\xED\xA0\x80\"", "\"\xF4\x90\x80\x80\"", "\"\xE2\x82\"", "\"\xFF\""})
     CHECK_THAT(parse_error(bad), Catch::Contains("1:2: invalid UTF-8"));
 }
 
@@ -196,11 +201,17 @@ TEST_CASE("json_reader: accessors name the value's place and what was expected",
     FAIL("no error");
     return {};
   };
-  CHECK(error_of([&] { (void)v.at("gain").as_number(); }) == "'calib.json':2:11: the value is a string, expected a number");
+  CHECK(error_of([&] { (void)v.at("gain").as_number(); }) ==
+        "'calib.json':2:11: the value is a string, expected a number");
   CHECK(error_of([&] { (void)v.at("gamma"); }) == "'calib.json':1:1: the object has no member \"gamma\"");
-  CHECK(error_of([&] { (void)v.at("list")[1]; }) == "'calib.json':3:11: the array has 1 elements, element 1 does not exist");
+  CHECK(error_of([&] { (void)v.at("list")[1]; }) ==
+        "'calib.json':3:11: the array has 1 elements, element 1 does not exist");
   CHECK_THAT(error_of([&] { (void)v.at("list").find("x"); }), Catch::Contains("is an array, expected an object"));
-  CHECK_THAT(error_of([&] { (void)v.size(); (void)v.at("gain").size(); }), Catch::Contains("expected an array or an object"));
+  CHECK_THAT(error_of([&] {
+               (void)v.size();
+               (void)v.at("gain").size();
+             }),
+             Catch::Contains("expected an array or an object"));
   CHECK_THAT(error_of([&] { (void)v.at("list").as_bool(); }), Catch::Contains("expected a boolean"));
   CHECK_THAT(error_of([&] { (void)v.as_string(); }), Catch::Contains("expected a string"));
   CHECK_THAT(error_of([&] { (void)v.at("list").members(); }), Catch::Contains("expected an object"));

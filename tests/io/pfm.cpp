@@ -100,10 +100,10 @@ TEST_CASE("a written PFM is little-endian with its bottom row stored first", "[i
   REQUIRE(bytes.size() == header.size() + 7 * 5 * 3 * 4);
   CHECK(std::string(bytes.begin(), bytes.begin() + std::ptrdiff_t(header.size())) == header);
   const auto stored = [&](index_t i) { return le_float_at(bytes, header.size() + 4 * std::size_t(i)); };
-  CHECK(stored(0) == img(0, 4, 0));   // first stored pixel: bottom-left, red
-  CHECK(stored(2) == img(0, 4, 2));   // its blue
-  CHECK(stored(3) == img(1, 4, 0));   // next pixel of the bottom row
-  CHECK(stored(21) == img(0, 3, 0));  // second stored row is image row 3
+  CHECK(stored(0) == img(0, 4, 0));              // first stored pixel: bottom-left, red
+  CHECK(stored(2) == img(0, 4, 2));              // its blue
+  CHECK(stored(3) == img(1, 4, 0));              // next pixel of the bottom row
+  CHECK(stored(21) == img(0, 3, 0));             // second stored row is image row 3
   CHECK(stored(7 * 5 * 3 - 1) == img(6, 0, 2));  // last stored: top-right, blue
 }
 
@@ -120,8 +120,8 @@ TEST_CASE("a hand-made little-endian PFM reads pixel by pixel", "[io][image][pfm
   CHECK(img(1, 0, 2) == 1e10f);
 
   // Two rows: the first stored row is the bottom one (image row 1; row 0 is the top).
-  io_test::write_bytes(path, header_then("PF\n2 2\n-1.0\n",
-                                         float_bytes({1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12}, true)));
+  io_test::write_bytes(path,
+                       header_then("PF\n2 2\n-1.0\n", float_bytes({1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12}, true)));
   img = btfx::read_pfm(path);
   REQUIRE((img.width() == 2 && img.height() == 2 && img.channels() == 3));
   for (index_t c = 0; c < 3; ++c) {
@@ -184,8 +184,9 @@ TEST_CASE("reading a missing, truncated or corrupt PFM throws a btfx::error nami
 TEST_CASE("writing a PFM rejects channel counts other than 1 and 3", "[io][image][pfm]") {
   const std::string path = data_path("io_pfm_rejected.pfm");
   std::remove(path.c_str());
-  CHECK_THROWS_MATCHES(btfx::write_pfm(pfm_sample(3, 3, 2), path), btfx::error,
-                       is_error(errc::invalid_argument, {"io_pfm_rejected.pfm", "PFM stores 1, 3 channel(s)", "has 2"}));
+  CHECK_THROWS_MATCHES(
+      btfx::write_pfm(pfm_sample(3, 3, 2), path), btfx::error,
+      is_error(errc::invalid_argument, {"io_pfm_rejected.pfm", "PFM stores 1, 3 channel(s)", "has 2"}));
   CHECK_THROWS_MATCHES(btfx::write_pfm(btfx::image<float>(3, 0, 1), path), btfx::error,
                        is_error(errc::invalid_argument, {"empty"}));
   CHECK_FALSE(std::filesystem::exists(path));

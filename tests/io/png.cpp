@@ -177,7 +177,8 @@ TEST_CASE("reading a missing, foreign, truncated or corrupt PNG throws a btfx::e
 
   const std::string foreign = data_path("io_png_foreign.png");
   io_test::write_bytes(foreign, {'h', 'e', 'l', 'l', 'o', ' ', 'p', 'n', 'g', '\n'});
-  CHECK_THROWS_MATCHES(btfx::read_png(foreign), btfx::error, is_error(errc::format, {"not a PNG", "io_png_foreign.png"}));
+  CHECK_THROWS_MATCHES(btfx::read_png(foreign), btfx::error,
+                       is_error(errc::format, {"not a PNG", "io_png_foreign.png"}));
 
   const std::string good = data_path("io_png_good.png"), cut = data_path("io_png_cut.png");
   btfx::write_png(coded_image(10, 5, 3, 65535, 301), good, 16);
@@ -206,7 +207,8 @@ TEST_CASE("reading a missing, foreign, truncated or corrupt PNG throws a btfx::e
 TEST_CASE("a PNG header claiming an absurd or empty size is rejected before decoding", "[io][image][png]") {
   const std::string path = data_path("io_png_claim.png");
   io_test::write_bytes(path, claimed_png(100000, 100000, 10));
-  CHECK_THROWS_MATCHES(btfx::read_png(path), btfx::error, is_error(errc::format, {"io_png_claim.png", "100000x100000"}));
+  CHECK_THROWS_MATCHES(btfx::read_png(path), btfx::error,
+                       is_error(errc::format, {"io_png_claim.png", "100000x100000"}));
   // Under the 2^28-pixel cap, but 768 MB of pixels cannot come out of 10 bytes of deflate data.
   io_test::write_bytes(path, claimed_png(16000, 16000, 10));
   CHECK_THROWS_MATCHES(btfx::read_png(path), btfx::error, is_error(errc::format, {"16000x16000", "1032:1"}));
@@ -234,7 +236,8 @@ TEST_CASE("writing a PNG rejects non-finite pixels, bad depths, channel counts a
                        is_error(errc::invalid_argument, {"PNG stores 1, 2, 3, 4 channel(s)", "has 5"}));
   CHECK_THROWS_MATCHES(btfx::write_png(btfx::image<float>(0, 3, 1), path), btfx::error,
                        is_error(errc::invalid_argument, {"empty"}));
-  CHECK_THROWS_MATCHES(btfx::write_png_srgb8(ok, path, -1.0), btfx::error, is_error(errc::invalid_argument, {"exposure"}));
+  CHECK_THROWS_MATCHES(btfx::write_png_srgb8(ok, path, -1.0), btfx::error,
+                       is_error(errc::invalid_argument, {"exposure"}));
   CHECK_THROWS_MATCHES(btfx::write_png_srgb8(ok, path, std::numeric_limits<double>::infinity()), btfx::error,
                        is_error(errc::invalid_argument, {"exposure"}));
   CHECK_FALSE(std::filesystem::exists(path));

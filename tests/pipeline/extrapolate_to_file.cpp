@@ -84,7 +84,8 @@ TEST_CASE("the parts of a split job merge into the bytes of the whole file", "[p
     btfx::pipeline_params other;
     other.extrapolation.features.radius = 1;
     run_to(sample, parts[1], other, btfx::tile_part{2, 3});
-    CHECK_THAT(error_of([&] { btfx::merge_btf_parts(parts, data_path("pipeline_bad.btf")); }), Catch::Contains("different jobs"));
+    CHECK_THAT(error_of([&] { btfx::merge_btf_parts(parts, data_path("pipeline_bad.btf")); }),
+               Catch::Contains("different jobs"));
   }
 }
 
@@ -96,11 +97,14 @@ TEST_CASE("a format conversion writes what btf_file::write writes for the result
   o.format = btfx::btf_kind::dfmf;
   btfx::btf_file::read(data_path("pipeline_as_fmf.btf")).write(data_path("pipeline_as_dfmf_convert.btf"), o);
   CHECK(file_bytes(data_path("pipeline_as_dfmf.btf")) == file_bytes(data_path("pipeline_as_dfmf_convert.btf")));
-  CHECK_THAT(error_of([&] { run_to(sample, data_path("pipeline_bad.btf"), {}, btfx::tile_part{1, 2}, btfx::btf_kind::dfmf); }),
+  CHECK_THAT(error_of([&] {
+               run_to(sample, data_path("pipeline_bad.btf"), {}, btfx::tile_part{1, 2}, btfx::btf_kind::dfmf);
+             }),
              Catch::Contains("--tiles writes the sample's format"));
 }
 
-TEST_CASE("extrapolate_to_file refuses an output that is one of its inputs and leaves the input as it was", "[pipeline]") {
+TEST_CASE("extrapolate_to_file refuses an output that is one of its inputs and leaves the input as it was",
+          "[pipeline]") {
   const btfx::btf_file sample = btfx_test::pipeline_sample();
   const std::string before = file_bytes(sample.path());
   const std::string sym = data_path("pipeline_sample_link.btf"), hard = data_path("pipeline_sample_hard.btf");
@@ -109,7 +113,8 @@ TEST_CASE("extrapolate_to_file refuses an output that is one of its inputs and l
   fs::create_symlink(sample.path(), sym);
   fs::create_hard_link(sample.path(), hard);
   for (const std::string& out : {sample.path(), sym, hard}) {
-    CHECK_THAT(error_of([&] { run_to(sample, out); }), Catch::Contains("is the input") && Catch::Contains("would destroy the input"));
+    CHECK_THAT(error_of([&] { run_to(sample, out); }),
+               Catch::Contains("is the input") && Catch::Contains("would destroy the input"));
     CHECK(file_bytes(sample.path()) == before);
   }
   // A report over a scan is refused too.

@@ -14,20 +14,27 @@ TEST_CASE("prepare_scans refuses the combinations that cannot work, before any w
   using Catch::Contains;
   CHECK_THAT(refusal([](btfx::pipeline_params& p) { p.preparation.register_scans = true; }),
              Contains("--register needs --scan-dpi") && Contains("register_scans needs scan_dpi"));
-  CHECK_THAT(refusal([](btfx::pipeline_params& p) { p.preparation.scan_dpi = 600, p.preparation.repair_defocus = true; }),
-             Contains("--repair-defocus needs --register") && Contains("repair_defocus needs register_scans"));
-  CHECK_THAT(refusal([](btfx::pipeline_params& p) { p.preparation.repair_defocus = true; }), Contains("--repair-defocus needs --register"));
+  CHECK_THAT(
+      refusal([](btfx::pipeline_params& p) { p.preparation.scan_dpi = 600, p.preparation.repair_defocus = true; }),
+      Contains("--repair-defocus needs --register") && Contains("repair_defocus needs register_scans"));
+  CHECK_THAT(refusal([](btfx::pipeline_params& p) { p.preparation.repair_defocus = true; }),
+             Contains("--repair-defocus needs --register"));
   CHECK_THAT(refusal([](btfx::pipeline_params& p) {
                p.preparation.scan_dpi = 600, p.preparation.fine_descriptors = true;  // w_s = 0
              }),
              Contains("--fine-descriptors needs --ws > 0") && Contains("features.w_s > 0"));
-  CHECK_THAT(refusal([](btfx::pipeline_params& p) { p.preparation.fine_descriptors = true, p.extrapolation.features.w_s = 1; }),
+  CHECK_THAT(refusal([](btfx::pipeline_params& p) {
+               p.preparation.fine_descriptors = true, p.extrapolation.features.w_s = 1;
+             }),
              Contains("--fine-descriptors needs --scan-dpi"));
-  CHECK_THAT(refusal([](btfx::pipeline_params& p) { p.preparation.texel_dpi = 0; }), Contains("--texel-dpi must be positive"));
-  CHECK_THAT(refusal([](btfx::pipeline_params& p) { p.preparation.scan_dpi = -300; }), Contains("--scan-dpi must be positive"));
+  CHECK_THAT(refusal([](btfx::pipeline_params& p) { p.preparation.texel_dpi = 0; }),
+             Contains("--texel-dpi must be positive"));
+  CHECK_THAT(refusal([](btfx::pipeline_params& p) { p.preparation.scan_dpi = -300; }),
+             Contains("--scan-dpi must be positive"));
 }
 
-TEST_CASE("prepare_scans: scans on the texel grid pass through; with a scan dpi they are resampled to the texel dpi", "[pipeline]") {
+TEST_CASE("prepare_scans: scans on the texel grid pass through; with a scan dpi they are resampled to the texel dpi",
+          "[pipeline]") {
   const btfx::btf_file sample = btfx_test::pipeline_sample();
   const auto& g = btfx_test::pipeline_truth();
   btfx::pipeline_params p;

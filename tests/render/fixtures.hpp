@@ -19,7 +19,8 @@ inline btfx::tsvd_btf<float> leather(index_t w, index_t h, index_t k = 8) {
 /// An exactly Lambertian BTF of albedo `albedo(x, y)` (grey): value = albedo · cos θ_l when `cosine_included`,
 /// else albedo (the renderer must then apply the cosine itself). k = 1.
 template <class Albedo>
-btfx::tsvd_btf<float> lambertian(const btfx::angular_sampling& s, index_t w, index_t h, bool cosine_included, Albedo albedo) {
+btfx::tsvd_btf<float> lambertian(const btfx::angular_sampling& s, index_t w, index_t h, bool cosine_included,
+                                 Albedo albedo) {
   const index_t nl = s.light_count(), nv = s.view_count();
   btfx::tsvd_btf<float>::matrix u(3 * nl * nv, 1), vs(w * h, 1);
   for (index_t v = 0; v < nv; ++v)

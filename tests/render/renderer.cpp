@@ -57,10 +57,12 @@ TEST_CASE("rendering does not depend on the thread count and reports progress to
   for (size_t i = 1; i < seen.size(); ++i) CHECK(seen[i] > seen[i - 1]);
 }
 
-TEST_CASE("point lights fall off with the inverse square; the cosine is applied only when the BTF lacks it", "[render]") {
+TEST_CASE("point lights fall off with the inverse square; the cosine is applied only when the BTF lacks it",
+          "[render]") {
   const auto s = btfx::angular_sampling::coarse();
   const auto flat = [](index_t, index_t) { return 0.5; };
-  const auto without = render_test::lambertian(s, 5, 5, false, flat), with = render_test::lambertian(s, 5, 5, true, flat);
+  const auto without = render_test::lambertian(s, 5, 5, false, flat),
+             with = render_test::lambertian(s, 5, 5, true, flat);
   const btfx::btf_evaluator<float, btfx::nearest_direction> ev_without(without), ev_with(with);
   // A point light straight above the centre texel, at heights 2 and 4: a quarter of the value.
   const auto near = top_view(ev_without, {btfx::point_light{{0, 0, 2}, {1, 1, 1}}});
@@ -78,7 +80,8 @@ TEST_CASE("point lights fall off with the inverse square; the cosine is applied 
   CHECK(top_view(ev_with, {btfx::directional_light::from(measured)})(4, 0, 0) ==
         Approx(0.5 * std::cos(measured.theta)).epsilon(1e-6));
   // Below the horizon: nothing.
-  CHECK(top_view(ev_with, {btfx::directional_light::from(btfx::direction::from_degrees(100, 0))}).planes().maxCoeff() == 0.f);
+  CHECK(top_view(ev_with, {btfx::directional_light::from(btfx::direction::from_degrees(100, 0))}).planes().maxCoeff() ==
+        0.f);
 }
 
 TEST_CASE("a Lambertian sphere lit from the eye: centre 1, mean over the disk 2/3, background untouched", "[render]") {
@@ -133,7 +136,8 @@ TEST_CASE("tangent frames are orthonormal, right-handed and follow the texture c
       CHECK(std::abs(axis == 0 ? g.r - h.r : g.s - h.s) < 1e-8);
     }
   };
-  for (const Eigen::Vector3d& aim : {Eigen::Vector3d(0.3, 0.4, 0.5), Eigen::Vector3d(-0.5, 0.9, 0.2), Eigen::Vector3d(0.6, -1.0, 0.4)}) {
+  for (const Eigen::Vector3d& aim :
+       {Eigen::Vector3d(0.3, 0.4, 0.5), Eigen::Vector3d(-0.5, 0.9, 0.2), Eigen::Vector3d(0.6, -1.0, 0.4)}) {
     check(ball, Eigen::Vector3d(0.5, 0.3, 6), aim + ball.centre, true);
     check(roll, Eigen::Vector3d(1, 0.5, 6), aim, false);
     check(sheet, Eigen::Vector3d(-1, 0.5, 6), Eigen::Vector3d(aim.x(), aim.y(), 0), false);
@@ -177,6 +181,7 @@ TEST_CASE("bad render parameters and lights are refused", "[render]") {
     const btfx::point_light bad{{0, 0, std::nan("")}, {1, 1, 1}};
     CHECK_THROWS_AS(btfx::render(ev, cam, btfx::plane{}, {bad}, p), btfx::error);
   }
-  CHECK_THROWS_AS(btfx::render(ev, cam, btfx::plane{}, {btfx::directional_light{{0, 0, 0}, {1, 1, 1}}}, p), btfx::error);
+  CHECK_THROWS_AS(btfx::render(ev, cam, btfx::plane{}, {btfx::directional_light{{0, 0, 0}, {1, 1, 1}}}, p),
+                  btfx::error);
   CHECK(btfx::render(ev, cam, btfx::plane{}, {}, p).planes().maxCoeff() == 0.f);  // no light: black
 }

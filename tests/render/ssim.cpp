@@ -26,7 +26,8 @@ double ssim_at(const btfx::image<float>& a, const btfx::image<float>& b, index_t
   for (int i = 0; i < 11; ++i)
     for (int j = 0; j < 11; ++j) wsum += g[i][j] = std::exp(-((i - 5) * (i - 5) + (j - 5) * (j - 5)) / (2 * 1.5 * 1.5));
   for (int i = 0; i < 11; ++i)
-    for (int j = 0; j < 11; ++j) ma += g[i][j] / wsum * a(x0 + j, y0 + i, 0), mb += g[i][j] / wsum * b(x0 + j, y0 + i, 0);
+    for (int j = 0; j < 11; ++j)
+      ma += g[i][j] / wsum * a(x0 + j, y0 + i, 0), mb += g[i][j] / wsum * b(x0 + j, y0 + i, 0);
   double va = 0, vb = 0, cab = 0;
   for (int i = 0; i < 11; ++i)
     for (int j = 0; j < 11; ++j) {

@@ -22,7 +22,8 @@ TEST_CASE("per-texel relative error from the factors equals decompressing the AB
   for (index_t t = 0; t < ref.texels(); ++t) CHECK(e.planes()(t, 0) == Approx(direct(ref, low, t)).epsilon(1e-4));
   // Shared U (an extrapolation copies rows of VΣ): each texel copies another's row.
   auto moved = ref;
-  for (index_t t = 0; t < ref.texels(); ++t) moved.eigen_textures().row(t) = ref.eigen_textures().row((t * 7 + 3) % ref.texels());
+  for (index_t t = 0; t < ref.texels(); ++t)
+    moved.eigen_textures().row(t) = ref.eigen_textures().row((t * 7 + 3) % ref.texels());
   const auto m = btfx::texel_relative_error(ref, moved);
   for (index_t t = 0; t < ref.texels(); ++t) CHECK(m.planes()(t, 0) == Approx(direct(ref, moved, t)).epsilon(1e-4));
   CHECK(btfx::texel_relative_error(ref, ref).planes().maxCoeff() == 0.f);  // exactly 0
@@ -53,10 +54,10 @@ TEST_CASE("heat maps: viridis from 0 to the scale, a colour bar and labels", "[r
   CHECK(img.width() > 4 * 64 + 20);
   CHECK(img.height() >= 128);
   const auto at = [&](index_t x, index_t y, int c) { return btfx::srgb_encode(img(x, y, c)) * 255; };
-  const index_t pad = 4 * 1;  // font 1 at this height
-  CHECK(at(10, pad + 10, 0) == Approx(68).margin(0.6));   // value 0: viridis(0) = (68, 1, 84)
+  const index_t pad = 4 * 1;                             // font 1 at this height
+  CHECK(at(10, pad + 10, 0) == Approx(68).margin(0.6));  // value 0: viridis(0) = (68, 1, 84)
   CHECK(at(10, pad + 10, 2) == Approx(84).margin(0.6));
-  const auto mid = btfx::detail::viridis_srgb(0.6);        // 0.3 / 0.5
+  const auto mid = btfx::detail::viridis_srgb(0.6);  // 0.3 / 0.5
   CHECK(at(10, pad + 64 + 10, 1) == Approx(mid(1) * 255).margin(0.6));
   index_t black = 0;  // label glyphs
   for (index_t y = 0; y < img.height(); ++y)

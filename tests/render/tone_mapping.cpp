@@ -4,7 +4,8 @@
 
 #include "../test_support.hpp"
 
-TEST_CASE("clamp tone mapping is exposure then clipping; Reinhard keeps hue and maps the white point to 1", "[render]") {
+TEST_CASE("clamp tone mapping is exposure then clipping; Reinhard keeps hue and maps the white point to 1",
+          "[render]") {
   btfx::image<float> img(3, 1, 3);
   img(0, 0, 0) = 0.2f, img(0, 0, 1) = 0.1f, img(0, 0, 2) = 0.05f;
   img(1, 0, 0) = 3.f, img(1, 0, 1) = 3.f, img(1, 0, 2) = 3.f;
@@ -19,9 +20,9 @@ TEST_CASE("clamp tone mapping is exposure then clipping; Reinhard keeps hue and 
   p.op = btfx::tone_operator::reinhard;
   p.white = 6;
   const auto r = btfx::tone_map(img, p);
-  CHECK(r(1, 0, 0) == Approx(1).epsilon(1e-6));           // 3 · 2 = the white point
+  CHECK(r(1, 0, 0) == Approx(1).epsilon(1e-6));               // 3 · 2 = the white point
   CHECK(r(0, 0, 0) / r(0, 0, 1) == Approx(2).epsilon(1e-5));  // hue kept
-  CHECK(r(0, 0, 0) < c(0, 0, 0));                          // the curve lies below the identity
+  CHECK(r(0, 0, 0) < c(0, 0, 0));                             // the curve lies below the identity
   for (double l = 0.0; l < 10; l += 0.5) CHECK(btfx::reinhard(l + 0.5, 6) > btfx::reinhard(l, 6));
 }
 

@@ -16,7 +16,8 @@ double packed_value(const btfx::viewer_data& d, index_t row, index_t texel) {
   double s = 0;
   const index_t stride = 4 * d.layers(), texels = d.width * d.height;
   for (index_t j = 0; j < d.components; ++j)
-    s += double(half_value(d.u[size_t(row * stride + j)])) * double(half_value(d.vs[size_t(((j / 4) * texels + texel) * 4 + j % 4)]));
+    s += double(half_value(d.u[size_t(row * stride + j)])) *
+         double(half_value(d.vs[size_t(((j / 4) * texels + texel) * 4 + j % 4)]));
   return s;
 }
 }  // namespace
@@ -77,7 +78,8 @@ TEST_CASE("viewer_data at a mip level holds the box-filtered eigen-textures", "[
       double mean = 0, peak = 0;
       for (index_t dy = 0; dy < 2; ++dy)
         for (index_t dx = 0; dx < 2; ++dx) {
-          const double v = double(btf.eigen_abrdfs().row(row).dot(btf.eigen_textures().row(2 * x + dx + 8 * (2 * y + dy))));
+          const double v =
+              double(btf.eigen_abrdfs().row(row).dot(btf.eigen_textures().row(2 * x + dx + 8 * (2 * y + dy))));
           mean += v / 4, peak = std::max(peak, std::abs(v));
         }
       CHECK(std::abs(packed_value(d, row, x + 4 * y) - mean) <= 4e-3 * peak + 1e-6);
@@ -113,7 +115,8 @@ TEST_CASE("plot: titled axes, tick labels and a legend, as SVG text and as pixel
   f.x = {0.05, 40.0}, f.y = {12, 8};
   p.series = {a, f};
   const std::string svg = btfx::plot_svg(p);
-  for (const char* s : {"time (s, log scale)", "relative error e (%)", "pixel-wise R = 0", "Pareto front", ">0.01<", ">100<", ">12<"})
+  for (const char* s :
+       {"time (s, log scale)", "relative error e (%)", "pixel-wise R = 0", "Pareto front", ">0.01<", ">100<", ">12<"})
     CHECK(svg.find(s) != std::string::npos);
   CHECK(svg.find("rotate(-90") != std::string::npos);  // the y title runs upwards
   const auto img = btfx::plot_image(p);

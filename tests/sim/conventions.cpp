@@ -54,7 +54,8 @@ TEST_CASE("topview directions are found in the real samplings", "[btf][topview]"
   const auto& l = btfx::angular_sampling::ubo2003().lights;
   for (size_t o = 0; o < 4; ++o)
     CHECK(std::abs(btfx::wrap_phi(l[size_t(u.lights[o])].phi - btfx::deg_to_rad(90.0 * double(o)))) < 1e-9);
-  btfx::angular_sampling none = btfx::angular_sampling::symmetric("tilted", btfx::angular_sampling::from_rings({{0, 1, 0}, {30, 6, 0}}));
+  btfx::angular_sampling none =
+      btfx::angular_sampling::symmetric("tilted", btfx::angular_sampling::from_rings({{0, 1, 0}, {30, 6, 0}}));
   CHECK_THROWS_AS(btfx::find_topview(none), btfx::error);
 }
 

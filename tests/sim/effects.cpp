@@ -81,7 +81,8 @@ TEST_CASE("interreflection brightens occluded texels; the blur keeps the area su
   const white_relief<sim::woven_cloth> cloth{};
   sim::effect_params ep;
   ep.blur_sigma = 1.5;
-  const auto sharp = render<lam_shadow>(cloth, 64, 30, 0, 0, 0, ep), soft = render<lam_shadow_blur>(cloth, 64, 30, 0, 0, 0, ep);
+  const auto sharp = render<lam_shadow>(cloth, 64, 30, 0, 0, 0, ep),
+             soft = render<lam_shadow_blur>(cloth, 64, 30, 0, 0, 0, ep);
   CHECK(mean(soft) == Approx(mean(sharp)).epsilon(0.01));
   CHECK((soft.planes() - sharp.planes()).cwiseAbs().maxCoeff() > 0.05f);
 }
@@ -101,9 +102,11 @@ TEST_CASE("local terms are reciprocal: f_r(wi, wo) = f_r(wo, wi)", "[sim][effect
   for (size_t t = 0; t < map.points.size(); t += 7)
     for (double a : {10.0, 35.0, 60.0})
       for (double b : {5.0, 50.0, 70.0}) {
-        const Eigen::Vector3d wi = btfx::direction::from_degrees(a, 30).vector(), wo = btfx::direction::from_degrees(b, 200).vector();
+        const Eigen::Vector3d wi = btfx::direction::from_degrees(a, 30).vector(),
+                              wo = btfx::direction::from_degrees(b, 200).vector();
         const Eigen::Vector3d& n = map.normals[t];
-        const Eigen::Array3d f1 = sim::default_shading::eval(map.points[t], n, wi, wo), f2 = sim::default_shading::eval(map.points[t], n, wo, wi);
+        const Eigen::Array3d f1 = sim::default_shading::eval(map.points[t], n, wi, wo),
+                             f2 = sim::default_shading::eval(map.points[t], n, wo, wi);
         if (!(n.dot(wi) > 0) || !(n.dot(wo) > 0)) continue;
         // The value contains (n·wi): divide it out to compare BRDFs.
         CHECK((f1 / n.dot(wi) - f2 / n.dot(wo)).abs().maxCoeff() < 1e-9);
@@ -123,7 +126,8 @@ TEST_CASE("with a halo, a cut-out is shaded exactly as inside the whole", "[sim]
   dc.read_columns(0, 10 * 12, b);
   double worst = 0;
   for (index_t y = 0; y < 12; ++y)
-    for (index_t x = 0; x < 10; ++x) worst = std::max(worst, (b.col(x + 10 * y) - a.col((x + 13) + 40 * (y + 9))).cwiseAbs().maxCoeff());
+    for (index_t x = 0; x < 10; ++x)
+      worst = std::max(worst, (b.col(x + 10 * y) - a.col((x + 13) + 40 * (y + 9))).cwiseAbs().maxCoeff());
   CHECK(worst == 0.0);
   CHECK(a.allFinite());
 }
@@ -150,7 +154,8 @@ TEST_CASE("the same seed gives the same scene, another seed another one, for eve
       return 0;
     });
   CHECK(sim::scene_names().size() >= 5);
-  CHECK_THROWS_WITH(sim::visit_scene("velvet", 1, [](const auto&) { return 0; }), Catch::Contains("unknown material 'velvet'"));
+  CHECK_THROWS_WITH(sim::visit_scene("velvet", 1, [](const auto&) { return 0; }),
+                    Catch::Contains("unknown material 'velvet'"));
 }
 
 // --- Only the effects a configuration lists are compiled in. ---
@@ -161,7 +166,8 @@ static_assert(!sim::has_effect_v<sim::scene_effects_t<sim::finished_wood>, sim::
 static_assert(sim::default_shading::local_only && !sim::all_effects::local_only);
 // A local configuration keeps no neighbourhood state: the effects holder is an empty base.
 static_assert(std::is_empty_v<btfx::sim::detail::effects_holder<sim::default_shading>>);
-static_assert(sizeof(sim::dome_simulator<sim::default_shading>) == sizeof(sim::dome_simulator<sim::shading<sim::lambert>>));
+static_assert(sizeof(sim::dome_simulator<sim::default_shading>) ==
+              sizeof(sim::dome_simulator<sim::shading<sim::lambert>>));
 static_assert(sizeof(sim::dome_simulator<sim::default_shading>) < sizeof(sim::dome_simulator<lam_shadow>));
 
 TEST_CASE("a configuration without neighbourhood effects renders exactly the local terms", "[sim][effects]") {
@@ -175,13 +181,16 @@ TEST_CASE("a configuration without neighbourhood effects renders exactly the loc
   for (index_t t = 0; t < 144; t += 11)
     for (index_t v = 0; v < smp.view_count(); v += 3)
       for (index_t l = 0; l < nl; l += 2) {
-        const Eigen::Array3d ref = sim::lambert::radiance({map.points[size_t(t)], map.normals[size_t(t)], smp.lights[size_t(l)].vector(),
-                                                            smp.views[size_t(v)].vector(), map.normals[size_t(t)].dot(smp.lights[size_t(l)].vector()),
-                                                            map.normals[size_t(t)].dot(smp.views[size_t(v)].vector())});
-        const double nl_ = map.normals[size_t(t)].dot(smp.lights[size_t(l)].vector()), nv = map.normals[size_t(t)].dot(smp.views[size_t(v)].vector());
+        const Eigen::Array3d ref = sim::lambert::radiance(
+            {map.points[size_t(t)], map.normals[size_t(t)], smp.lights[size_t(l)].vector(),
+             smp.views[size_t(v)].vector(), map.normals[size_t(t)].dot(smp.lights[size_t(l)].vector()),
+             map.normals[size_t(t)].dot(smp.views[size_t(v)].vector())});
+        const double nl_ = map.normals[size_t(t)].dot(smp.lights[size_t(l)].vector()),
+                     nv = map.normals[size_t(t)].dot(smp.views[size_t(v)].vector());
         if (!(nl_ > 0) || !(nv > 0)) continue;
-        const Eigen::Array3d spec = sim::ggx_specular::radiance({map.points[size_t(t)], map.normals[size_t(t)], smp.lights[size_t(l)].vector(),
-                                                                  smp.views[size_t(v)].vector(), nl_, nv});
+        const Eigen::Array3d spec =
+            sim::ggx_specular::radiance({map.points[size_t(t)], map.normals[size_t(t)], smp.lights[size_t(l)].vector(),
+                                         smp.views[size_t(v)].vector(), nl_, nv});
         CHECK((m.block<3, 1>(3 * (l + nl * v), t).array() - (ref + spec)).abs().maxCoeff() < 1e-12);
       }
 }

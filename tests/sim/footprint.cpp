@@ -26,24 +26,29 @@ struct flat_grey {
 };
 }  // namespace
 
-TEST_CASE("a window measured with a footprint equals the same texels of a larger window, bit for bit", "[sim][footprint]") {
+TEST_CASE("a window measured with a footprint equals the same texels of a larger window, bit for bit",
+          "[sim][footprint]") {
   const btfx::sim::leather scene;
   const auto sampling = btfx::angular_sampling::coarse();
   const auto ep = btfx::sim::scene_effect_params(scene);
-  const Eigen::MatrixXd whole = btfx::sim::measure_with_footprint<leather_shading>(scene, 0, 0, 14, 12, 3, sampling, 0, ep);
+  const Eigen::MatrixXd whole =
+      btfx::sim::measure_with_footprint<leather_shading>(scene, 0, 0, 14, 12, 3, sampling, 0, ep);
   const Eigen::MatrixXd cut = btfx::sim::measure_with_footprint<leather_shading>(scene, 5, 4, 6, 5, 3, sampling, 0, ep);
   REQUIRE(whole.rows() == 3 * sampling.light_count() * sampling.view_count());
   REQUIRE(cut.cols() == 30);
   double worst = 0;
   for (index_t y = 0; y < 5; ++y)
-    for (index_t x = 0; x < 6; ++x) worst = std::max(worst, (cut.col(x + 6 * y) - whole.col(x + 5 + 14 * (y + 4))).cwiseAbs().maxCoeff());
+    for (index_t x = 0; x < 6; ++x)
+      worst = std::max(worst, (cut.col(x + 6 * y) - whole.col(x + 5 + 14 * (y + 4))).cwiseAbs().maxCoeff());
   CHECK(worst == 0);
   // And the footprint is not a point sample: supersampled texels differ from the plain dome's.
-  const Eigen::MatrixXd point = btfx::sim::measure_with_footprint<leather_shading>(scene, 0, 0, 14, 12, 1, sampling, 0, ep);
+  const Eigen::MatrixXd point =
+      btfx::sim::measure_with_footprint<leather_shading>(scene, 0, 0, 14, 12, 1, sampling, 0, ep);
   CHECK((point - whole).norm() > 0.05 * whole.norm());
 }
 
-TEST_CASE("supersampling 1 is the plain dome, and a uniform surface keeps its value under any footprint", "[sim][footprint]") {
+TEST_CASE("supersampling 1 is the plain dome, and a uniform surface keeps its value under any footprint",
+          "[sim][footprint]") {
   const btfx::sim::leather scene;
   const auto sampling = btfx::angular_sampling::coarse();
   const auto ep = btfx::sim::scene_effect_params(scene);
@@ -83,11 +88,13 @@ TEST_CASE("the scanner's footprint at 300 dpi equals a 1200 dpi scan resampled t
   double worst = 0;
   for (index_t y = m; y < 24 - m; ++y)
     for (index_t x = m; x < 24 - m; ++x)
-      for (index_t c = 0; c < 3; ++c) worst = std::max(worst, std::abs(double(scan(x, y, c)) - double(reference(x, y, c))));
+      for (index_t c = 0; c < 3; ++c)
+        worst = std::max(worst, std::abs(double(scan(x, y, c)) - double(reference(x, y, c))));
   CHECK(worst < 1e-6);
 }
 
-TEST_CASE("a supersampled ground truth keeps the cut-out inside the material and refuses bad supersampling", "[sim][footprint]") {
+TEST_CASE("a supersampled ground truth keeps the cut-out inside the material and refuses bad supersampling",
+          "[sim][footprint]") {
   const btfx::sim::leather scene;
   btfx::sim::ground_truth_params gp;
   gp.size = 16;

@@ -18,24 +18,22 @@ BTFX_BEGIN_NAMESPACE
 
 /// \brief The DFMF colour model field (i32 in the file).
 enum class colour_model : std::int32_t {
-  rgb = 0,             ///< linear R, G, B
-  yuv = 1,             ///< Y, U, V (the YUV → RGB matrix of the sheet)
-  lab = 2,             ///< CIE L*a*b*, D65 white Y = 1 (btfx's reading)
-  pca = 3,             ///< decorrelated: RGB = M · c + mean (btfx's reading)
-  ycocg = 4,           ///< Y, Co, Cg
-  ylog_uv = 9,         ///< log(Y + ε), U, V
-  ylog_ulog_vlog = 10, ///< log(Y + ε), log(U + ε), log(V + ε) (btfx's reading)
-  ylog_u_over_y = 11,  ///< log(Y + ε), U/Y, V/Y as `btf.hh` decodes it (UBO2014 files)
-  log_rgb = 12         ///< log(R + ε), log(G + ε), log(B + ε)
+  rgb = 0,              ///< linear R, G, B
+  yuv = 1,              ///< Y, U, V (the YUV → RGB matrix of the sheet)
+  lab = 2,              ///< CIE L*a*b*, D65 white Y = 1 (btfx's reading)
+  pca = 3,              ///< decorrelated: RGB = M · c + mean (btfx's reading)
+  ycocg = 4,            ///< Y, Co, Cg
+  ylog_uv = 9,          ///< log(Y + ε), U, V
+  ylog_ulog_vlog = 10,  ///< log(Y + ε), log(U + ε), log(V + ε) (btfx's reading)
+  ylog_u_over_y = 11,   ///< log(Y + ε), U/Y, V/Y as `btf.hh` decodes it (UBO2014 files)
+  log_rgb = 12          ///< log(R + ε), log(G + ε), log(B + ε)
 };
 
 /// ε of the logarithmic models (`btf.hh`'s `drr_eps`), also the FMF12 dynamic-range offset.
 inline constexpr double log_epsilon = 1e-5;
 
 /// \brief Whether `v` is a colour model of the sheet.
-inline bool is_colour_model(std::int32_t v) noexcept {
-  return (v >= 0 && v <= 4) || (v >= 9 && v <= 12);
-}
+inline bool is_colour_model(std::int32_t v) noexcept { return (v >= 0 && v <= 4) || (v >= 9 && v <= 12); }
 
 /// \brief The name btfx uses for `m` ("rgb", "ylog_u_over_y", …).
 inline const char* to_string(colour_model m) noexcept {
@@ -78,13 +76,12 @@ inline rgb3 mul3(const double* m, const rgb3& c) noexcept {
 inline const std::array<double, 9>& rgb_to_yuv_m() noexcept {
   static const std::array<double, 9> inv = [] {
     const double* a = yuv_to_rgb_m;
-    const double det = a[0] * (a[4] * a[8] - a[5] * a[7]) - a[1] * (a[3] * a[8] - a[5] * a[6]) +
-                       a[2] * (a[3] * a[7] - a[4] * a[6]);
-    return std::array<double, 9>{(a[4] * a[8] - a[5] * a[7]) / det, (a[2] * a[7] - a[1] * a[8]) / det,
-                                 (a[1] * a[5] - a[2] * a[4]) / det, (a[5] * a[6] - a[3] * a[8]) / det,
-                                 (a[0] * a[8] - a[2] * a[6]) / det, (a[2] * a[3] - a[0] * a[5]) / det,
-                                 (a[3] * a[7] - a[4] * a[6]) / det, (a[1] * a[6] - a[0] * a[7]) / det,
-                                 (a[0] * a[4] - a[1] * a[3]) / det};
+    const double det =
+        a[0] * (a[4] * a[8] - a[5] * a[7]) - a[1] * (a[3] * a[8] - a[5] * a[6]) + a[2] * (a[3] * a[7] - a[4] * a[6]);
+    return std::array<double, 9>{
+        (a[4] * a[8] - a[5] * a[7]) / det, (a[2] * a[7] - a[1] * a[8]) / det, (a[1] * a[5] - a[2] * a[4]) / det,
+        (a[5] * a[6] - a[3] * a[8]) / det, (a[0] * a[8] - a[2] * a[6]) / det, (a[2] * a[3] - a[0] * a[5]) / det,
+        (a[3] * a[7] - a[4] * a[6]) / det, (a[1] * a[6] - a[0] * a[7]) / det, (a[0] * a[4] - a[1] * a[3]) / det};
   }();
   return inv;
 }

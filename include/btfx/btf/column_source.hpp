@@ -42,14 +42,15 @@ template <class S, class = void>
 struct has_column_view : std::false_type {};
 template <class S>
 struct has_column_view<S, std::void_t<decltype(std::declval<const S&>().columns(index_t(0), index_t(0)))>>
-    : std::is_same<decltype(std::declval<const S&>().columns(index_t(0), index_t(0))), Eigen::Ref<const Eigen::MatrixXd>> {};
+    : std::is_same<decltype(std::declval<const S&>().columns(index_t(0), index_t(0))),
+                   Eigen::Ref<const Eigen::MatrixXd>> {};
 template <class S>
 inline constexpr bool has_column_view_v = has_column_view<S>::value;
 
-#define BTFX_CHECK_COLUMN_SOURCE(S)                                                                      \
-  static_assert(::btfx::is_column_source_v<S>,                                                          \
-                "btfx: the type is not a ColumnSource: it needs `index_t rows() const`, `index_t cols() " \
-                "const` and `void read_columns(index_t first, index_t count, Eigen::Ref<Eigen::MatrixXd> "  \
+#define BTFX_CHECK_COLUMN_SOURCE(S)                                                                        \
+  static_assert(::btfx::is_column_source_v<S>,                                                             \
+                "btfx: the type is not a ColumnSource: it needs `index_t rows() const`, `index_t cols() "  \
+                "const` and `void read_columns(index_t first, index_t count, Eigen::Ref<Eigen::MatrixXd> " \
                 "out) const` (docs/concepts.md#columnsource)")
 
 /// \brief A ColumnSource over a matrix held in memory (any Eigen dense expression type; kept by reference).

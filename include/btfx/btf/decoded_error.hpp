@@ -27,9 +27,11 @@ relative_error_result decoded_relative_error(const RefSource& reference, const T
   if (reference.rows() != test.rows() || reference.cols() != test.cols())
     detail::fail(errc::invalid_argument, "relative_error: layouts differ (reference ", reference.rows(), " rows × ",
                  reference.cols(), " texels, test ", test.rows(), " rows × ", test.cols(), " texels)");
-  if (block_columns < 1) detail::fail(errc::invalid_argument, "relative_error: block_columns = ", block_columns, " must be ≥ 1");
+  if (block_columns < 1)
+    detail::fail(errc::invalid_argument, "relative_error: block_columns = ", block_columns, " must be ≥ 1");
   const index_t rows = reference.rows(), cols = reference.cols();
-  const index_t block = std::max<index_t>(1, std::min({block_columns, cols, (index_t(1) << 23) / std::max<index_t>(rows, 1)}));
+  const index_t block =
+      std::max<index_t>(1, std::min({block_columns, cols, (index_t(1) << 23) / std::max<index_t>(rows, 1)}));
   Eigen::MatrixXd a(rows, block), b(rows, block);
   double ref2 = 0, diff2 = 0;
   for (index_t c0 = 0; c0 < cols; c0 += block) {

@@ -73,8 +73,8 @@ class dfmf_btf {
       for (index_t c = 0; c < channels(); ++c) out[c] = stored_value(c, texel, l, v);
       return;
     }
-    const auto rgb = decode_colour(colour_, {stored_value(0, texel, l, v), stored_value(1, texel, l, v),
-                                             stored_value(2, texel, l, v)});
+    const auto rgb = decode_colour(
+        colour_, {stored_value(0, texel, l, v), stored_value(1, texel, l, v), stored_value(2, texel, l, v)});
     std::copy(rgb.begin(), rgb.end(), out);
   }
 
@@ -202,9 +202,9 @@ class tsvd_linear_source {
 
 /// How `to_dfmf` and `to_tsvd` convert.
 struct dfmf_conversion_params {
-  colour_transform colour;               ///< target colour model of `to_dfmf` (rgb or ylog_u_over_y)
-  index_t components = 0;                ///< K of the result per channel; 0 = keep the input's K
-  compression_params compression;        ///< the re-compression's knobs (its `components` is ignored)
+  colour_transform colour;         ///< target colour model of `to_dfmf` (rgb or ylog_u_over_y)
+  index_t components = 0;          ///< K of the result per channel; 0 = keep the input's K
+  compression_params compression;  ///< the re-compression's knobs (its `components` is ignored)
 };
 
 namespace detail {
@@ -281,8 +281,8 @@ dfmf_btf<Real> to_dfmf(const tsvd_btf<Real>& btf, const dfmf_conversion_params& 
     for (index_t c = 0; c < nc; ++c) {
       Eigen::MatrixXd uc(nr, btf.components());
       for (index_t r = 0; r < nr; ++r) uc.row(r) = btf.eigen_abrdfs().row(c + nc * r).template cast<double>();
-      planes.push_back(make_tsvd_btf<Real>(detail::svd_of_product(uc, w, k), btf.sampling(), btf.width(),
-                                           btf.height(), 1, plane_meta));
+      planes.push_back(make_tsvd_btf<Real>(detail::svd_of_product(uc, w, k), btf.sampling(), btf.width(), btf.height(),
+                                           1, plane_meta));
     }
   } else {
     const tsvd_linear_source<Real> lin(btf);
@@ -290,8 +290,8 @@ dfmf_btf<Real> to_dfmf(const tsvd_btf<Real>& btf, const dfmf_conversion_params& 
     cp.components = k;
     for (index_t c = 0; c < nc; ++c) {
       const detail::encoded_channel_source<tsvd_linear_source<Real>> src(lin, p.colour, c);
-      planes.push_back(make_tsvd_btf<Real>(randomized_svd::compress(src, cp), btf.sampling(), btf.width(),
-                                           btf.height(), 1, plane_meta));
+      planes.push_back(make_tsvd_btf<Real>(randomized_svd::compress(src, cp), btf.sampling(), btf.width(), btf.height(),
+                                           1, plane_meta));
     }
   }
   btf_metadata meta = btf.metadata();
@@ -327,8 +327,8 @@ tsvd_btf<Real> to_tsvd(const dfmf_btf<Real>& btf, const dfmf_conversion_params& 
       sigma.segment(at, kc) = pl.sigma();
       at += kc;
     }
-    return tsvd_btf<Real>(std::move(u), std::move(sigma), std::move(vs), btf.sampling(), btf.width(),
-                          btf.height(), nc, std::move(meta));
+    return tsvd_btf<Real>(std::move(u), std::move(sigma), std::move(vs), btf.sampling(), btf.width(), btf.height(), nc,
+                          std::move(meta));
   }
   compression_params cp = p.compression;
   cp.components = p.components > 0 ? p.components : btf.max_components();

@@ -35,7 +35,8 @@ class dfmf_evaluator {
   using btf_type = dfmf_btf<Real>;
 
   explicit dfmf_evaluator(const btf_type& btf) : btf_(&btf), linear_(btf.colour().model == colour_model::rgb) {
-    if (btf.channels() > 3) detail::fail(errc::invalid_argument, "dfmf_evaluator: at most 3 channels, got ", btf.channels());
+    if (btf.channels() > 3)
+      detail::fail(errc::invalid_argument, "dfmf_evaluator: at most 3 channels, got ", btf.channels());
     for (index_t c = 0; c < btf.channels(); ++c) planes_.emplace_back(btf.channel(c), btf.metadata().cosine_included);
   }
   explicit dfmf_evaluator(const btf_type&&) = delete;
@@ -78,7 +79,8 @@ class dfmf_evaluator {
       return out;
     }
     std::array<double, 3> stored{};
-    for (size_t c = 0; c < 3; ++c) stored[c] = double(planes_[c].eval_row(planes_[c].angular_pairs(wi, wo), mean_row(c))(0));
+    for (size_t c = 0; c < 3; ++c)
+      stored[c] = double(planes_[c].eval_row(planes_[c].angular_pairs(wi, wo), mean_row(c))(0));
     const auto rgb = decode_colour(btf_->colour(), stored);
     return (Eigen::Array3d(rgb[0], rgb[1], rgb[2]) * planes_[0].grazing_fade(wi)).template cast<float>();
   }

@@ -226,10 +226,15 @@ class btf_evaluator {
   explicit btf_evaluator(const btf_type& btf) : btf_evaluator(btf, btf.metadata().cosine_included) {}
   /// With the cosine flag given instead of read from the BTF (the channel planes of a DFMF carry no flag).
   btf_evaluator(const btf_type& btf, bool cosine_included)
-      : btf_(&btf), lights_(btf.sampling().lights), views_(btf.sampling().views),
-        cosine_included_(cosine_included), fade_below_(grazing_limit(btf, cosine_included)) {
-    if (btf.texels() < 1 || btf.components() < 1) detail::fail(errc::invalid_argument, "btf_evaluator: the BTF is empty");
-    if (btf.channels() > 4) detail::fail(errc::invalid_argument, "btf_evaluator: at most 4 channels, got ", btf.channels());
+      : btf_(&btf),
+        lights_(btf.sampling().lights),
+        views_(btf.sampling().views),
+        cosine_included_(cosine_included),
+        fade_below_(grazing_limit(btf, cosine_included)) {
+    if (btf.texels() < 1 || btf.components() < 1)
+      detail::fail(errc::invalid_argument, "btf_evaluator: the BTF is empty");
+    if (btf.channels() > 4)
+      detail::fail(errc::invalid_argument, "btf_evaluator: at most 4 channels, got ", btf.channels());
     // Once here, so eval() stays branch-free and its outputs finite (one pass over the factors).
     require_finite(btf.eigen_abrdfs(), "U (eigen-ABRDFs)", "measurement row");
     require_finite(btf.eigen_textures(), "VΣ (eigen-textures)", "texel");
@@ -294,7 +299,8 @@ class btf_evaluator {
         bm = tw[0] * real_map(taps[0], n) + tw[1] * real_map(taps[1], n) + tw[2] * real_map(taps[2], n) +
              tw[3] * real_map(taps[3], n);
       }
-      for (int p = 0; p < d.count; ++p) detail::accumulate_dots(d.rows[size_t(p)] + j0, k, nc, b, n, d.w[size_t(p)], acc);
+      for (int p = 0; p < d.count; ++p)
+        detail::accumulate_dots(d.rows[size_t(p)] + j0, k, nc, b, n, d.w[size_t(p)], acc);
     }
     return {float(acc[0]), float(acc[1]), float(acc[2])};
   }
@@ -365,13 +371,15 @@ class btf_evaluator {
     if (!std::isfinite(u) || !std::isfinite(v)) u = v = 0;
     const double fu = u - std::floor(u), fv = v - std::floor(v);  // [0, 1)
     if constexpr (std::is_same_v<Spatial, nearest_texel>) {
-      const index_t x = std::min<index_t>(w - 1, index_t(fu * double(w))), y = std::min<index_t>(h - 1, index_t(fv * double(h)));
+      const index_t x = std::min<index_t>(w - 1, index_t(fu * double(w))),
+                    y = std::min<index_t>(h - 1, index_t(fv * double(h)));
       r.texel = {x + w * y, x + w * y, x + w * y, x + w * y}, r.w = {1, 0, 0, 0};
     } else {
       const double x = fu * double(w) - 0.5, y = fv * double(h) - 0.5;  // in [−½, n − ½]
       const double x0 = std::floor(x), y0 = std::floor(y);
       const Real ax = Real(x - x0), ay = Real(y - y0);
-      const index_t xi = x0 < 0 ? w - 1 : std::min(index_t(x0), w - 1), yi = y0 < 0 ? h - 1 : std::min(index_t(y0), h - 1);
+      const index_t xi = x0 < 0 ? w - 1 : std::min(index_t(x0), w - 1),
+                    yi = y0 < 0 ? h - 1 : std::min(index_t(y0), h - 1);
       const index_t xj = xi + 1 == w ? 0 : xi + 1, yj = yi + 1 == h ? 0 : yi + 1;
       r.texel = {xi + w * yi, xj + w * yi, xi + w * yj, xj + w * yj};
       r.w = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};

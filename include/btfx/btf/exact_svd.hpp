@@ -26,7 +26,8 @@ struct exact_svd {
       const index_t n = std::min(p.block_columns, cols - c);
       src.read_columns(c, n, s.middleCols(c, n));
     }
-    if (!detail::all_finite(s)) detail::fail(errc::invalid_input, "exact_svd: the measurement matrix has non-finite values");
+    if (!detail::all_finite(s))
+      detail::fail(errc::invalid_input, "exact_svd: the measurement matrix has non-finite values");
     if (p.progress) p.progress(1, 1);
     const index_t k = std::min({p.components, rows, cols});
     Eigen::BDCSVD<Eigen::MatrixXd> svd(s, Eigen::ComputeThinU | Eigen::ComputeThinV);

@@ -56,13 +56,15 @@ template <class Evaluator, class Addressing = wrap_addressing>
 class mip_pyramid {
   using btf_type = typename Evaluator::btf_type;
   using Real = typename btf_type::scalar;
-  static_assert(std::is_same_v<typename btf_type::storage, Real>, "mip_pyramid: the BTF's storage must be its Real type");
+  static_assert(std::is_same_v<typename btf_type::storage, Real>,
+                "mip_pyramid: the BTF's storage must be its Real type");
   static constexpr index_t max_k = 1024;
 
  public:
   explicit mip_pyramid(const Evaluator& ev, filter_params p = {}) : ev_(&ev), p_(p) {
     const btf_type& b = ev.btf();
-    if (b.components() > max_k) detail::fail(errc::invalid_argument, "mip_pyramid: at most ", max_k, " components, got ", b.components());
+    if (b.components() > max_k)
+      detail::fail(errc::invalid_argument, "mip_pyramid: at most ", max_k, " components, got ", b.components());
     if (p.max_anisotropy < 1 || p.max_anisotropy > 64)
       detail::fail(errc::invalid_argument, "mip_pyramid: max_anisotropy ", p.max_anisotropy, " must be 1 … 64");
     const index_t k = b.components();
@@ -78,8 +80,10 @@ class mip_pyramid {
           int n = 0;
           for (index_t yy = 2 * y; yy < std::min(2 * y + 2, ph); ++yy)
             for (index_t xx = 2 * x; xx < std::min(2 * x + 2, pw); ++xx, ++n)
-              sum += Eigen::Map<const Eigen::Matrix<Real, Eigen::Dynamic, 1>>(src + (xx + pw * yy) * k, k).template cast<double>();
-          Eigen::Map<Eigen::Matrix<Real, Eigen::Dynamic, 1>>(dst.data() + (x + nw * y) * k, k) = (sum / double(n)).template cast<Real>();
+              sum += Eigen::Map<const Eigen::Matrix<Real, Eigen::Dynamic, 1>>(src + (xx + pw * yy) * k, k)
+                         .template cast<double>();
+          Eigen::Map<Eigen::Matrix<Real, Eigen::Dynamic, 1>>(dst.data() + (x + nw * y) * k, k) =
+              (sum / double(n)).template cast<Real>();
         }
       coarse_.push_back(std::move(dst));
       w_.push_back(nw), h_.push_back(nh);
@@ -99,7 +103,8 @@ class mip_pyramid {
 
   /// Bilinear lookup at one (fractional) level, clamped to [0, levels − 1]: linear interpolation between
   /// the two nearest levels of their bilinear values.
-  Eigen::Array3f eval_level(double level, double u, double v, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) const noexcept {
+  Eigen::Array3f eval_level(double level, double u, double v, const Eigen::Vector3d& wi,
+                            const Eigen::Vector3d& wo) const noexcept {
     alignas(64) Real row[max_k];
     blend_level(level, u, v, row, Real(1), true);
     return ev_->eval_row(ev_->directions(wi, wo), row);
@@ -112,7 +117,8 @@ class mip_pyramid {
   Eigen::Array3f eval(const footprint& f, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) const noexcept {
     auto finite_or_0 = [](double d) { return std::isfinite(d) ? d : (std::isnan(d) ? 0.0 : 1e30); };
     const double tw = double(w_[0]), th = double(h_[0]);
-    const Eigen::Vector2d ax(finite_or_0(f.dudx) * tw, finite_or_0(f.dvdx) * th), ay(finite_or_0(f.dudy) * tw, finite_or_0(f.dvdy) * th);
+    const Eigen::Vector2d ax(finite_or_0(f.dudx) * tw, finite_or_0(f.dvdx) * th),
+        ay(finite_or_0(f.dudy) * tw, finite_or_0(f.dvdy) * th);
     const double lx = ax.norm(), ly = ay.norm();
     const Eigen::Vector2d major_axis = lx >= ly ? ax : ay;
     const double major = std::max(lx, ly), minor = std::min(lx, ly);
@@ -153,13 +159,15 @@ class mip_pyramid {
     const Real ax = Real(x - x0), ay = Real(y - y0);
     const index_t xi = index_t(x0), yi = index_t(y0);
     const Real* base = level_data(level);
-    const std::array<index_t, 4> t{Addressing::at(xi, w) + w * Addressing::at(yi, h), Addressing::at(xi + 1, w) + w * Addressing::at(yi, h),
+    const std::array<index_t, 4> t{Addressing::at(xi, w) + w * Addressing::at(yi, h),
+                                   Addressing::at(xi + 1, w) + w * Addressing::at(yi, h),
                                    Addressing::at(xi, w) + w * Addressing::at(yi + 1, h),
                                    Addressing::at(xi + 1, w) + w * Addressing::at(yi + 1, h)};
     const std::array<Real, 4> tw{(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
     Eigen::Map<Eigen::Matrix<Real, Eigen::Dynamic, 1>> out(row, k);
     for (size_t i = 0; i < 4; ++i)
-      if (tw[i] != 0) out += (scale * tw[i]) * Eigen::Map<const Eigen::Matrix<Real, Eigen::Dynamic, 1>>(base + t[i] * k, k);
+      if (tw[i] != 0)
+        out += (scale * tw[i]) * Eigen::Map<const Eigen::Matrix<Real, Eigen::Dynamic, 1>>(base + t[i] * k, k);
   }
 
   const Evaluator* ev_;

@@ -51,7 +51,8 @@ struct randomized_svd {
     Eigen::MatrixXd buf;  // rows × block, for a streamed source only
     sweep(src, p, buf, true, [&](index_t c0, index_t n, const Eigen::Ref<const Eigen::MatrixXd>& b) {
       for (index_t i = 0; i < l; ++i)
-        for (index_t j = c0; j < c0 + n; ++j) z(j, i) = normal01(p.seed, std::uint64_t(j) * std::uint64_t(l) + std::uint64_t(i));
+        for (index_t j = c0; j < c0 + n; ++j)
+          z(j, i) = normal01(p.seed, std::uint64_t(j) * std::uint64_t(l) + std::uint64_t(i));
       y.noalias() += b * z.middleRows(c0, n);  // Y = S Ω
     });
     done_pass();

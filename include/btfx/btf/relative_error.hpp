@@ -15,10 +15,10 @@ BTFX_BEGIN_NAMESPACE
 
 /// e and how it was obtained.
 struct relative_error_result {
-  double percent = 0;        ///< e (Sec. 4.1)
-  double reference_norm = 0;  ///< ‖S'‖_F
-  double difference_norm = 0; ///< ‖S' − S_rec‖_F
-  std::string path;           ///< "compressed-shared-U" or "compressed-QR"
+  double percent = 0;          ///< e (Sec. 4.1)
+  double reference_norm = 0;   ///< ‖S'‖_F
+  double difference_norm = 0;  ///< ‖S' − S_rec‖_F
+  std::string path;            ///< "compressed-shared-U" or "compressed-QR"
 };
 
 namespace detail {
@@ -64,7 +64,8 @@ relative_error_result relative_error(const tsvd_btf<Real>& reference, const tsvd
     const index_t m = std::min(k1, reference.rows());
     const Eigen::MatrixXd rr = qr.matrixQR().topRows(m).template triangularView<Eigen::Upper>();
     r.reference_norm = detail::norm_of_product(rr, reference.eigen_textures());
-    const Eigen::MatrixXd diff = reference.eigen_textures().template cast<double>() - test.eigen_textures().template cast<double>();
+    const Eigen::MatrixXd diff =
+        reference.eigen_textures().template cast<double>() - test.eigen_textures().template cast<double>();
     r.difference_norm = detail::norm_of_product(rr, diff);
   } else {
     r.path = "compressed-QR";

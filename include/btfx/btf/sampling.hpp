@@ -38,9 +38,9 @@ struct sampling_params {
 
 /// One sampled light direction (`btf_sampler::sample`).
 struct bsdf_sample {
-  Eigen::Vector3d wi{0, 0, 1};       ///< unit, local frame, z > 0 … or the normal when pdf = 0
-  Eigen::Array3f weight{0, 0, 0};    ///< eval_cos(u, v, ω_i, ω_o) / pdf: f·cos / pdf
-  double pdf = 0;                    ///< solid-angle density of ω_i; 0 = no sample (weight 0)
+  Eigen::Vector3d wi{0, 0, 1};     ///< unit, local frame, z > 0 … or the normal when pdf = 0
+  Eigen::Array3f weight{0, 0, 0};  ///< eval_cos(u, v, ω_i, ω_o) / pdf: f·cos / pdf
+  double pdf = 0;                  ///< solid-angle density of ω_i; 0 = no sample (weight 0)
 };
 
 /// \brief Importance sampling for a `btf_evaluator` or `dfmf_evaluator` (kept by reference: it must outlive
@@ -128,7 +128,8 @@ class btf_sampler {
           double sum = 0;
           for (int j = 0; j < 2; ++j)
             for (int i = 0; i < 2; ++i) {
-              const Eigen::Vector3d wi = detail::square_to_hemisphere((s + 0.25 + 0.5 * i) / n, (t + 0.25 + 0.5 * j) / n);
+              const Eigen::Vector3d wi =
+                  detail::square_to_hemisphere((s + 0.25 + 0.5 * i) / n, (t + 0.25 + 0.5 * j) / n);
               sum += std::max(0.0, double(ev_->eval_mean(wi, wo).sum())) * (times_cos ? wi.z() : 1.0);
             }
           cells[size_t(t * n + s)] = sum;

@@ -17,11 +17,11 @@ inline constexpr index_t auto_oversampling = -1;
 
 /// Runtime knobs shared by the compression policies.
 struct compression_params {
-  index_t components = 16;                   ///< k; clamped to min(rows, cols)
-  index_t oversampling = auto_oversampling;  ///< p (randomized): ≥ 0, or `auto_oversampling`
-  int power_iterations = 2;         ///< q (randomized); 2 + 2q passes over the source
-  index_t block_columns = 2048;     ///< texel columns per streamed block
-  std::uint64_t seed = 0x5eed;      ///< for the random test matrix Ω (randomized)
+  index_t components = 16;                             ///< k; clamped to min(rows, cols)
+  index_t oversampling = auto_oversampling;            ///< p (randomized): ≥ 0, or `auto_oversampling`
+  int power_iterations = 2;                            ///< q (randomized); 2 + 2q passes over the source
+  index_t block_columns = 2048;                        ///< texel columns per streamed block
+  std::uint64_t seed = 0x5eed;                         ///< for the random test matrix Ω (randomized)
   std::function<void(int pass, int passes)> progress;  ///< called after every pass over the source
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// \brief Topview images I^B of a BTF (Sec. 3.2.2): topmost view, light ring nearest θ_i = 22° at φ_i = 0, 90, 180, 270°.
+/// \brief Topview images I^B of a BTF (Sec. 3.2.2): topmost view, light ring nearest θ_i = 22° at φ_i = 0, 90, 180,
+/// 270°.
 
 #include <btfx/btf/tsvd_btf.hpp>
 #include <btfx/core/finite.hpp>
@@ -16,9 +17,9 @@ BTFX_BEGIN_NAMESPACE
 
 /// The measured directions that play the role of the four flatbed scans.
 struct topview_selection {
-  index_t view = 0;                  ///< the topmost view (smallest θ_v)
-  std::array<index_t, 4> lights{};   ///< lights at φ_i = 0°, 90°, 180°, 270°
-  double light_theta = 0;            ///< θ_i of that ring, radians
+  index_t view = 0;                 ///< the topmost view (smallest θ_v)
+  std::array<index_t, 4> lights{};  ///< lights at φ_i = 0°, 90°, 180°, 270°
+  double light_theta = 0;           ///< θ_i of that ring, radians
 };
 
 /// \brief Finds the topview directions in any sampling: the ring of measured lights whose θ is nearest
@@ -55,14 +56,16 @@ std::array<image<float>, 4> topview_images(const tsvd_btf<Real>& btf, const topv
   const index_t nc = btf.channels();
   Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic> u_sel(btf.components(), 4 * nc);
   for (index_t o = 0; o < 4; ++o)
-    for (index_t c = 0; c < nc; ++c) u_sel.col(o * nc + c) = btf.eigen_abrdfs().row(btf.row(c, sel.lights[size_t(o)], sel.view)).transpose();
+    for (index_t c = 0; c < nc; ++c)
+      u_sel.col(o * nc + c) = btf.eigen_abrdfs().row(btf.row(c, sel.lights[size_t(o)], sel.view)).transpose();
   // Screened first: Inf · 0 in the product would raise FE_INVALID, and values past float range overflow.
   if (!detail::all_finite(u_sel))
-    detail::fail(errc::invalid_input, "sample topview images: the BTF's eigen-ABRDFs of the topview directions are not finite");
+    detail::fail(errc::invalid_input,
+                 "sample topview images: the BTF's eigen-ABRDFs of the topview directions are not finite");
   for (index_t t = 0; t < btf.eigen_textures().rows(); ++t)
     if (!detail::all_finite(btf.eigen_textures().row(t)))
-      detail::fail(errc::invalid_input, "sample topview images: the eigen-texture row of texel (", t % btf.width(), ", ",
-                   t / btf.width(), ") is not finite");
+      detail::fail(errc::invalid_input, "sample topview images: the eigen-texture row of texel (", t % btf.width(),
+                   ", ", t / btf.width(), ") is not finite");
   const Eigen::MatrixXd values = btf.eigen_textures().template cast<double>() * u_sel.template cast<double>();
   if (!detail::all_finite(values) || values.cwiseAbs().maxCoeff() > double(std::numeric_limits<float>::max()))
     detail::fail(errc::invalid_input, "sample topview images: the BTF's values exceed the float range");

@@ -26,14 +26,15 @@ BTFX_BEGIN_NAMESPACE
 /// stays in `Real`; f16 keeps about 3 significant digits, ±65504). `with_storage<S>()` converts.
 template <class Real = float, class Storage = Real>
 class tsvd_btf {
-  static_assert(std::is_same_v<Real, float> || std::is_same_v<Real, double>, "tsvd_btf<Real>: Real must be float or double");
+  static_assert(std::is_same_v<Real, float> || std::is_same_v<Real, double>,
+                "tsvd_btf<Real>: Real must be float or double");
   static_assert(is_storage_scalar_v<Storage>, "tsvd_btf<Real, Storage>: Storage must be float, double or btfx::half");
 
  public:
   using scalar = Real;
   using storage = Storage;
   using matrix = Eigen::Matrix<Storage, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;  ///< U and VΣ
-  using vector = Eigen::Matrix<Real, Eigen::Dynamic, 1>;                                     ///< Σ
+  using vector = Eigen::Matrix<Real, Eigen::Dynamic, 1>;                                   ///< Σ
 
   tsvd_btf() = default;
   /// \param u U, #rows × k with #rows = channels · #lights · #views
@@ -41,8 +42,14 @@ class tsvd_btf {
   /// \param eigen_textures VΣ, (width·height) × k
   tsvd_btf(matrix u, vector sigma, matrix eigen_textures, angular_sampling sampling, index_t width, index_t height,
            index_t channels = 3, btf_metadata meta = {})
-      : u_(std::move(u)), sigma_(std::move(sigma)), vs_(std::move(eigen_textures)), sampling_(std::move(sampling)),
-        width_(width), height_(height), channels_(channels), meta_(std::move(meta)) {
+      : u_(std::move(u)),
+        sigma_(std::move(sigma)),
+        vs_(std::move(eigen_textures)),
+        sampling_(std::move(sampling)),
+        width_(width),
+        height_(height),
+        channels_(channels),
+        meta_(std::move(meta)) {
     validate();
   }
 
@@ -98,10 +105,12 @@ class tsvd_btf {
     matrix vs(w * h, components());
     for (index_t r = 0; r < h; ++r) vs.middleRows(r * w, w) = vs_.middleRows(x + width_ * (y + r), w);
     btf_metadata meta = meta_;
-    if (meta.height_map_width == width_ && meta.height_map_height == height_ && index_t(meta.height_map.size()) == texels()) {
+    if (meta.height_map_width == width_ && meta.height_map_height == height_ &&
+        index_t(meta.height_map.size()) == texels()) {
       std::vector<float> hm(static_cast<std::size_t>(w * h));
       for (index_t r = 0; r < h; ++r)
-        for (index_t c = 0; c < w; ++c) hm[std::size_t(c + w * r)] = meta.height_map[std::size_t(x + c + width_ * (y + r))];
+        for (index_t c = 0; c < w; ++c)
+          hm[std::size_t(c + w * r)] = meta.height_map[std::size_t(x + c + width_ * (y + r))];
       meta.height_map = std::move(hm);
       meta.height_map_width = w, meta.height_map_height = h;
     } else {
@@ -126,7 +135,8 @@ class tsvd_btf {
     if (u_.rows() != expect)
       detail::fail(errc::invalid_argument, "tsvd_btf: U has ", u_.rows(), " rows but channels·lights·views = ", expect);
     if (vs_.rows() != width_ * height_)
-      detail::fail(errc::invalid_argument, "tsvd_btf: VΣ has ", vs_.rows(), " rows but width·height = ", width_ * height_);
+      detail::fail(errc::invalid_argument, "tsvd_btf: VΣ has ", vs_.rows(),
+                   " rows but width·height = ", width_ * height_);
     if (vs_.cols() != u_.cols() || sigma_.size() != u_.cols())
       detail::fail(errc::invalid_argument, "tsvd_btf: U has ", u_.cols(), " components, Σ ", sigma_.size(), ", VΣ ",
                    vs_.cols());

@@ -63,7 +63,8 @@ struct angular_sampling {
   }
   /// UBO2003 / UTIA: 81 directions.
   static angular_sampling ubo2003() {
-    return symmetric("ubo2003", from_rings({{0, 1, 0}, {15, 6, 0}, {30, 12, 0}, {45, 18, 0}, {60, 20, 0}, {75, 24, 0}}));
+    return symmetric("ubo2003",
+                     from_rings({{0, 1, 0}, {15, 6, 0}, {30, 12, 0}, {45, 18, 0}, {60, 20, 0}, {75, 24, 0}}));
   }
   /// A coarse 25-direction sampling for quick runs (tests, the demo): θ 0, 23.5, 45, 67.5°.
   static angular_sampling coarse() {

@@ -30,7 +30,8 @@ BTFX_BEGIN_NAMESPACE
 class atomic_file {
  public:
   explicit atomic_file(std::string path)
-      : path_(std::move(path)), temp_(path_ + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(next_serial())) {
+      : path_(std::move(path)),
+        temp_(path_ + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(next_serial())) {
     fd_ = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
     if (fd_ < 0)
       detail::fail(errc::io, "cannot create '", temp_, "' (for '", path_, "'): ", std::strerror(errno),
@@ -83,7 +84,8 @@ class atomic_file {
         for (int i = 0; i < batch; ++i) {
           const std::uint64_t len = parts[i].iov_len, skip = written < len ? written : len;
           written -= skip;
-          if (skip < len) put_at(at + skip, static_cast<const std::uint8_t*>(parts[i].iov_base) + skip, std::size_t(len - skip));
+          if (skip < len)
+            put_at(at + skip, static_cast<const std::uint8_t*>(parts[i].iov_base) + skip, std::size_t(len - skip));
           at += len;
         }
       } else {
@@ -139,7 +141,8 @@ class atomic_file {
 /// \brief True when both paths name one existing file: the same device and inode, so a symbolic link (followed)
 /// or a hard link to a file is that file. False when either does not exist.
 inline bool same_file(const std::string& a, const std::string& b) noexcept {
-  struct stat sa {}, sb {};
+  struct stat sa {
+  }, sb{};
   return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 

@@ -10,7 +10,9 @@
 BTFX_BEGIN_NAMESPACE
 
 /// Relative luminance Y of linear sRGB (white = 1).
-inline double luminance_y(double r, double g, double b) noexcept { return 0.2126729 * r + 0.7151522 * g + 0.0721750 * b; }
+inline double luminance_y(double r, double g, double b) noexcept {
+  return 0.2126729 * r + 0.7151522 * g + 0.0721750 * b;
+}
 
 /// \brief CIELAB L* of linear RGB with reference white Y_n = 1 (Sec. 3.2.3).
 /// Defined for every finite input: Y ≤ 0 uses the linear branch, so L* is finite (negative for Y < 0).

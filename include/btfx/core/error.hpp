@@ -44,7 +44,8 @@ class error : public std::runtime_error {
 };
 
 /// \brief Throws `btfx::error(code, message)`, the message the `parts` streamed one after another: the error
-/// helper for the library and for programs built on it (`btfx::fail(errc::invalid_argument, "--k must be ≥ 1, got ", k)`).
+/// helper for the library and for programs built on it (`btfx::fail(errc::invalid_argument, "--k must be ≥ 1, got ",
+/// k)`).
 template <class... Args>
 [[noreturn]] void fail(errc code, Args&&... parts) {
   std::ostringstream s;

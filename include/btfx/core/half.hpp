@@ -16,6 +16,7 @@ using half = Eigen::half;
 
 /// True for the element types a btfx container may store: float, double and `half`.
 template <class T>
-inline constexpr bool is_storage_scalar_v = std::is_same_v<T, float> || std::is_same_v<T, double> || std::is_same_v<T, half>;
+inline constexpr bool is_storage_scalar_v =
+    std::is_same_v<T, float> || std::is_same_v<T, double> || std::is_same_v<T, half>;
 
 BTFX_END_NAMESPACE

@@ -29,7 +29,8 @@ inline image<float> side_by_side(const std::vector<image<float>>& parts, index_t
 
 /// \brief Enlarges `img` by whole pixels (nearest), so a small BTF is not a thumbnail and texels stay visible.
 inline image<float> enlarge(const image<float>& img, index_t factor) {
-  if (factor < 1 || factor > 4096) detail::fail(errc::invalid_argument, "enlarge: factor ", factor, " must be 1 … 4096");
+  if (factor < 1 || factor > 4096)
+    detail::fail(errc::invalid_argument, "enlarge: factor ", factor, " must be 1 … 4096");
   image<float> big(img.width() * factor, img.height() * factor, img.channels());
   for (index_t y = 0; y < big.height(); ++y)
     for (index_t x = 0; x < big.width(); ++x)

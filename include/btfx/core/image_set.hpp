@@ -19,8 +19,9 @@ BTFX_BEGIN_NAMESPACE
 /// `surface_descriptor` uses it instead of the L* of the images; histogram alignment leaves it as it is.
 struct image_set : std::array<image<float>, 4> {
   image_set() = default;
-  image_set(std::array<image<float>, 4> images) : std::array<image<float>, 4>(std::move(images)) {}  // NOLINT: implicit by design
-  std::array<image<float>, 4> lightness;  ///< L̃ per orientation, or four empty images
+  image_set(std::array<image<float>, 4> images)
+      : std::array<image<float>, 4>(std::move(images)) {}  // NOLINT: implicit by design
+  std::array<image<float>, 4> lightness;                   ///< L̃ per orientation, or four empty images
   bool has_lightness() const noexcept { return !lightness[0].empty(); }
 };
 
@@ -39,14 +40,16 @@ inline void validate_image_set(const image_set& s, const std::string& what) {
   if (!s.has_lightness()) {
     for (size_t o = 1; o < 4; ++o)
       if (!s.lightness[o].empty())
-        detail::fail(errc::invalid_input, what, " lightness ", o * 90, "° is given but lightness 0° is not: give all four or none");
+        detail::fail(errc::invalid_input, what, " lightness ", o * 90,
+                     "° is given but lightness 0° is not: give all four or none");
     return;
   }
   for (size_t o = 0; o < 4; ++o) {
     const auto& l = s.lightness[o];
     if (l.width() != s[0].width() || l.height() != s[0].height() || l.channels() != 1)
-      detail::fail(errc::invalid_input, what, " lightness ", o * 90, "° is ", l.width(), "x", l.height(), "x", l.channels(),
-                   " but must be ", s[0].width(), "x", s[0].height(), "x1 (one L* value per texel of the images)");
+      detail::fail(errc::invalid_input, what, " lightness ", o * 90, "° is ", l.width(), "x", l.height(), "x",
+                   l.channels(), " but must be ", s[0].width(), "x", s[0].height(),
+                   "x1 (one L* value per texel of the images)");
     require_finite(l, what + " lightness " + std::to_string(o * 90) + "°");
   }
 }

@@ -17,7 +17,9 @@ inline constexpr std::uint64_t mix64(std::uint64_t z) noexcept {
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
   return z ^ (z >> 31);
 }
-inline constexpr std::uint64_t hash_combine(std::uint64_t seed, std::uint64_t v) noexcept { return mix64(seed ^ mix64(v)); }
+inline constexpr std::uint64_t hash_combine(std::uint64_t seed, std::uint64_t v) noexcept {
+  return mix64(seed ^ mix64(v));
+}
 
 /// Uniform in (0, 1), from 53 random bits; never exactly 0 or 1.
 inline double uniform01(std::uint64_t seed, std::uint64_t counter) noexcept {

@@ -58,7 +58,8 @@ inline double bicubic(const image<float>& img, double x, double y, index_t c) no
   for (index_t j = 0; j < 4; ++j) {
     const index_t yy = std::clamp<index_t>(iy - 1 + j, 0, img.height() - 1);
     double row = 0;
-    for (index_t i = 0; i < 4; ++i) row += wx[i] * double(img(std::clamp<index_t>(ix - 1 + i, 0, img.width() - 1), yy, c));
+    for (index_t i = 0; i < 4; ++i)
+      row += wx[i] * double(img(std::clamp<index_t>(ix - 1 + i, 0, img.width() - 1), yy, c));
     v += wy[j] * row;
   }
   return v;
@@ -68,11 +69,12 @@ inline double bicubic(const image<float>& img, double x, double y, index_t c) no
 /// \brief `img` blurred for a reduction by `factor` (identity for factor ≤ 1).
 inline image<float> low_pass(const image<float>& img, double factor, const resample_params& p = {}) {
   if (!std::isfinite(factor) || !(factor > 0) || !std::isfinite(p.sigma_per_factor) || p.sigma_per_factor < 0)
-    detail::fail(errc::invalid_argument, "low_pass: reduction factor ", factor, " must be finite and positive, σ per factor ",
-                 p.sigma_per_factor, " finite and ≥ 0");
+    detail::fail(errc::invalid_argument, "low_pass: reduction factor ", factor,
+                 " must be finite and positive, σ per factor ", p.sigma_per_factor, " finite and ≥ 0");
   image<float> out = img;
   if (factor > 1 && p.sigma_per_factor > 0)
-    detail::separable_filter(out.planes(), out.width(), out.height(), detail::gaussian_taps(p.sigma_per_factor * factor));
+    detail::separable_filter(out.planes(), out.width(), out.height(),
+                             detail::gaussian_taps(p.sigma_per_factor * factor));
   return out;
 }
 
@@ -86,12 +88,16 @@ struct resampling_taps {
 /// `factor`, the low-pass (border taps dropped and the rest renormalised, as `low_pass`) followed by the linear
 /// interpolation at (i + ½) f − ½. `resample` applies exactly these weights along x and then y, and the
 /// simulated devices use them as their sensor footprint (sim/footprint.hpp), so all share one footprint.
-inline std::vector<resampling_taps> resampling_weights(index_t n_in, index_t n_out, double factor, const resample_params& p = {}) {
-  if (n_in < 1 || n_out < 1 || !std::isfinite(factor) || !(factor > 0) || !std::isfinite(p.sigma_per_factor) || p.sigma_per_factor < 0)
-    detail::fail(errc::invalid_argument, "resampling_weights: ", n_in, " → ", n_out, " samples at factor ", factor, ", σ per factor ",
-                 p.sigma_per_factor, ": the counts must be ≥ 1, the factor finite and positive, σ finite and ≥ 0");
-  const std::vector<double> g = factor > 1 && p.sigma_per_factor > 0 ? detail::gaussian_taps(p.sigma_per_factor * factor)
-                                                                      : std::vector<double>{1.0};
+inline std::vector<resampling_taps> resampling_weights(index_t n_in, index_t n_out, double factor,
+                                                       const resample_params& p = {}) {
+  if (n_in < 1 || n_out < 1 || !std::isfinite(factor) || !(factor > 0) || !std::isfinite(p.sigma_per_factor) ||
+      p.sigma_per_factor < 0)
+    detail::fail(errc::invalid_argument, "resampling_weights: ", n_in, " → ", n_out, " samples at factor ", factor,
+                 ", σ per factor ", p.sigma_per_factor,
+                 ": the counts must be ≥ 1, the factor finite and positive, σ finite and ≥ 0");
+  const std::vector<double> g = factor > 1 && p.sigma_per_factor > 0
+                                    ? detail::gaussian_taps(p.sigma_per_factor * factor)
+                                    : std::vector<double>{1.0};
   const index_t r = index_t(g.size()) - 1;
   auto norm = [&](index_t j) {
     double n = 0;
@@ -146,14 +152,17 @@ inline image<float> apply_resampling(const image<float>& img, const std::vector<
 /// the output texel centres (the weights of `resampling_weights`); the output has ⌊size · to / from⌋ texels per side.
 inline image<float> resample(const image<float>& img, double from_dpi, double to_dpi, const resample_params& p = {}) {
   if (!std::isfinite(from_dpi) || !std::isfinite(to_dpi) || !(from_dpi > 0) || !(to_dpi > 0))
-    detail::fail(errc::invalid_argument, "resample: ", from_dpi, " dpi → ", to_dpi, " dpi: both must be finite and positive");
+    detail::fail(errc::invalid_argument, "resample: ", from_dpi, " dpi → ", to_dpi,
+                 " dpi: both must be finite and positive");
   require_finite(img, "resample input");
   const double f = from_dpi / to_dpi;
-  const index_t w = index_t(std::floor(double(img.width()) / f + 1e-9)), h = index_t(std::floor(double(img.height()) / f + 1e-9));
+  const index_t w = index_t(std::floor(double(img.width()) / f + 1e-9)),
+                h = index_t(std::floor(double(img.height()) / f + 1e-9));
   if (w < 1 || h < 1)
-    detail::fail(errc::invalid_argument, "resample: a ", img.width(), "x", img.height(), " image at ", from_dpi, " dpi has no texel at ",
-                 to_dpi, " dpi");
-  return detail::apply_resampling(img, resampling_weights(img.width(), w, f, p), resampling_weights(img.height(), h, f, p));
+    detail::fail(errc::invalid_argument, "resample: a ", img.width(), "x", img.height(), " image at ", from_dpi,
+                 " dpi has no texel at ", to_dpi, " dpi");
+  return detail::apply_resampling(img, resampling_weights(img.width(), w, f, p),
+                                  resampling_weights(img.height(), h, f, p));
 }
 
 BTFX_END_NAMESPACE

@@ -23,7 +23,8 @@ inline constexpr double scanner_lamp_phi_deg = 90.0;
 inline image<float> to_sample_frame(const image<float>& scan, double orientation_deg) {
   const double q = (orientation_deg - scanner_lamp_phi_deg) / 90.0;  // counter-clockwise quarter turns
   if (!std::isfinite(q) || q != std::round(q))
-    btfx::detail::fail(errc::invalid_argument, "to_sample_frame: orientation ", orientation_deg, "° is not a multiple of 90°");
+    btfx::detail::fail(errc::invalid_argument, "to_sample_frame: orientation ", orientation_deg,
+                       "° is not a multiple of 90°");
   const long long k = ((std::llround(q) % 4) + 4) % 4;
   const index_t w = scan.width(), h = scan.height();
   image<float> out(k % 2 ? h : w, k % 2 ? w : h, scan.channels());

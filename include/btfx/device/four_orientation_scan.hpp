@@ -20,7 +20,8 @@ BTFX_BEGIN_NAMESPACE
 template <class D, class = void>
 struct has_options_json : std::false_type {};
 template <class D>
-struct has_options_json<D, std::void_t<decltype(std::string(std::declval<const D&>().options_json()))>> : std::true_type {};
+struct has_options_json<D, std::void_t<decltype(std::string(std::declval<const D&>().options_json()))>>
+    : std::true_type {};
 
 /// Optional ScanDevice member `void D::turn_sample(double orientation_deg)`: a device that can turn its sample.
 template <class D, class = void>

@@ -55,7 +55,7 @@ inline std::vector<sane_device_info> sane_devices(bool local_only = false) {
 
 /// Runtime knobs of a `sane_scanner`.
 struct sane_scanner_params {
-  bool non_blocking = false;             ///< ask for non-blocking reads (sane_set_io_mode); waits on the select fd
+  bool non_blocking = false;                ///< ask for non-blocking reads (sane_set_io_mode); waits on the select fd
   std::size_t read_buffer_bytes = 1 << 18;  ///< the buffer handed to each sane_read
   /// Called after each chunk with the bytes read so far and the bytes expected (−1 when the length is unknown);
   /// may call `cancel()`.
@@ -82,8 +82,7 @@ inline image<float> to_image(const sane_scan& s) {
 class sane_scanner {
  public:
   /// Opens the device (e.g. "test:0", "net:host:test:0"); a missing or busy device is an errc::device error.
-  explicit sane_scanner(const std::string& device, sane_scanner_params params = {})
-      : s_(std::make_unique<state>()) {
+  explicit sane_scanner(const std::string& device, sane_scanner_params params = {}) : s_(std::make_unique<state>()) {
     s_->name = device;
     s_->params = std::move(params);
     detail::sane_lock lock;
@@ -150,14 +149,16 @@ class sane_scanner {
     const SANE_Int max = SANE_Int(std::min<std::size_t>(buffer.size(), 1u << 30));
     long long read = 0, expected = 0;
     while (!frames.complete()) {
-      if (frames.frames() >= 3) detail::fail(errc::device, "SANE device '", st.name, "': more than 3 frames and none was the last");
+      if (frames.frames() >= 3)
+        detail::fail(errc::device, "SANE device '", st.name, "': more than 3 frames and none was the last");
       SANE_Parameters p{};
       int fd = -1;
       {
         detail::sane_lock lock;
         if (st.cancelled) detail::sane_fail(SANE_STATUS_CANCELLED, st.name, "sane_start");
         st.scanning = true;
-        if (const SANE_Status s = sane_start(st.handle); s != SANE_STATUS_GOOD) detail::sane_fail(s, st.name, "sane_start");
+        if (const SANE_Status s = sane_start(st.handle); s != SANE_STATUS_GOOD)
+          detail::sane_fail(s, st.name, "sane_start");
         // Parameters before sane_start are estimates (pitfall 5): ask after every start.
         if (const SANE_Status s = sane_get_parameters(st.handle, &p); s != SANE_STATUS_GOOD)
           detail::sane_fail(s, st.name, "sane_get_parameters");
@@ -181,8 +182,8 @@ class sane_scanner {
         if (s != SANE_STATUS_GOOD) detail::sane_fail(s, st.name, "sane_read");
         // Some backends return GOOD with a bogus length (pitfall 10): never trust it.
         if (len < 0 || len > max)
-          detail::fail(errc::device, "SANE device '", st.name, "': sane_read returned ", len, " bytes for a buffer of ", max,
-                       "; the backend is faulty (try without non-blocking mode)");
+          detail::fail(errc::device, "SANE device '", st.name, "': sane_read returned ", len, " bytes for a buffer of ",
+                       max, "; the backend is faulty (try without non-blocking mode)");
         if (len == 0) {  // no data yet (non-blocking, or through net): wait instead of spinning (pitfall 9)
           if (fd >= 0) {
             pollfd pfd{fd, POLLIN, 0};
@@ -302,7 +303,7 @@ class sane_scanner {
     std::map<std::string, sane_value> settings;
     delivered last;
     bool scanning = false;  // guarded by sane_mutex()
-    bool broken = false;  // a failed read through saned: only sane_close is safe
+    bool broken = false;    // a failed read through saned: only sane_close is safe
     std::atomic<bool> cancelled{false};
   };
 
@@ -343,7 +344,8 @@ class sane_scanner {
       detail::fail(errc::invalid_argument, "SANE device '", s_->name, "': option ", option,
                    " is inactive now (another option, such as the mode, switches it off)");
     if (writing && !o->settable())
-      detail::fail(errc::invalid_argument, "SANE device '", s_->name, "': option ", option, " cannot be set by software");
+      detail::fail(errc::invalid_argument, "SANE device '", s_->name, "': option ", option,
+                   " cannot be set by software");
     if (!writing && !o->readable())
       detail::fail(errc::invalid_argument, "SANE device '", s_->name, "': option ", option, " cannot be read");
     return *o;
@@ -375,7 +377,8 @@ class sane_scanner {
     const sane_value dpi = set(SANE_NAME_SCAN_RESOLUTION, r.dpi);
     const double took_dpi = std::holds_alternative<int>(dpi) ? double(std::get<int>(dpi)) : std::get<double>(dpi);
     const char* names[4] = {SANE_NAME_SCAN_TL_X, SANE_NAME_SCAN_TL_Y, SANE_NAME_SCAN_BR_X, SANE_NAME_SCAN_BR_Y};
-    const double want[4] = {r.x_mm, r.y_mm, r.x_mm + r.width_mm + area_epsilon_mm, r.y_mm + r.height_mm + area_epsilon_mm};
+    const double want[4] = {r.x_mm, r.y_mm, r.x_mm + r.width_mm + area_epsilon_mm,
+                            r.y_mm + r.height_mm + area_epsilon_mm};
     for (int k = 0; k < 4; ++k) {
       if (!option_active(names[k])) {
         if (whole) continue;

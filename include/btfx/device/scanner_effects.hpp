@@ -61,7 +61,8 @@ struct colour_response {
   }
   static void apply(const params& p, const glass_frame&, image<float>& img) {
     for (index_t c = 0; c < img.channels(); ++c)
-      for (index_t t = 0; t < img.texels(); ++t) img.planes()(t, c) = float(encode(p, std::min<index_t>(c, 2), img.planes()(t, c)));
+      for (index_t t = 0; t < img.texels(); ++t)
+        img.planes()(t, c) = float(encode(p, std::min<index_t>(c, 2), img.planes()(t, c)));
   }
 };
 
@@ -154,7 +155,8 @@ struct misplacement {
   };
   static sample_placement place(const params& p, std::uint64_t seed, double orientation_deg) noexcept {
     const std::uint64_t s = hash_combine(seed, std::uint64_t(std::llround(orientation_deg)) + 0x5ca9);
-    return {p.rotation_sigma_deg * normal01(s, 0), p.shift_sigma_mm * normal01(s, 1), p.shift_sigma_mm * normal01(s, 2)};
+    return {p.rotation_sigma_deg * normal01(s, 0), p.shift_sigma_mm * normal01(s, 1),
+            p.shift_sigma_mm * normal01(s, 2)};
   }
 };
 

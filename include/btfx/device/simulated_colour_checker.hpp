@@ -18,20 +18,20 @@ namespace sim {
 
 /// Layout, placement and scanner settings of a simulated chart scan (sizes in pixels of the scan).
 struct colour_checker_params {
-  index_t patch_px = 20;       ///< side of a patch
-  index_t gap_px = 4;          ///< black card between patches and around them
-  index_t margin_px = 24;      ///< lid visible around the chart (before rotation and shift)
-  double rotation_deg = 0;     ///< chart turned on the glass, towards +y (image rows down)
+  index_t patch_px = 20;                  ///< side of a patch
+  index_t gap_px = 4;                     ///< black card between patches and around them
+  index_t margin_px = 24;                 ///< lid visible around the chart (before rotation and shift)
+  double rotation_deg = 0;                ///< chart turned on the glass, towards +y (image rows down)
   double shift_x_px = 0, shift_y_px = 0;  ///< chart centre off the image centre
-  bool upside_down = false;    ///< turned by a further 180°
-  double background = 0.75;    ///< linear reflectance of the lid
-  double card = 0.03;          ///< linear reflectance of the black card
-  double illumination = 1.0;   ///< linear value of a perfect white (> 1 saturates the bright patches)
-  int supersampling = 4;       ///< per axis, for the patch edges
-  bool noise = true;           ///< apply `sensor_noise`
+  bool upside_down = false;               ///< turned by a further 180°
+  double background = 0.75;               ///< linear reflectance of the lid
+  double card = 0.03;                     ///< linear reflectance of the black card
+  double illumination = 1.0;              ///< linear value of a perfect white (> 1 saturates the bright patches)
+  int supersampling = 4;                  ///< per axis, for the patch edges
+  bool noise = true;                      ///< apply `sensor_noise`
   sensor_noise::params noise_params;
   colour_response::params response;  ///< Table 1b by default
-  int depth = 16;              ///< quantisation
+  int depth = 16;                    ///< quantisation
   std::uint64_t seed = 1;
 };
 
@@ -55,10 +55,11 @@ inline std::array<double, 3> colour_checker_reflectance_at(const colour_checker_
 /// \brief A raw RGB scan of the chart (values in [0, 1] after quantisation).
 inline image<float> colour_checker_scan(const colour_checker_params& p = {}) {
   if (p.patch_px < 2 || p.gap_px < 1 || p.margin_px < 2 || p.supersampling < 1 || !std::isfinite(p.rotation_deg) ||
-      !std::isfinite(p.shift_x_px) || !std::isfinite(p.shift_y_px) || !(p.illumination >= 0) || !std::isfinite(p.illumination))
-    btfx::detail::fail(errc::invalid_argument, "colour_checker_scan: patch ", p.patch_px, " px, gap ", p.gap_px, " px, margin ",
-                 p.margin_px, " px, supersampling ", p.supersampling, ", illumination ", p.illumination,
-                 " must be positive (patch ≥ 2, margin ≥ 2) and finite");
+      !std::isfinite(p.shift_x_px) || !std::isfinite(p.shift_y_px) || !(p.illumination >= 0) ||
+      !std::isfinite(p.illumination))
+    btfx::detail::fail(errc::invalid_argument, "colour_checker_scan: patch ", p.patch_px, " px, gap ", p.gap_px,
+                       " px, margin ", p.margin_px, " px, supersampling ", p.supersampling, ", illumination ",
+                       p.illumination, " must be positive (patch ≥ 2, margin ≥ 2) and finite");
   const index_t cw = colour_checker_card_width(p), ch = colour_checker_card_height(p);
   const index_t w = cw + 2 * p.margin_px, h = ch + 2 * p.margin_px;
   const double turn = (p.rotation_deg + (p.upside_down ? 180.0 : 0.0)) * 3.14159265358979323846 / 180;

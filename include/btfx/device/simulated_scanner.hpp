@@ -31,17 +31,17 @@ BTFX_BEGIN_NAMESPACE
 
 /// Runtime knobs of `simulated_scanner` (scanner effects have their own `params`).
 struct simulated_scanner_params {
-  index_t size = 128;            ///< the large sample is size × size texels of the scene
-  double texel_dpi = 300;        ///< texel pitch of the scene (the BTF's resolution; the paper: 300 dpi)
-  double lamp_theta_deg = 22.0;  ///< lamp direction from the glass normal (the paper pairs scans with θ_i = 22°)
-  int lamp_samples = 5;          ///< directions along the lamp that integrate its length
+  index_t size = 128;               ///< the large sample is size × size texels of the scene
+  double texel_dpi = 300;           ///< texel pitch of the scene (the BTF's resolution; the paper: 300 dpi)
+  double lamp_theta_deg = 22.0;     ///< lamp direction from the glass normal (the paper pairs scans with θ_i = 22°)
+  int lamp_samples = 5;             ///< directions along the lamp that integrate its length
   double lamp_half_angle_deg = 35;  ///< half the angle the lamp subtends along the sensor line
   double sample_x_mm = 0, sample_y_mm = 0;  ///< top-left corner of the sample's square on the glass
   /// 0: a scan pixel is the surface at its centre. Above the scan's dpi: the surface is rendered at about this
   /// dpi (an integer multiple s of the scan's) and each pixel integrates the footprint of `resample` by s, like
   /// a sensor pixel (sim/footprint.hpp). 1200 matches a BTF simulated with supersampling 4 at 300 dpi.
   double render_dpi = 0;
-  std::uint64_t seed = 1;        ///< seeds the scene (if it has a seed), noise and misplacement
+  std::uint64_t seed = 1;  ///< seeds the scene (if it has a seed), noise and misplacement
   unsigned threads = 0;
 };
 
@@ -59,9 +59,9 @@ struct scanner_effect_holder : E::params {};
 template <class Scene>
 struct placed_scene {
   const Scene* scene;
-  double cos_r, sin_r;       ///< glass → sample rotation
-  double cx_mm, cy_mm;       ///< sample centre on the glass (y down the rows)
-  double dx_mm, dy_mm;       ///< misplacement shift, sample frame (y up)
+  double cos_r, sin_r;  ///< glass → sample rotation
+  double cx_mm, cy_mm;  ///< sample centre on the glass (y down the rows)
+  double dx_mm, dy_mm;  ///< misplacement shift, sample frame (y up)
   double x0_mm, y0_mm, pitch_mm, texel_mm, centre_texel, height_scale;
   static std::string name() { return Scene::name(); }
   sim::surface_point at(double px, double py) const noexcept {
@@ -92,7 +92,8 @@ inline void exact_cos_sin(double deg, double& c, double& s) noexcept {
 /// and holds no state (`has_effect`). Models ScanDevice.
 template <class Scene, class... Effects>
 class simulated_scanner : private detail::scanner_effect_holder<Effects>... {
-  static_assert(sim::is_scene_v<Scene>, "btfx: simulated_scanner<Scene, ...>: Scene is not a Scene (docs/concepts.md#scene)");
+  static_assert(sim::is_scene_v<Scene>,
+                "btfx: simulated_scanner<Scene, ...>: Scene is not a Scene (docs/concepts.md#scene)");
 
  public:
   using scene_type = Scene;
@@ -102,9 +103,11 @@ class simulated_scanner : private detail::scanner_effect_holder<Effects>... {
   static constexpr bool has_effect = (std::is_same_v<E, Effects> || ...);
 
   explicit simulated_scanner(Scene scene = {}, simulated_scanner_params p = {}) : scene_(std::move(scene)), p_(p) {
-    if (p_.size < 1 || !(p_.texel_dpi > 0) || p_.lamp_samples < 1 || !(p_.lamp_theta_deg >= 0 && p_.lamp_theta_deg < 90))
-      btfx::detail::fail(errc::invalid_argument, "simulated_scanner: size ", p_.size, ", texel dpi ", p_.texel_dpi, ", ",
-                         p_.lamp_samples, " lamp samples and lamp θ ", p_.lamp_theta_deg, "° must be positive (θ in [0, 90)°)");
+    if (p_.size < 1 || !(p_.texel_dpi > 0) || p_.lamp_samples < 1 ||
+        !(p_.lamp_theta_deg >= 0 && p_.lamp_theta_deg < 90))
+      btfx::detail::fail(errc::invalid_argument, "simulated_scanner: size ", p_.size, ", texel dpi ", p_.texel_dpi,
+                         ", ", p_.lamp_samples, " lamp samples and lamp θ ", p_.lamp_theta_deg,
+                         "° must be positive (θ in [0, 90)°)");
     if constexpr (detail::has_seed<Scene>::value) scene_.seed = p_.seed;
   }
 
@@ -122,10 +125,12 @@ class simulated_scanner : private detail::scanner_effect_holder<Effects>... {
   /// Places the sample at orientation α ∈ {0, 90, 180, 270}° (the four-orientation workflow's turn_sample).
   void place(double orientation_deg) {
     if (!(orientation_deg == 0 || orientation_deg == 90 || orientation_deg == 180 || orientation_deg == 270))
-      btfx::detail::fail(errc::invalid_argument, name(), ": orientation ", orientation_deg, "° must be 0, 90, 180 or 270");
+      btfx::detail::fail(errc::invalid_argument, name(), ": orientation ", orientation_deg,
+                         "° must be 0, 90, 180 or 270");
     orientation_ = orientation_deg;
     placement_ = {};
-    if constexpr (has_effect<misplacement>) placement_ = misplacement::place(effect_params<misplacement>(), p_.seed, orientation_deg);
+    if constexpr (has_effect<misplacement>)
+      placement_ = misplacement::place(effect_params<misplacement>(), p_.seed, orientation_deg);
   }
   double orientation() const noexcept { return orientation_; }
   const sample_placement& placement() const noexcept { return placement_; }
@@ -133,7 +138,8 @@ class simulated_scanner : private detail::scanner_effect_holder<Effects>... {
   /// Scans `r` (0 × 0 area = the sample's square) at `r.dpi`; samples are codes / (2^depth − 1) when
   /// `quantisation` is listed, linear device values otherwise.
   image<float> acquire(const scan_request& r) {
-    if (!(r.dpi > 0) || !(r.dpi <= 4 * 4800) || r.depth < 1 || r.depth > 16 || !(r.width_mm >= 0) || !(r.height_mm >= 0))
+    if (!(r.dpi > 0) || !(r.dpi <= 4 * 4800) || r.depth < 1 || r.depth > 16 || !(r.width_mm >= 0) ||
+        !(r.height_mm >= 0))
       btfx::detail::fail(errc::invalid_argument, name(), ": scan request ", r.dpi, " dpi, depth ", r.depth, ", area ",
                          r.width_mm, " x ", r.height_mm, " mm is not possible (dpi in (0, 19200], depth 1 … 16)");
     glass_frame g;
@@ -144,16 +150,27 @@ class simulated_scanner : private detail::scanner_effect_holder<Effects>... {
     const double w_mm = whole ? sample_mm() : r.width_mm, h_mm = whole ? sample_mm() : r.height_mm;
     const index_t w = index_t(std::llround(w_mm / g.pitch_mm)), h = index_t(std::llround(h_mm / g.pitch_mm));
     if (w < 1 || h < 1 || double(w) * double(h) > 4e8)
-      btfx::detail::fail(errc::invalid_argument, name(), ": a ", w_mm, " x ", h_mm, " mm area at ", r.dpi, " dpi gives ", w,
-                         " x ", h, " pixels");
+      btfx::detail::fail(errc::invalid_argument, name(), ": a ", w_mm, " x ", h_mm, " mm area at ", r.dpi,
+                         " dpi gives ", w, " x ", h, " pixels");
     g.scan_seed = hash_combine(p_.seed, hash_combine(std::uint64_t(std::llround(orientation_)), scans_++));
 
     const index_t s = p_.render_dpi > r.dpi ? index_t(std::llround(p_.render_dpi / r.dpi)) : 1;
     const index_t m = sim::footprint_margin(s);  // rendered around the area so the footprint sees the surface there
-    const double fine_mm = g.pitch_mm / double(s), texel_mm = 25.4 / p_.texel_dpi, scale = texel_mm / fine_mm;  // pixels per texel
-    detail::placed_scene<Scene> placed{&scene_, 0, 0, p_.sample_x_mm + 0.5 * sample_mm(), p_.sample_y_mm + 0.5 * sample_mm(),
-                                       placement_.dx_mm, placement_.dy_mm, g.x0_mm - double(m) * g.pitch_mm,
-                                       g.y0_mm - double(m) * g.pitch_mm, fine_mm, texel_mm, 0.5 * double(p_.size - 1), scale};
+    const double fine_mm = g.pitch_mm / double(s), texel_mm = 25.4 / p_.texel_dpi,
+                 scale = texel_mm / fine_mm;  // pixels per texel
+    detail::placed_scene<Scene> placed{&scene_,
+                                       0,
+                                       0,
+                                       p_.sample_x_mm + 0.5 * sample_mm(),
+                                       p_.sample_y_mm + 0.5 * sample_mm(),
+                                       placement_.dx_mm,
+                                       placement_.dy_mm,
+                                       g.x0_mm - double(m) * g.pitch_mm,
+                                       g.y0_mm - double(m) * g.pitch_mm,
+                                       fine_mm,
+                                       texel_mm,
+                                       0.5 * double(p_.size - 1),
+                                       scale};
     // Glass → sample: the sample's azimuth α points at the lamp (azimuth 90° on the glass), plus the misplacement.
     detail::exact_cos_sin(scanner_lamp_phi_deg - orientation_ + placement_.rotation_deg, placed.cos_r, placed.sin_r);
     const sim::effect_params ep = sim::scaled_effect_params(sim::scene_effect_params(scene_), scale);

@@ -19,9 +19,10 @@ BTFX_BEGIN_NAMESPACE
 /// Data and queries are centred on the sample mean (double) and scaled by a power of two that brings the
 /// largest centred value into [1, 2), so that ‖a‖² − 2a·b + ‖b‖² is formed from small numbers and neither
 /// overflows nor underflows float whatever the data's scale (1e-30 … 1e30); a float GEMM screens every
-/// pair, all candidates within the GEMM's rounding bound of the best are re-measured directly in double, and the nearest (lowest index on ties) wins. A query so far
-/// outside the sample that its scaled values could overflow the screen (beyond 2^32) is compared with
-/// every sample vector in double instead. The result equals `naive_search` for any thread count.
+/// pair, all candidates within the GEMM's rounding bound of the best are re-measured directly in double, and the
+/// nearest (lowest index on ties) wins. A query so far outside the sample that its scaled values could overflow the
+/// screen (beyond 2^32) is compared with every sample vector in double instead. The result equals `naive_search` for
+/// any thread count.
 class brute_force_search {
  public:
   brute_force_search() = default;
@@ -85,8 +86,9 @@ class brute_force_search {
     }
     const float best = screen.minCoeff();
     // |fl(‖a‖² − 2a·b + ‖b‖²) − exact| ≲ d·u·(‖a‖² + ‖b‖²) per pair; 8× margin.
-    const float bound = best + 8.f * float(centred_.cols() + 2) * std::numeric_limits<float>::epsilon() *
-                                   (qn + float(max_norm_)) + std::numeric_limits<float>::min();
+    const float bound =
+        best + 8.f * float(centred_.cols() + 2) * std::numeric_limits<float>::epsilon() * (qn + float(max_norm_)) +
+        std::numeric_limits<float>::min();
     for (index_t i = 0; i < screen.size(); ++i)
       if (screen(i) <= bound) nearest.consider(i);
     nearest.store(out, j);

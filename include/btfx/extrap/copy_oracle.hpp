@@ -34,8 +34,9 @@ struct oracle_space {
 template <class Real>
 oracle_space map_to_oracle_space(const tsvd_btf<Real>& reference, const tsvd_btf<Real>& sample) {
   if (reference.rows() != sample.rows())
-    fail(errc::invalid_argument, "copy oracle: the reference has ", reference.rows(), " (channel, light, view) rows, the sample ",
-         sample.rows(), "; both must be measured with the same directions and channels");
+    fail(errc::invalid_argument, "copy oracle: the reference has ", reference.rows(),
+         " (channel, light, view) rows, the sample ", sample.rows(),
+         "; both must be measured with the same directions and channels");
   if (!all_finite(reference.eigen_abrdfs()) || !all_finite(reference.eigen_textures()) ||
       !all_finite(sample.eigen_abrdfs()) || !all_finite(sample.eigen_textures()))
     fail(errc::invalid_input, "copy oracle: a BTF factor has non-finite values");
@@ -52,7 +53,8 @@ oracle_space map_to_oracle_space(const tsvd_btf<Real>& reference, const tsvd_btf
   for (index_t t = 0; t < reference.texels(); t += block) {
     const index_t n = std::min(block, reference.texels() - t);
     s.reference.middleRows(t, n) =
-        (reference.eigen_textures().middleRows(t, n).template cast<double>() * rr.rightCols(kr).transpose()).template cast<float>();
+        (reference.eigen_textures().middleRows(t, n).template cast<double>() * rr.rightCols(kr).transpose())
+            .template cast<float>();
   }
   return s;
 }
@@ -63,8 +65,8 @@ oracle_space map_to_oracle_space(const tsvd_btf<Real>& reference, const tsvd_btf
 /// exactly (`Search`, exact by default) in the sample's eigen-texture space, never decompressing either BTF.
 /// \throws btfx::error `errc::invalid_argument` for different layouts, `errc::invalid_input` for non-finite factors.
 template <class Search = default_search, class Real>
-copy_bounds_result copy_bounds(const tsvd_btf<Real>& reference, const tsvd_btf<Real>& sample, const search_params& p = {},
-                               std::uint64_t random_seed = 1) {
+copy_bounds_result copy_bounds(const tsvd_btf<Real>& reference, const tsvd_btf<Real>& sample,
+                               const search_params& p = {}, std::uint64_t random_seed = 1) {
   const detail::oracle_space s = detail::map_to_oracle_space(reference, sample);
   copy_bounds_result r;
   Search search;

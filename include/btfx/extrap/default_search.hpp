@@ -35,10 +35,8 @@ class default_search {
   }
   template <class = void>
   void query(const constraint_matrix& q, const search_params& p, match_result& out) const {
-    if (use_kd_)
-      kd_.query(q, p, out);
-    else
-      pca_.query(q, p, out);
+    if (use_kd_) kd_.query(q, p, out);
+    else pca_.query(q, p, out);
   }
   /// The k nearest (KnnSearchPolicy): by the KD-tree, or above `kd_max_dimensions` by `naive_search`'s
   /// direct comparison (the certified PCA screen finds one neighbour).

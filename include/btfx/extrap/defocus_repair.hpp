@@ -44,16 +44,20 @@ struct defocus_map {
 
 namespace detail {
 /// How many scans a `defocus_map::mask` entry marks blurred.
-inline int blurred_count(unsigned mask) noexcept { return int((mask & 1u) + ((mask >> 1) & 1u) + ((mask >> 2) & 1u) + ((mask >> 3) & 1u)); }
+inline int blurred_count(unsigned mask) noexcept {
+  return int((mask & 1u) + ((mask >> 1) & 1u) + ((mask >> 2) & 1u) + ((mask >> 3) & 1u));
+}
 }  // namespace detail
 
 /// \brief Finds out-of-focus areas of four registered scans (same grid, finite values).
 inline defocus_map detect_defocus(const image_set& scans, const defocus_params& p = {}) {
   validate_image_set(scans, "defocus detection: scan");
-  if (!(p.detail_sigma > 0) || !(p.window_sigma > 0) || !std::isfinite(p.detail_sigma) || !std::isfinite(p.window_sigma) ||
-      !(p.threshold >= 0 && p.threshold < 1) || p.grow < 0 || p.max_blurred < 0 || p.max_blurred > 3)
-    detail::fail(errc::invalid_argument, "defocus: σ ", p.detail_sigma, " and ", p.window_sigma, " must be finite and positive, threshold ",
-                 p.threshold, " in [0, 1), grow ", p.grow, " ≥ 0, max blurred ", p.max_blurred, " in 0 … 3");
+  if (!(p.detail_sigma > 0) || !(p.window_sigma > 0) || !std::isfinite(p.detail_sigma) ||
+      !std::isfinite(p.window_sigma) || !(p.threshold >= 0 && p.threshold < 1) || p.grow < 0 || p.max_blurred < 0 ||
+      p.max_blurred > 3)
+    detail::fail(errc::invalid_argument, "defocus: σ ", p.detail_sigma, " and ", p.window_sigma,
+                 " must be finite and positive, threshold ", p.threshold, " in [0, 1), grow ", p.grow,
+                 " ≥ 0, max blurred ", p.max_blurred, " in 0 … 3");
   const index_t w = scans[0].width(), h = scans[0].height(), n = w * h;
   detail::planar_map energy(n, 4);
   for (size_t o = 0; o < 4; ++o) {
@@ -99,12 +103,14 @@ inline defocus_map detect_defocus(const image_set& scans, const defocus_params& 
 /// \tparam Search a SearchPolicy (extrap/search.hpp), e.g. `kd_search`
 /// \returns the map of what was found (texels repaired: those with 1 … `max_blurred` blurred scans)
 template <class Search>
-defocus_map repair_defocus(image_set& scans, const image_set& sample_topviews, const defocus_params& p = {}, Search search = {}) {
+defocus_map repair_defocus(image_set& scans, const image_set& sample_topviews, const defocus_params& p = {},
+                           Search search = {}) {
   validate_image_set(sample_topviews, "defocus repair: sample topview");
   const defocus_map d = detect_defocus(scans, p);
   const index_t nc = scans[0].channels(), ns = sample_topviews[0].texels();
   if (sample_topviews[0].channels() != nc)
-    detail::fail(errc::invalid_input, "defocus repair: the scans have ", nc, " channels, the sample ", sample_topviews[0].channels());
+    detail::fail(errc::invalid_input, "defocus repair: the scans have ", nc, " channels, the sample ",
+                 sample_topviews[0].channels());
   std::vector<double> f = histogram_alignment_factors(sample_topviews, scans);  // Eq. 2: scan → sample units
   for (double& fc : f)
     if (!(fc > 0)) fc = 1;  // a black sample channel: nothing to scale
@@ -122,7 +128,8 @@ defocus_map repair_defocus(image_set& scans, const image_set& sample_topviews, c
       if ((pattern >> o) & 1u) continue;
       for (index_t c = 0; c < nc; ++c, ++col) {
         sample.col(col) = sample_topviews[o].plane(c);
-        for (size_t j = 0; j < texels.size(); ++j) query(index_t(j), col) = float(f[size_t(c)] * double(scans[o].planes()(texels[j], c)));
+        for (size_t j = 0; j < texels.size(); ++j)
+          query(index_t(j), col) = float(f[size_t(c)] * double(scans[o].planes()(texels[j], c)));
       }
     }
     search.build(sample);
@@ -140,17 +147,20 @@ defocus_map repair_defocus(image_set& scans, const image_set& sample_topviews, c
 /// \brief After `repair_defocus`, for a set whose `lightness` was computed before downsampling from the blurred
 /// scans (`fine_lightness`): each repaired observation's L̃ becomes the L* of its repaired colour scaled by
 /// `factors` (f_c of Eq. 2, those the lightness was computed with). Unrepaired texels keep their fine L̃.
-inline void repair_lightness(image_set& scans, const defocus_map& d, const std::vector<double>& factors, const defocus_params& p = {}) {
+inline void repair_lightness(image_set& scans, const defocus_map& d, const std::vector<double>& factors,
+                             const defocus_params& p = {}) {
   validate_image_set(scans, "defocus repair: scan");
-  if (!scans.has_lightness()) detail::fail(errc::invalid_argument, "defocus repair: the scans have no lightness to repair");
+  if (!scans.has_lightness())
+    detail::fail(errc::invalid_argument, "defocus repair: the scans have no lightness to repair");
   if (d.width != scans[0].width() || d.height != scans[0].height())
-    detail::fail(errc::invalid_argument, "defocus repair: a ", d.width, "x", d.height, " defocus map for ", scans[0].width(), "x",
-                 scans[0].height(), " scans");
+    detail::fail(errc::invalid_argument, "defocus repair: a ", d.width, "x", d.height, " defocus map for ",
+                 scans[0].width(), "x", scans[0].height(), " scans");
   for (size_t o = 0; o < 4; ++o) {
     const image<float> l = lightness_image(scans[o], &factors);
     for (index_t t = 0; t < l.texels(); ++t) {
       const unsigned m = d.mask[size_t(t)];
-      if (((m >> o) & 1u) && detail::blurred_count(m) <= p.max_blurred) scans.lightness[o].planes()(t, 0) = l.planes()(t, 0);
+      if (((m >> o) & 1u) && detail::blurred_count(m) <= p.max_blurred)
+        scans.lightness[o].planes()(t, 0) = l.planes()(t, 0);
     }
   }
 }

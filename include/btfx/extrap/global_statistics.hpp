@@ -43,7 +43,8 @@ namespace detail {
 template <class E, class = void>
 struct declared_footprint : std::integral_constant<index_t, -1> {};
 template <class E>
-struct declared_footprint<E, std::void_t<decltype(E::footprint)>> : std::integral_constant<index_t, index_t(E::footprint)> {};
+struct declared_footprint<E, std::void_t<decltype(E::footprint)>>
+    : std::integral_constant<index_t, index_t(E::footprint)> {};
 /// An extractor without statistics of the whole output, reading `Footprint` texels around each (-1: anything).
 template <class Extractor, index_t Footprint>
 struct without_statistics {
@@ -192,9 +193,9 @@ struct tiled_features<features<Extractors...>> {
 /// computed from the sample's C^B, which is global already (the extrapolator builds its index once).
 template <class Features>
 struct global_statistics {
-  index_t width = 0, height = 0;                            ///< the output (= the scans) in texels
-  index_t dimensions = 0;                                   ///< length of C_R
-  std::vector<double> alignment;                            ///< f_c of Eq. 2
+  index_t width = 0, height = 0;                                   ///< the output (= the scans) in texels
+  index_t dimensions = 0;                                          ///< length of C_R
+  std::vector<double> alignment;                                   ///< f_c of Eq. 2
   typename detail::tiled_features<Features>::statistics features;  ///< per extractor, in the order of Features
 };
 
@@ -235,8 +236,9 @@ global_statistics<Features> measure_global_statistics(const image_set& sample_to
 }
 
 /// \brief C^S of the texels of `t` (t.texels() × dimensions, raster order in the tile): C_0 (Eq. 5) of `t` and
-/// a halo of R plus the extractors' footprint from the aligned scans and `g`, then the (2R + 1)² neighbourhood of Sec. 3.2.4 with texels beyond the
-/// output's border repeating its edge texel — exactly what the whole output computes for these texels.
+/// a halo of R plus the extractors' footprint from the aligned scans and `g`, then the (2R + 1)² neighbourhood of
+/// Sec. 3.2.4 with texels beyond the output's border repeating its edge texel — exactly what the whole output computes
+/// for these texels.
 template <class Features>
 constraint_matrix tile_constraint_vectors(const image_set& scans, const global_statistics<Features>& g,
                                           const feature_params& p, const tile& t) {

@@ -152,8 +152,9 @@ class kd_search {
         std::nth_element(candidates.begin(), candidates.begin() + std::ptrdiff_t(k - 1), candidates.end());
         const float r = std::sqrt(candidates[k - 1].first) + margin;
         limit = r * r * (1 + slack) + 1e-30f;
-        candidates.erase(std::remove_if(candidates.begin(), candidates.end(), [this](const auto& c) { return c.first > limit; }),
-                         candidates.end());
+        candidates.erase(
+            std::remove_if(candidates.begin(), candidates.end(), [this](const auto& c) { return c.first > limit; }),
+            candidates.end());
       }
       return true;
     }
@@ -204,8 +205,8 @@ class kd_search {
   struct index {
     principal_components axes;  ///< all of them: a rotation
     double scale = 1;
-    double longest = 0;         ///< the largest length of a rotated, scaled sample vector
-    constraint_matrix points;   ///< (data − mean) · axes · scale, in float
+    double longest = 0;        ///< the largest length of a rotated, scaled sample vector
+    constraint_matrix points;  ///< (data − mean) · axes · scale, in float
     detail::constraint_cloud cloud;
     std::unique_ptr<detail::kd_tree> tree;
   };

@@ -57,20 +57,22 @@ inline void knn_weights(const double* d, index_t k, double bandwidth, std::vecto
 /// \tparam Search a KnnSearchPolicy (`default_search`, `kd_search`, `naive_search`)
 template <class Features = features<surface_descriptor, colour>, class Search = default_search>
 class knn_regression_extrapolator {
-  static_assert(is_knn_search_policy_v<Search>, "btfx: knn_regression_extrapolator needs a KnnSearchPolicy (query_knn)");
+  static_assert(is_knn_search_policy_v<Search>,
+                "btfx: knn_regression_extrapolator needs a KnnSearchPolicy (query_knn)");
 
  public:
   explicit knn_regression_extrapolator(knn_regression_params kp = {}, Search search = {})
       : kp_(kp), ex_(std::move(search)) {
     if (kp.neighbours < 1 || kp.neighbours > 4096 || !(kp.bandwidth >= 0) || !std::isfinite(kp.bandwidth))
-      detail::fail(errc::invalid_argument, "knn_regression: neighbours = ", kp.neighbours, " must be in [1, 4096] and bandwidth = ",
-                   kp.bandwidth, " a finite number ≥ 0");
+      detail::fail(errc::invalid_argument, "knn_regression: neighbours = ", kp.neighbours,
+                   " must be in [1, 4096] and bandwidth = ", kp.bandwidth, " a finite number ≥ 0");
   }
 
   /// \param sample the measured small sample (TSVD)
   /// \param scans four linear images of the large sample on the BTF's texel grid, lit from 0°, 90°, 180°, 270°
   template <class Real>
-  extrapolation_result<Real> run(const tsvd_btf<Real>& sample, const image_set& scans, const extrapolation_params& p = {}) {
+  extrapolation_result<Real> run(const tsvd_btf<Real>& sample, const image_set& scans,
+                                 const extrapolation_params& p = {}) {
     extrapolation_result<Real> r;
     const auto& stats = ex_.prepare(sample, scans, p);
     const index_t w = stats.width, k = sample.components();
@@ -90,7 +92,8 @@ class knn_regression_extrapolator {
         detail::knn_weights(m.distance.data() + first, m.k, kp_.bandwidth, weight);
         mixed.setZero();
         for (index_t n = 0; n < m.k; ++n)
-          if (weight[size_t(n)] > 0) mixed += weight[size_t(n)] * rows.row(m.index[first + size_t(n)]).transpose().template cast<double>();
+          if (weight[size_t(n)] > 0)
+            mixed += weight[size_t(n)] * rows.row(m.index[first + size_t(n)]).transpose().template cast<double>();
         vs.row(at) = mixed.transpose().template cast<typename tsvd_btf<Real>::matrix::Scalar>();
         r.matches.index[size_t(at)] = m.index[first];
         r.matches.distance[size_t(at)] = m.distance[first];

@@ -33,10 +33,10 @@ BTFX_BEGIN_NAMESPACE
 
 /// A ridge regression from constraint vectors to eigen-texture rows, and the metric it induces.
 struct ridge_metric {
-  Eigen::RowVectorXd mean;     ///< c̄ of the sample's constraint vectors
-  Eigen::MatrixXd transform;   ///< T = A S (d × min(d, k)); identity when the vectors do not vary
-  double lambda = 0;           ///< the cross-validated λ
-  double held_out_error = 0;   ///< its 5-fold mean squared error per texel, in squared row units
+  Eigen::RowVectorXd mean;    ///< c̄ of the sample's constraint vectors
+  Eigen::MatrixXd transform;  ///< T = A S (d × min(d, k)); identity when the vectors do not vary
+  double lambda = 0;          ///< the cross-validated λ
+  double held_out_error = 0;  ///< its 5-fold mean squared error per texel, in squared row units
 };
 
 namespace detail {
@@ -65,7 +65,8 @@ ridge_metric fit_ridge_metric(const constraint_matrix& c, const Eigen::MatrixXd&
   std::array<double, grid.size()> error{};
   for (int f = 0; f < folds; ++f) {
     Eigen::MatrixXd xh(index_t(held[size_t(f)].size()), d), yh(index_t(held[size_t(f)].size()), yc.cols());
-    for (index_t r = 0; r < xh.rows(); ++r) xh.row(r) = x.row(held[size_t(f)][size_t(r)]), yh.row(r) = yc.row(held[size_t(f)][size_t(r)]);
+    for (index_t r = 0; r < xh.rows(); ++r)
+      xh.row(r) = x.row(held[size_t(f)][size_t(r)]), yh.row(r) = yc.row(held[size_t(f)][size_t(r)]);
     const Eigen::MatrixXd gt = g - xh.transpose() * xh, bt = xty - xh.transpose() * yh;
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(gt);
     const Eigen::MatrixXd qb = es.eigenvectors().transpose() * bt;
@@ -136,7 +137,7 @@ class learned_metric {
  private:
   struct state {
     ridge_metric metric;
-    constraint_matrix mapped;             // what the inner index refers to (at a fixed address)
+    constraint_matrix mapped;                 // what the inner index refers to (at a fixed address)
     const constraint_matrix* data = nullptr;  // C^B, kept by reference as every policy does
   };
   static constraint_matrix map(const constraint_matrix& c, const ridge_metric& m) {

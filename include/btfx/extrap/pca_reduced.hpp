@@ -30,7 +30,8 @@ struct pca_reduction_params {
 /// \brief The SearchPolicy `Search` on C^B and C^S projected onto C^B's leading principal axes.
 template <class Search = kd_search>
 class pca_reduced {
-  static_assert(is_search_policy_v<Search>, "btfx: pca_reduced<Search>: Search is not a SearchPolicy (docs/concepts.md#searchpolicy)");
+  static_assert(is_search_policy_v<Search>,
+                "btfx: pca_reduced<Search>: Search is not a SearchPolicy (docs/concepts.md#searchpolicy)");
 
  public:
   pca_reduced() = default;
@@ -40,8 +41,8 @@ class pca_reduced {
   void build(const constraint_matrix&&) = delete;
   void build(const constraint_matrix& data) {
     if (p_.components < 0 || !(p_.variance > 0 && p_.variance <= 1))
-      detail::fail(errc::invalid_argument, "pca_reduced: components = ", p_.components, " must be ≥ 0 and variance = ", p_.variance,
-                   " in (0, 1]");
+      detail::fail(errc::invalid_argument, "pca_reduced: components = ", p_.components,
+                   " must be ≥ 0 and variance = ", p_.variance, " in (0, 1]");
     detail::check_data(data, "pca_reduced");
     principal_components pc = fit_principal_components(data, data.cols());
     const double total = pc.variance.sum();
@@ -64,7 +65,8 @@ class pca_reduced {
     const constraint_matrix reduced = state_->basis.project(queries).template cast<float>();
     inner_.query(reduced, sp, out);
     for (index_t j = 0; j < queries.rows(); ++j)
-      out.distance[size_t(j)] = std::sqrt(detail::squared_distance(state_->data->row(out.index[size_t(j)]), queries.row(j)));
+      out.distance[size_t(j)] =
+          std::sqrt(detail::squared_distance(state_->data->row(out.index[size_t(j)]), queries.row(j)));
   }
 
   /// Components kept by the last `build`, and the fraction of C^B's variance they hold.
@@ -76,7 +78,7 @@ class pca_reduced {
   struct state {
     principal_components basis;
     std::shared_ptr<const constraint_matrix> reduced;  // what the inner index refers to
-    const constraint_matrix* data;                      // C^B, kept by reference as every policy does
+    const constraint_matrix* data;                     // C^B, kept by reference as every policy does
   };
   pca_reduction_params p_{};
   Search inner_{};

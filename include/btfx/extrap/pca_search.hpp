@@ -18,10 +18,10 @@ BTFX_BEGIN_NAMESPACE
 
 /// Runtime knobs of `pca_search`.
 struct pca_params {
-  index_t components = 16;   ///< principal components kept (clamped to the dimension)
-  index_t candidates = 8;    ///< smallest lower bounds re-ranked by their full distance
-  bool exact = false;        ///< certify: also re-rank every point the lower bound cannot rule out
-  index_t query_block = 32;  ///< queries per GEMM block
+  index_t components = 16;      ///< principal components kept (clamped to the dimension)
+  index_t candidates = 8;       ///< smallest lower bounds re-ranked by their full distance
+  bool exact = false;           ///< certify: also re-rank every point the lower bound cannot rule out
+  index_t query_block = 32;     ///< queries per GEMM block
   index_t sample_block = 1024;  ///< sample texels per GEMM block: a sample_block × query_block screen stays in cache
 };
 
@@ -119,17 +119,18 @@ class pca_search {
         : c(size_t(kept)), best_bound(size_t(block) * c), best_index(best_bound.size()), worst(size_t(block)) {}
     /// Forget the best bounds of the m queries of a new block.
     void reset(index_t m) {
-      std::fill(best_bound.begin(), best_bound.begin() + std::ptrdiff_t(size_t(m) * c), std::numeric_limits<float>::max());
+      std::fill(best_bound.begin(), best_bound.begin() + std::ptrdiff_t(size_t(m) * c),
+                std::numeric_limits<float>::max());
       std::fill(worst.begin(), worst.begin() + m, std::numeric_limits<float>::max());
     }
-    size_t c;                 ///< candidates kept per query
-    row_major queries;        ///< [−2b̂, 1] per query of the block
+    size_t c;           ///< candidates kept per query
+    row_major queries;  ///< [−2b̂, 1] per query of the block
     Eigen::VectorXf query_norms;
-    Eigen::MatrixXf screen;   ///< sample_block × block: column r holds ‖â‖² − 2â·b̂ for query r
-    Eigen::MatrixXf all;      ///< the same for every sample texel (exact mode)
+    Eigen::MatrixXf screen;         ///< sample_block × block: column r holds ‖â‖² − 2â·b̂ for query r
+    Eigen::MatrixXf all;            ///< the same for every sample texel (exact mode)
     std::vector<float> best_bound;  ///< per query r: its c smallest, at [r·c, (r + 1)·c)
     std::vector<index_t> best_index;
-    std::vector<float> worst;       ///< per query: the largest of its kept bounds
+    std::vector<float> worst;         ///< per query: the largest of its kept bounds
     std::vector<index_t> candidates;  ///< of one query: the best bounds, then the survivors
     std::vector<double> fast;         ///< their squared full distances
     Eigen::RowVectorXd query;
@@ -144,7 +145,7 @@ class pca_search {
     for (index_t a = 0; a < len; a += chunk) {
       const index_t l = std::min(chunk, len - a);
       if (!any_below<chunk>(v + a, l, worst)) continue;  // most chunks stop here
-      for (index_t g = a; g < a + l; g += group) {  // then a vectorised test per group, scalar work only in a hit
+      for (index_t g = a; g < a + l; g += group) {       // then a vectorised test per group, scalar work only in a hit
         const index_t gl = std::min(group, a + l - g);
         if (!any_below<group>(v + g, gl, worst)) continue;
         for (index_t i = g; i < g + gl; ++i) {
@@ -204,7 +205,8 @@ class pca_search {
       // The screen holds bound − ‖b̂‖², so the limit is compared less ‖b̂‖².
       const double margin = 8.0 * double(components() + 8) * double(std::numeric_limits<float>::epsilon()) *
                             (double(qn) + double(max_norm_));
-      const double limit = best * (1 + near_tie) * scale_ * scale_ + margin + double(std::numeric_limits<float>::min()) - double(qn);
+      const double limit =
+          best * (1 + near_tie) * scale_ * scale_ + margin + double(std::numeric_limits<float>::min()) - double(qn);
       const size_t first = s.candidates.size();
       const float* v = s.all.col(r).data();
       for (index_t i0 = 0; i0 < n; i0 += chunk) {
@@ -252,7 +254,8 @@ class pca_search {
     // The candidates' rows are scattered over C^B: start fetching all of them before the first sum needs one.
     const index_t bytes = data_->cols() * index_t(sizeof(float));
     for (size_t k = first; k < s.candidates.size(); ++k)
-      for (index_t b = 0; b < bytes; b += 64) __builtin_prefetch(reinterpret_cast<const char*>(data_->row(s.candidates[k]).data()) + b);
+      for (index_t b = 0; b < bytes; b += 64)
+        __builtin_prefetch(reinterpret_cast<const char*>(data_->row(s.candidates[k]).data()) + b);
 #endif
     for (size_t k = first; k < s.candidates.size(); ++k) {
       s.fast[k] = unordered_squared_distance(data_->row(s.candidates[k]).data(), s.query.data(), s.query.size());

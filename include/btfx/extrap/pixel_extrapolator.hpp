@@ -34,30 +34,30 @@ struct extrapolation_params {
 
 /// What matching the scans against the sample's topview images measured.
 struct match_report {
-  match_result matches;                 ///< i(j) and its constraint distance, per output texel
-  std::vector<double> alignment;        ///< f_c of Eq. 2
-  index_t dimensions = 0;               ///< length of the constraint vectors searched
+  match_result matches;                                       ///< i(j) and its constraint distance, per output texel
+  std::vector<double> alignment;                              ///< f_c of Eq. 2
+  index_t dimensions = 0;                                     ///< length of the constraint vectors searched
   std::vector<std::pair<std::string, double>> stage_seconds;  ///< wall time of each stage
 };
 
 /// The extrapolated BTF and what the run measured.
 template <class Real>
 struct extrapolation_result : match_report {
-  tsvd_btf<Real> btf;                   ///< U Σ Ṽᵀ: the sample's U, Σ, with copied eigen-texture rows
-  topview_selection topview;            ///< the sample directions paired with the scans
+  tsvd_btf<Real> btf;         ///< U Σ Ṽᵀ: the sample's U, Σ, with copied eigen-texture rows
+  topview_selection topview;  ///< the sample directions paired with the scans
 };
 
 /// The extrapolated DFMF BTF (every channel copies the same texel's rows) and what the run measured.
 template <class Real>
 struct dfmf_extrapolation_result : match_report {
-  dfmf_btf<Real> btf;                   ///< U_c Σ_c Ṽ_cᵀ per channel, the sample's colour model
-  topview_selection topview;            ///< the sample directions paired with the scans
+  dfmf_btf<Real> btf;         ///< U_c Σ_c Ṽ_cᵀ per channel, the sample's colour model
+  topview_selection topview;  ///< the sample directions paired with the scans
 };
 
 /// Ṽ Σ of Sec. 3.3: row j is row i(j) of the sample's VΣ.
 template <class Real>
 typename tsvd_btf<Real>::matrix copy_eigen_texture_rows(const typename tsvd_btf<Real>::matrix& sample_rows,
-                                                         const match_result& m) {
+                                                        const match_result& m) {
   typename tsvd_btf<Real>::matrix vs(index_t(m.index.size()), sample_rows.cols());
   for (index_t j = 0; j < vs.rows(); ++j) vs.row(j) = sample_rows.row(m.index[size_t(j)]);
   return vs;
@@ -73,7 +73,8 @@ struct constraint_vectors {
 /// \brief Checks both image sets, aligns the scans' histograms to the sample's (Eq. 1–2) and computes
 /// C^B and C^S with `Features` (Eq. 3–5, radius `p.radius`). Shared by every extrapolator.
 template <class Features>
-constraint_vectors compute_constraint_vectors(const image_set& sample_topviews, image_set scans, const feature_params& p) {
+constraint_vectors compute_constraint_vectors(const image_set& sample_topviews, image_set scans,
+                                              const feature_params& p) {
   validate_image_set(scans, "scan");
   validate_image_set(sample_topviews, "sample topview");
   if (scans[0].channels() != sample_topviews[0].channels())
@@ -157,10 +158,12 @@ class pixel_extrapolator {
   /// (`knn_regression.hpp`); `Search` must be a KnnSearchPolicy. Thread-safe (const).
   template <class S = Search>
   knn_result match_knn(const image_set& scans, const tile& t, index_t k, const extrapolation_params& p) const {
-    static_assert(is_knn_search_policy_v<S>, "btfx: match_knn needs a Search with query_knn (a KnnSearchPolicy: "
-                                             "default_search, kd_search, naive_search)");
+    static_assert(is_knn_search_policy_v<S>,
+                  "btfx: match_knn needs a Search with query_knn (a KnnSearchPolicy: "
+                  "default_search, kd_search, naive_search)");
     knn_result m;
-    query_tile(scans, t, p, [&](const constraint_matrix& c, const search_params& sp) { search_.query_knn(c, k, sp, m); });
+    query_tile(scans, t, p,
+               [&](const constraint_matrix& c, const search_params& sp) { search_.query_knn(c, k, sp, m); });
     return m;
   }
 
@@ -168,21 +171,24 @@ class pixel_extrapolator {
   /// `Features` does not state its footprint (it is then computed on the whole output).
   tile_grid grid(const extrapolation_params& p) const {
     const bool whole = detail::tiled_features<Features>::footprint < 0;
-    return tile_grid(stats_.width, stats_.height, whole ? stats_.width : p.tile_width, whole ? stats_.height : p.tile_height);
+    return tile_grid(stats_.width, stats_.height, whole ? stats_.width : p.tile_width,
+                     whole ? stats_.height : p.tile_height);
   }
 
   /// \brief `match` for tiles [first, last) of `grid(p)`, `p.search.threads` tiles at a time (`run_tiles`):
   /// `sink(tile, match_result)` gets them in tile order on the calling thread, while the next tiles are
   /// matched. The results equal one tile at a time for any thread count.
   template <class Sink>
-  void match_tiles(const image_set& scans, index_t first, index_t last, const extrapolation_params& p, Sink&& sink) const {
-    run_tiles(grid(p), first, last, p.search.threads,
-              [&](const tile& t, unsigned inner) {
-                extrapolation_params q = p;
-                q.search.threads = inner;
-                return match(scans, t, q);
-              },
-              sink);
+  void match_tiles(const image_set& scans, index_t first, index_t last, const extrapolation_params& p,
+                   Sink&& sink) const {
+    run_tiles(
+        grid(p), first, last, p.search.threads,
+        [&](const tile& t, unsigned inner) {
+          extrapolation_params q = p;
+          q.search.threads = inner;
+          return match(scans, t, q);
+        },
+        sink);
   }
 
   /// \brief Eq. 1–6 on images: i(j) for every scan texel, given the sample's four topview images.
@@ -214,14 +220,16 @@ class pixel_extrapolator {
     r.alignment = stats_.alignment;
     r.dimensions = stats_.dimensions;
     r.topview = topview_;
-    r.btf = sample.with_eigen_textures(copy_eigen_texture_rows<Real>(sample.eigen_textures(), r.matches), t.width, t.height);
+    r.btf = sample.with_eigen_textures(copy_eigen_texture_rows<Real>(sample.eigen_textures(), r.matches), t.width,
+                                       t.height);
     return r;
   }
 
   /// \param sample the measured small sample
   /// \param scans four linear images of the large sample on the BTF's texel grid, lit from 0°, 90°, 180°, 270°
   template <class Real>
-  extrapolation_result<Real> run(const tsvd_btf<Real>& sample, const image_set& scans, const extrapolation_params& p = {}) {
+  extrapolation_result<Real> run(const tsvd_btf<Real>& sample, const image_set& scans,
+                                 const extrapolation_params& p = {}) {
     extrapolation_result<Real> r;
     prepare(sample, scans, p);
     auto vs = match_and_copy<Real>({&sample.eigen_textures()}, scans, p, r);
@@ -233,7 +241,8 @@ class pixel_extrapolator {
   /// \brief `run` for a DFMF sample: matches on its decoded topview images and copies row i(j) of every
   /// channel's VΣ_c, so the output keeps the sample's colour model and components (no re-compression).
   template <class Real>
-  dfmf_extrapolation_result<Real> run(const dfmf_btf<Real>& sample, const image_set& scans, const extrapolation_params& p = {}) {
+  dfmf_extrapolation_result<Real> run(const dfmf_btf<Real>& sample, const image_set& scans,
+                                      const extrapolation_params& p = {}) {
     dfmf_extrapolation_result<Real> r;
     prepare(sample, scans, p);
     std::vector<const typename tsvd_btf<Real>::matrix*> rows;
@@ -270,7 +279,8 @@ class pixel_extrapolator {
   }
   /// `prepare` on the topview images decoded from a TSVD or DFMF sample.
   template <class Btf>
-  const global_statistics<Features>& prepare_decoded(const Btf& sample, const image_set& scans, const extrapolation_params& p) {
+  const global_statistics<Features>& prepare_decoded(const Btf& sample, const image_set& scans,
+                                                     const extrapolation_params& p) {
     const auto t0 = std::chrono::steady_clock::now();
     topview_ = find_topview(sample.sampling(), p.topview_theta_deg);
     const image_set topviews = topview_images(sample, topview_);
@@ -282,8 +292,9 @@ class pixel_extrapolator {
   /// Every tile after `prepare`: i(j) and distances into `r`, and row i(j) of each of `sample_rows` (VΣ per
   /// channel) into the returned Ṽ Σ per channel.
   template <class Real>
-  std::vector<typename tsvd_btf<Real>::matrix> match_and_copy(const std::vector<const typename tsvd_btf<Real>::matrix*>& sample_rows,
-                                                              const image_set& scans, const extrapolation_params& p, match_report& r) {
+  std::vector<typename tsvd_btf<Real>::matrix> match_and_copy(
+      const std::vector<const typename tsvd_btf<Real>::matrix*>& sample_rows, const image_set& scans,
+      const extrapolation_params& p, match_report& r) {
     const index_t w = stats_.width, h = stats_.height;
     r.matches.index.resize(size_t(w * h));
     r.matches.distance.resize(r.matches.index.size());

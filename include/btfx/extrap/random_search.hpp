@@ -25,7 +25,8 @@ class random_search {
     out.index.resize(size_t(q.rows()));
     out.distance.resize(size_t(q.rows()));
     if (p.texels && index_t(p.texels->size()) != q.rows())
-      detail::fail(errc::invalid_argument, "random_search: ", p.texels->size(), " texel positions for ", q.rows(), " queries");
+      detail::fail(errc::invalid_argument, "random_search: ", p.texels->size(), " texel positions for ", q.rows(),
+                   " queries");
     for (index_t j = 0; j < q.rows(); ++j) {
       const index_t at = p.texels ? (*p.texels)[size_t(j)] : j;
       const auto i = std::min<index_t>(data_->rows() - 1, index_t(uniform01(seed_, std::uint64_t(at)) * n));

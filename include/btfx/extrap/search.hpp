@@ -34,9 +34,9 @@ struct match_result {
 /// For each query j its K nearest sample vectors, nearest first (ties: the lower index first), with the
 /// Euclidean distances computed in double.
 struct knn_result {
-  index_t k = 0;                  ///< neighbours per query (at most the number of sample vectors)
-  std::vector<index_t> index;     ///< index[k·j + r]: the r-th nearest sample vector of query j
-  std::vector<double> distance;   ///< distance[k·j + r]
+  index_t k = 0;                 ///< neighbours per query (at most the number of sample vectors)
+  std::vector<index_t> index;    ///< index[k·j + r]: the r-th nearest sample vector of query j
+  std::vector<double> distance;  ///< distance[k·j + r]
 };
 
 /// \brief Requirements of a SearchPolicy `S` (docs/concepts.md#searchpolicy):
@@ -122,7 +122,8 @@ nearest_candidate<Query> make_nearest_candidate(const constraint_matrix& data, c
 template <class Query>
 class nearest_k {
  public:
-  nearest_k(const constraint_matrix& data, Query query, index_t k) : data_(data), query_(std::move(query)), k_(size_t(k)) {
+  nearest_k(const constraint_matrix& data, Query query, index_t k)
+      : data_(data), query_(std::move(query)), k_(size_t(k)) {
     best_.reserve(k_ + 1);
   }
   void consider(index_t i) {
@@ -172,10 +173,12 @@ inline void check_data(const constraint_matrix& data, const char* who) {
 inline void check_queries(const constraint_matrix& data, const constraint_matrix& queries, const char* who) {
   check_data(data, who);
   if (queries.cols() != data.cols())
-    detail::fail(errc::invalid_argument, who, ": queries have ", queries.cols(), " dimensions, the sample ", data.cols());
+    detail::fail(errc::invalid_argument, who, ": queries have ", queries.cols(), " dimensions, the sample ",
+                 data.cols());
   for (index_t j = 0; j < queries.rows(); ++j)
     if (!all_finite(queries.row(j)))
-      detail::fail(errc::invalid_input, who, ": query constraint vector ", j, " is not finite (NaN or Inf in the scans)");
+      detail::fail(errc::invalid_input, who, ": query constraint vector ", j,
+                   " is not finite (NaN or Inf in the scans)");
 }
 /// eps must lie in [0, 1e30] (it becomes a float factor of distances inside nanoflann).
 inline void check_search_params(const search_params& p, const char* who) {

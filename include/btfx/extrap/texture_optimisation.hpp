@@ -18,13 +18,13 @@ BTFX_BEGIN_NAMESPACE
 /// Runtime knobs of the texture optimisation. Defaults follow Sec. 4.1 and Kwatra et al.
 struct texture_optimisation_params {
   std::vector<index_t> scales = {4, 2, 1};  ///< coarse to fine; each divides the previous, the last is 1
-  index_t radius = 8;               ///< patches of (2R + 1)² texels at every scale (smaller if the sample is)
-  index_t stride = 4;               ///< spacing of the output patch grid (Kwatra: about R / 2)
-  index_t tap = 4;                  ///< the neighbourhood vector samples a patch every `tap` texels
-  index_t texture_components = 8;   ///< leading eigen-texture columns in the neighbourhood vector
-  double guidance_weight = 1.0;     ///< λ: constraint term against eigen-texture term, both normalised
-  index_t iterations = 3;           ///< E/M steps per scale (fewer when the matches stop changing)
-  double irls_exponent = 0.8;       ///< r of the robust energy Σ‖·‖^r (Kwatra: 0.8)
+  index_t radius = 8;                       ///< patches of (2R + 1)² texels at every scale (smaller if the sample is)
+  index_t stride = 4;                       ///< spacing of the output patch grid (Kwatra: about R / 2)
+  index_t tap = 4;                          ///< the neighbourhood vector samples a patch every `tap` texels
+  index_t texture_components = 8;           ///< leading eigen-texture columns in the neighbourhood vector
+  double guidance_weight = 1.0;             ///< λ: constraint term against eigen-texture term, both normalised
+  index_t iterations = 3;                   ///< E/M steps per scale (fewer when the matches stop changing)
+  double irls_exponent = 0.8;               ///< r of the robust energy Σ‖·‖^r (Kwatra: 0.8)
 };
 
 /// \brief Texture optimisation of the output's eigen-texture rows Ṽ Σ (Sec. 3.3, [KEBK05]).
@@ -109,9 +109,9 @@ class texture_optimisation_extrapolator {
         detail::fail(errc::invalid_argument, "texture optimisation: scale ", q.scales[i],
                      " must be ≥ 1 and divide the previous one (coarse to fine)");
     if (q.radius < 1 || q.stride < 1 || q.tap < 1 || q.texture_components < 1 || q.iterations < 1)
-      detail::fail(errc::invalid_argument, "texture optimisation: radius (", q.radius, "), stride (", q.stride, "), tap (",
-                   q.tap, "), texture_components (", q.texture_components, ") and iterations (", q.iterations,
-                   ") must be ≥ 1");
+      detail::fail(errc::invalid_argument, "texture optimisation: radius (", q.radius, "), stride (", q.stride,
+                   "), tap (", q.tap, "), texture_components (", q.texture_components, ") and iterations (",
+                   q.iterations, ") must be ≥ 1");
     if (!std::isfinite(q.guidance_weight) || q.guidance_weight < 0 || !std::isfinite(q.irls_exponent) ||
         q.irls_exponent <= 0 || q.irls_exponent > 2)
       detail::fail(errc::invalid_argument, "texture optimisation: guidance_weight = ", q.guidance_weight,
@@ -126,16 +126,18 @@ class texture_optimisation_extrapolator {
 
   /// E/M iterations at scale s on the output rows `x` (already at this scale).
   template <class Real>
-  void optimise_scale(const tsvd_btf<Real>& sample, const constraint_vectors& c, index_t s, index_t width, index_t height,
-                      const search_params& sp, detail::texel_rows<Real>& x) {
+  void optimise_scale(const tsvd_btf<Real>& sample, const constraint_vectors& c, index_t s, index_t width,
+                      index_t height, const search_params& sp, detail::texel_rows<Real>& x) {
     using rows_t = detail::texel_rows<Real>;
     const rows_t v = detail::box_downsample<Real>(sample.eigen_textures(), sample.width(), sample.height(), s);
     const auto gb = detail::box_downsample<float>(c.sample, sample.width(), sample.height(), s);
     const auto gs = detail::box_downsample<float>(c.scans, width, height, s);
     const index_t radius = std::max<index_t>(0, std::min({params_.radius, (v.width - 1) / 2, (v.height - 1) / 2}));
     const index_t tap = std::max<index_t>(1, std::min(params_.tap, radius)),
-                  stride = std::clamp<index_t>(params_.stride * radius / params_.radius, 1, std::max<index_t>(1, radius));
-    const index_t m = std::min(params_.texture_components, v.rows.cols()), dg = gb.rows.cols(), taps_side = 2 * radius / tap + 1;
+                  stride =
+                      std::clamp<index_t>(params_.stride * radius / params_.radius, 1, std::max<index_t>(1, radius));
+    const index_t m = std::min(params_.texture_components, v.rows.cols()), dg = gb.rows.cols(),
+                  taps_side = 2 * radius / tap + 1;
     const index_t dims = taps_side * taps_side * (m + dg);
     // Normalise the guidance to the eigen-texture part's variance, then weight it by λ.
     constraint_matrix head = v.rows.leftCols(m).template cast<float>();
@@ -173,12 +175,16 @@ class texture_optimisation_extrapolator {
   /// X(u) = Σ_p w_pu V(z_p + u − p) / Σ_p w_pu over the grid patches p that cover u, with the IRLS weight
   /// w_pu = (‖X(u) − V(z_p + u − p)‖² + g²‖C₀^S(u) − C₀^B(z_p + u − p)‖² + δ)^((r − 2)/2) of the texel term.
   template <class Real>
-  void m_step(const detail::texel_rows<Real>& v, const detail::texel_rows<float>& gb, const detail::texel_rows<float>& gs,
-              float g, const std::vector<index_t>& sample_centres, const match_result& z, const std::vector<index_t>& gx,
-              const std::vector<index_t>& gy, index_t radius, unsigned threads, detail::texel_rows<Real>& x) const {
+  void m_step(const detail::texel_rows<Real>& v, const detail::texel_rows<float>& gb,
+              const detail::texel_rows<float>& gs, float g, const std::vector<index_t>& sample_centres,
+              const match_result& z, const std::vector<index_t>& gx, const std::vector<index_t>& gy, index_t radius,
+              unsigned threads, detail::texel_rows<Real>& x) const {
     // δ keeps exact copies (distance 0) finite without letting one of them outweigh the rest.
-    const double delta = 1e-4 * (v.rows.template cast<double>().rowwise() - v.rows.template cast<double>().colwise().mean())
-                                     .squaredNorm() / double(v.rows.rows()) + 1e-30;
+    const double delta =
+        1e-4 *
+            (v.rows.template cast<double>().rowwise() - v.rows.template cast<double>().colwise().mean()).squaredNorm() /
+            double(v.rows.rows()) +
+        1e-30;
     const double power = (params_.irls_exponent - 2) / 2, g2 = double(g) * double(g);
     const index_t gw = index_t(gx.size());
     typename detail::texel_rows<Real>::matrix next(x.rows.rows(), x.rows.cols());
@@ -212,7 +218,8 @@ class texture_optimisation_extrapolator {
 
   /// The grid indices [first, second) whose centre lies within `radius` of texel `u`.
   static std::pair<index_t, index_t> covering(const std::vector<index_t>& g, index_t u, index_t radius) {
-    const auto lo = std::lower_bound(g.begin(), g.end(), u - radius), hi = std::upper_bound(g.begin(), g.end(), u + radius);
+    const auto lo = std::lower_bound(g.begin(), g.end(), u - radius),
+               hi = std::upper_bound(g.begin(), g.end(), u + radius);
     return {index_t(lo - g.begin()), index_t(hi - g.begin())};
   }
 

@@ -43,7 +43,8 @@ class tile_grid {
       : width_(width), height_(height), tw_(tile_width), th_(tile_height) {
     if (width < 1 || height < 1) detail::fail(errc::invalid_argument, "tile_grid: the output is ", width, "x", height);
     if (tile_width < 1 || tile_height < 1)
-      detail::fail(errc::invalid_argument, "tile_grid: tile size ", tile_width, "x", tile_height, " must be at least 1x1");
+      detail::fail(errc::invalid_argument, "tile_grid: tile size ", tile_width, "x", tile_height,
+                   " must be at least 1x1");
     columns_ = (width + tile_width - 1) / tile_width;
     rows_ = (height + tile_height - 1) / tile_height;
   }

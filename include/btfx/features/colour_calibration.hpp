@@ -38,10 +38,10 @@ struct colour_correction {
   /// Throws unless every o is finite and every m, γ finite and positive.
   void check() const {
     for (size_t c = 0; c < 3; ++c)
-      if (!std::isfinite(offset[c]) || !std::isfinite(multiplier[c]) || !std::isfinite(gamma[c]) || !(multiplier[c] > 0) ||
-          !(gamma[c] > 0))
-        detail::fail(errc::invalid_argument, "colour correction channel ", c, ": o = ", offset[c], ", m = ", multiplier[c],
-                     ", γ = ", gamma[c], " must be finite with m, γ > 0");
+      if (!std::isfinite(offset[c]) || !std::isfinite(multiplier[c]) || !std::isfinite(gamma[c]) ||
+          !(multiplier[c] > 0) || !(gamma[c] > 0))
+        detail::fail(errc::invalid_argument, "colour correction channel ", c, ": o = ", offset[c],
+                     ", m = ", multiplier[c], ", γ = ", gamma[c], " must be finite with m, γ > 0");
   }
 };
 
@@ -55,17 +55,17 @@ struct colour_calibration_params {
 /// What `calibrate_colour` fitted and measured.
 struct colour_calibration {
   colour_correction correction;
-  colour_checker_patches patches;                 ///< the chart as found
-  std::array<std::array<bool, 6>, 3> used{};      ///< [channel][grey step black … white]: entered the fit
-  std::array<double, 3> rms_raw{0, 0, 0};         ///< RMS residual of the fit, raw units
-  std::array<double, 3> max_linear_error{0, 0, 0};///< largest |corrected grey − reflectance|
+  colour_checker_patches patches;                   ///< the chart as found
+  std::array<std::array<bool, 6>, 3> used{};        ///< [channel][grey step black … white]: entered the fit
+  std::array<double, 3> rms_raw{0, 0, 0};           ///< RMS residual of the fit, raw units
+  std::array<double, 3> max_linear_error{0, 0, 0};  ///< largest |corrected grey − reflectance|
 };
 
 namespace detail {
 /// Closed-form o, a of raw ≈ o + a · ρ^(1/γ) over the used points; returns the sum of squared residuals.
 template <class = void>
-double fit_offset_scale(const std::array<double, 6>& raw, const std::array<double, 6>& rho, const std::array<bool, 6>& used,
-                               double gamma, double& o, double& a) {
+double fit_offset_scale(const std::array<double, 6>& raw, const std::array<double, 6>& rho,
+                        const std::array<bool, 6>& used, double gamma, double& o, double& a) {
   double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
   for (size_t i = 0; i < 6; ++i)
     if (used[i]) {
@@ -92,14 +92,14 @@ double fit_offset_scale(const std::array<double, 6>& raw, const std::array<doubl
 /// \brief Fits o, m, γ of one channel to raw grey values (black … white) and their reflectances.
 /// \throws btfx::error when fewer than 3 patches are usable or the greys do not increase with reflectance.
 template <class = void>
-void fit_colour_channel(const std::array<double, 6>& raw, const std::array<double, 6>& rho, const std::array<bool, 6>& used,
-                               const colour_calibration_params& p, double& o, double& m, double& gamma, double& rms,
-                               index_t channel = 0) {
+void fit_colour_channel(const std::array<double, 6>& raw, const std::array<double, 6>& rho,
+                        const std::array<bool, 6>& used, const colour_calibration_params& p, double& o, double& m,
+                        double& gamma, double& rms, index_t channel = 0) {
   index_t n = 0;
   for (size_t i = 0; i < 6; ++i) {
     if (used[i] && (!std::isfinite(raw[i]) || !std::isfinite(rho[i]) || !(rho[i] > 0)))
-      detail::fail(errc::invalid_input, "colour calibration channel ", channel, ": grey ", i, " raw ", raw[i], " reflectance ",
-                   rho[i], " is not usable");
+      detail::fail(errc::invalid_input, "colour calibration channel ", channel, ": grey ", i, " raw ", raw[i],
+                   " reflectance ", rho[i], " is not usable");
     n += used[i] ? 1 : 0;
   }
   if (n < 3)
@@ -156,8 +156,9 @@ colour_calibration calibrate_colour(const image<float>& chart_scan, const colour
                        r.correction.multiplier[size_t(c)], r.correction.gamma[size_t(c)], r.rms_raw[size_t(c)], c);
     for (size_t s = 0; s < 6; ++s)
       if (used[s])
-        r.max_linear_error[size_t(c)] = std::max(r.max_linear_error[size_t(c)],
-                                                 std::abs(r.correction.linear(c, raw[s]) - colour_checker_grey_reflectance[s]));
+        r.max_linear_error[size_t(c)] =
+            std::max(r.max_linear_error[size_t(c)],
+                     std::abs(r.correction.linear(c, raw[s]) - colour_checker_grey_reflectance[s]));
   }
   return r;
 }

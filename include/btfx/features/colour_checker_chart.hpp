@@ -36,7 +36,8 @@ inline constexpr std::array<double, 6> colour_checker_grey_reflectance{0.0310, 0
 /// (white on the left, as on the chart), the others the published sRGB values of the chart, decoded.
 inline std::array<double, 3> colour_checker_patch(index_t row, index_t col) {
   if (row < 0 || row >= colour_checker_rows || col < 0 || col >= colour_checker_cols)
-    detail::fail(errc::invalid_argument, "colour_checker_patch: (", row, ", ", col, ") is not a patch of the 4 × 6 chart");
+    detail::fail(errc::invalid_argument, "colour_checker_patch: (", row, ", ", col,
+                 ") is not a patch of the 4 × 6 chart");
   if (row == colour_checker_rows - 1) {
     const double r = colour_checker_grey_reflectance[size_t(5 - col)];
     return {r, r, r};
@@ -51,23 +52,25 @@ inline std::array<double, 3> colour_checker_patch(index_t row, index_t col) {
 
 /// Knobs of `find_colour_checker`.
 struct colour_checker_find_params {
-  double window = 0.4;        ///< side of each patch's sampling square, as a fraction of the cell size
-  double min_contrast = 0.02; ///< smallest card/background contrast (raw units) that counts as a chart
+  double window = 0.4;         ///< side of each patch's sampling square, as a fraction of the cell size
+  double min_contrast = 0.02;  ///< smallest card/background contrast (raw units) that counts as a chart
 };
 
 /// Where the chart is and what its patches read.
 struct colour_checker_patches {
-  double centre_x = 0, centre_y = 0;    ///< chart centre, pixels (x right, y down)
-  double width = 0, height = 0;         ///< chart card size, pixels
-  double rotation_deg = 0;              ///< of the chart's long axis from +x, towards +y (image rows down)
-  bool upside_down = false;             ///< the grey row was found on top (chart turned by 180°)
+  double centre_x = 0, centre_y = 0;  ///< chart centre, pixels (x right, y down)
+  double width = 0, height = 0;       ///< chart card size, pixels
+  double rotation_deg = 0;            ///< of the chart's long axis from +x, towards +y (image rows down)
+  bool upside_down = false;           ///< the grey row was found on top (chart turned by 180°)
   /// Mean raw value of patch (row, col, channel), rows as printed (greys in row 3); indexed [row·6 + col][c].
   std::vector<std::array<double, 3>> mean;
   /// Fraction of the patch's pixels at the top or bottom code (clipped), per [row·6 + col][c].
   std::vector<std::array<double, 3>> clipped;
   index_t samples_per_patch = 0;
   /// The grey row's raw values, black … white (the order of Table 1a), per channel.
-  std::array<double, 3> grey(index_t step) const { return mean[size_t((colour_checker_rows - 1) * colour_checker_cols + 5 - step)]; }
+  std::array<double, 3> grey(index_t step) const {
+    return mean[size_t((colour_checker_rows - 1) * colour_checker_cols + 5 - step)];
+  }
   std::array<double, 3> grey_clipped(index_t step) const {
     return clipped[size_t((colour_checker_rows - 1) * colour_checker_cols + 5 - step)];
   }
@@ -120,8 +123,7 @@ colour_checker_patches find_colour_checker(const image<float>& scan, const colou
       n += 1, sx += fx, sy += fy, sxx += fx * fx, syy += fy * fy, sxy += fx * fy;
     }
   }
-  if (n < 24)
-    detail::fail(errc::invalid_input, "ColorChecker scan: the chart region has only ", n, " pixels");
+  if (n < 24) detail::fail(errc::invalid_input, "ColorChecker scan: the chart region has only ", n, " pixels");
   colour_checker_patches r;
   r.centre_x = sx / n, r.centre_y = sy / n;
   Eigen::Matrix2d cov;
@@ -133,7 +135,8 @@ colour_checker_patches find_colour_checker(const image<float>& scan, const colou
   r.rotation_deg = std::atan2(axis.y(), axis.x()) * 180 / 3.14159265358979323846;
   r.width = std::sqrt(12 * std::max(eig.eigenvalues()(1), 0.0));
   r.height = std::sqrt(12 * std::max(eig.eigenvalues()(0), 0.0));
-  if (!(std::abs(r.rotation_deg) < 45) || r.width < double(colour_checker_cols) * 2 || r.height < double(colour_checker_rows) * 2)
+  if (!(std::abs(r.rotation_deg) < 45) || r.width < double(colour_checker_cols) * 2 ||
+      r.height < double(colour_checker_rows) * 2)
     detail::fail(errc::invalid_input, "ColorChecker scan: the chart found is ", r.width, " x ", r.height, " pixels at ",
                  r.rotation_deg, "°; it must be landscape, turned by less than 45°, at least 2 pixels per patch");
   const Eigen::Vector2d across = axis, down(-axis.y(), axis.x());  // chart x (columns) and y (rows) in the image
@@ -144,7 +147,8 @@ colour_checker_patches find_colour_checker(const image<float>& scan, const colou
     std::vector<std::array<double, 3>> mean(size_t(colour_checker_rows * colour_checker_cols)), clip(mean.size());
     for (index_t row = 0; row < colour_checker_rows; ++row)
       for (index_t col = 0; col < colour_checker_cols; ++col) {
-        const index_t ir = flipped ? colour_checker_rows - 1 - row : row, ic = flipped ? colour_checker_cols - 1 - col : col;
+        const index_t ir = flipped ? colour_checker_rows - 1 - row : row,
+                      ic = flipped ? colour_checker_cols - 1 - col : col;
         const Eigen::Vector2d c = Eigen::Vector2d(r.centre_x, r.centre_y) +
                                   (double(ic) + 0.5 - 0.5 * double(colour_checker_cols)) * cell_w * across +
                                   (double(ir) + 0.5 - 0.5 * double(colour_checker_rows)) * cell_h * down;

@@ -22,10 +22,10 @@ BTFX_BEGIN_NAMESPACE
 
 /// Knobs of `histogram_figure`.
 struct histogram_figure_params {
-  index_t channel = 0;     ///< the colour channel shown (Fig. 2 shows red)
-  index_t bins = 128;      ///< bars per panel; every panel shares the value range
-  index_t bin_width = 2;   ///< pixels per bar
-  index_t height = 120;    ///< panel height, pixels
+  index_t channel = 0;    ///< the colour channel shown (Fig. 2 shows red)
+  index_t bins = 128;     ///< bars per panel; every panel shares the value range
+  index_t bin_width = 2;  ///< pixels per bar
+  index_t height = 120;   ///< panel height, pixels
 };
 
 namespace detail {
@@ -42,7 +42,8 @@ inline double channel_quantile(std::initializer_list<const image<float>*> images
   return v[at];
 }
 
-/// Pixels of channel `c` in each of `bins` equal bins over [0, hi] (non-finite, negative and larger values not counted).
+/// Pixels of channel `c` in each of `bins` equal bins over [0, hi] (non-finite, negative and larger values not
+/// counted).
 inline std::vector<double> histogram_counts(const image_set& s, index_t c, index_t bins, double hi) {
   std::vector<double> count(size_t(bins), 0.0);
   for (const auto& im : s)
@@ -81,7 +82,8 @@ inline void check_histogram_params(const histogram_figure_params& p) {
 /// The common value range of Fig. 2: [0, the largest 99.5 % quantile of the three sets] (1 when all are dark).
 inline double histogram_range(const image_set& a, const image_set& b, const image_set& c, index_t channel) {
   double hi = 0;
-  for (const image_set* s : {&a, &b, &c}) hi = std::max(hi, channel_quantile({&(*s)[0], &(*s)[1], &(*s)[2], &(*s)[3]}, channel, 0.995));
+  for (const image_set* s : {&a, &b, &c})
+    hi = std::max(hi, channel_quantile({&(*s)[0], &(*s)[1], &(*s)[2], &(*s)[3]}, channel, 0.995));
   return hi > 0 ? hi : 1;
 }
 }  // namespace detail
@@ -99,9 +101,11 @@ inline plot histogram_plot(const image_set& btf_images, const image_set& scans_b
   out.x.title = std::string("linear value of channel ") + name + " (reflectance units)";
   out.y.title = "share of the pixels per bin (%)";
   out.y.lo = 0;
-  const std::array<float, 3> tint{p.channel == 0 ? 0.8f : 0.15f, p.channel == 1 ? 0.6f : 0.15f, p.channel == 2 ? 0.8f : 0.15f};
-  const std::pair<const image_set*, const char*> sets[3] = {
-      {&btf_images, "BTF topview images"}, {&scans_before, "scans before alignment"}, {&scans_after, "scans after alignment"}};
+  const std::array<float, 3> tint{p.channel == 0 ? 0.8f : 0.15f, p.channel == 1 ? 0.6f : 0.15f,
+                                  p.channel == 2 ? 0.8f : 0.15f};
+  const std::pair<const image_set*, const char*> sets[3] = {{&btf_images, "BTF topview images"},
+                                                            {&scans_before, "scans before alignment"},
+                                                            {&scans_after, "scans after alignment"}};
   const std::array<float, 3> colours[3] = {{0, 0, 0}, {0.6f, 0.6f, 0.6f}, tint};
   for (int i = 0; i < 3; ++i) {
     plot_series s;
@@ -119,8 +123,8 @@ inline plot histogram_plot(const image_set& btf_images, const image_set& scans_b
 /// \brief Fig. 2: histograms of channel `p.channel` over the four BTF images, the scans before and the scans
 /// after histogram alignment (Eq. 1–2), side by side on one value axis [0, the largest 99.5 % quantile].
 /// Non-finite and negative values are not counted.
-inline image<float> histogram_figure(const image_set& btf_images, const image_set& scans_before, const image_set& scans_after,
-                                     const histogram_figure_params& p = {}) {
+inline image<float> histogram_figure(const image_set& btf_images, const image_set& scans_before,
+                                     const image_set& scans_after, const histogram_figure_params& p = {}) {
   detail::check_histogram_params(p);
   const double hi = detail::histogram_range(btf_images, scans_before, scans_after, p.channel);
   return side_by_side({detail::histogram_panel(btf_images, p, hi), detail::histogram_panel(scans_before, p, hi),

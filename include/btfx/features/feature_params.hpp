@@ -12,9 +12,9 @@ BTFX_BEGIN_NAMESPACE
 
 /// Runtime knobs of the constraint vectors. Defaults are the paper's best setting (Sec. 4.1).
 struct feature_params {
-  double w_s = 0.0;     ///< weight of the surface descriptor n (Eq. 5)
-  double w_c = 1.0;     ///< weight of the colour images I (Eq. 5)
-  index_t radius = 0;   ///< R: the extended vector spans (2R + 1)² texels, borders clamped to the edge
+  double w_s = 0.0;    ///< weight of the surface descriptor n (Eq. 5)
+  double w_c = 1.0;    ///< weight of the colour images I (Eq. 5)
+  index_t radius = 0;  ///< R: the extended vector spans (2R + 1)² texels, borders clamped to the edge
 };
 
 /// Constraint vectors, one row per texel (x + width·y).
@@ -29,11 +29,11 @@ using constraint_matrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, E
 template <class F, class = void>
 struct is_feature_extractor : std::false_type {};
 template <class F>
-struct is_feature_extractor<
-    F, std::void_t<decltype(static_cast<const char*>(F::name())),
-                   decltype(double(F::weight(std::declval<const feature_params&>()))),
-                   decltype(index_t(F::dimensions(std::declval<const image_set&>()))),
-                   decltype(F::compute(std::declval<const image_set&>(), std::declval<Eigen::Ref<constraint_matrix>>()))>>
+struct is_feature_extractor<F, std::void_t<decltype(static_cast<const char*>(F::name())),
+                                           decltype(double(F::weight(std::declval<const feature_params&>()))),
+                                           decltype(index_t(F::dimensions(std::declval<const image_set&>()))),
+                                           decltype(F::compute(std::declval<const image_set&>(),
+                                                               std::declval<Eigen::Ref<constraint_matrix>>()))>>
     : std::true_type {};
 template <class F>
 inline constexpr bool is_feature_extractor_v = is_feature_extractor<F>::value;

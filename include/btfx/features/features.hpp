@@ -67,8 +67,8 @@ struct features {
     // 0. Only the weights' ratio matters for Eq. 6, so the range costs nothing.
     for (const double w : {p.w_s, p.w_c})
       if (w != 0 && !(w >= min_weight && w <= max_weight))
-        detail::fail(errc::invalid_argument, "weights w_s = ", p.w_s, ", w_c = ", p.w_c, " must be 0 or within [", min_weight,
-                     ", ", max_weight, "] (only their ratio matters; scale both)");
+        detail::fail(errc::invalid_argument, "weights w_s = ", p.w_s, ", w_c = ", p.w_c, " must be 0 or within [",
+                     min_weight, ", ", max_weight, "] (only their ratio matters; scale both)");
     if (((Extractors::weight(p) == 0.0) && ...))
       detail::fail(errc::invalid_argument, "every feature weight is 0: nothing to match on (set w_c or w_s > 0)");
   }

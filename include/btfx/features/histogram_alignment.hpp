@@ -55,7 +55,8 @@ inline std::vector<double> histogram_alignment_factors(const image_set& btf_imag
 inline void apply_histogram_alignment(image_set& scans, const std::vector<double>& f) {
   for (auto& im : scans) {
     if (index_t(f.size()) != im.channels())
-      detail::fail(errc::invalid_argument, "histogram alignment: ", f.size(), " factors for ", im.channels(), " channels");
+      detail::fail(errc::invalid_argument, "histogram alignment: ", f.size(), " factors for ", im.channels(),
+                   " channels");
     for (index_t c = 0; c < im.channels(); ++c) {
       const double fc = f[size_t(c)];
       if (!std::isfinite(fc)) detail::fail(errc::invalid_argument, "histogram alignment: factor ", c, " is not finite");

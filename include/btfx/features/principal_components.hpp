@@ -41,7 +41,8 @@ template <class Derived>
 principal_components fit_principal_components(const Eigen::MatrixBase<Derived>& data, index_t components) {
   if (data.rows() < 1 || data.cols() < 1)
     detail::fail(errc::invalid_argument, "principal components: no data (", data.rows(), " × ", data.cols(), ")");
-  if (components < 1) detail::fail(errc::invalid_argument, "principal components: components = ", components, " must be ≥ 1");
+  if (components < 1)
+    detail::fail(errc::invalid_argument, "principal components: components = ", components, " must be ≥ 1");
   if (!data.array().isFinite().all())  // not allFinite(): its m − m traps on an infinity
     detail::fail(errc::invalid_input, "principal components: a data value is not finite");
   principal_components pc;

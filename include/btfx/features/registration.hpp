@@ -8,16 +8,16 @@
 /// through their hue, lightly blurred: shading and illumination falloff scale all channels of a pixel alike and
 /// white specular highlights add to all alike, so the albedo's colour pattern stays where the material is.
 /// Measured on ideal scans of leather: 0.05 px; the gradient magnitude of log-luminance moved by 1–2 px with
-/// the light, log-chromaticity (not invariant to highlights) by 0.5–2.6 px (docs/calibration.md). The estimate is coarse to
-/// fine: an exhaustive normalised cross-correlation over rotations and integer shifts on the coarsest level of
-/// a 2× pyramid, then Gauss–Newton (Lucas–Kanade, forward additive) on rotation, translation, gain and bias at
-/// every level, accumulated in double; then a second, weighted pass from that estimate: the hue of a pixel
-/// with little chroma is mostly noise, so each pixel of the pair counts by the smaller of its two chromas
-/// (the same weight in both scans, so the weighting cannot move the estimate with the light) and the features
-/// are blurred as a normalised convolution with that weight (docs/calibration.md#registration). A material without
-/// hue (grey leather, greige cloth) is registered by the same-light pass: each scan against the prediction of
-/// itself under its own light by photometric stereo on the other three, which is exact for Lambertian shading at
-/// the true placement, so the light cannot bias it (docs/calibration.md#same-light).
+/// the light, log-chromaticity (not invariant to highlights) by 0.5–2.6 px (docs/calibration.md). The estimate is
+/// coarse to fine: an exhaustive normalised cross-correlation over rotations and integer shifts on the coarsest level
+/// of a 2× pyramid, then Gauss–Newton (Lucas–Kanade, forward additive) on rotation, translation, gain and bias at every
+/// level, accumulated in double; then a second, weighted pass from that estimate: the hue of a pixel with little chroma
+/// is mostly noise, so each pixel of the pair counts by the smaller of its two chromas (the same weight in both scans,
+/// so the weighting cannot move the estimate with the light) and the features are blurred as a normalised convolution
+/// with that weight (docs/calibration.md#registration). A material without hue (grey leather, greige cloth) is
+/// registered by the same-light pass: each scan against the prediction of itself under its own light by photometric
+/// stereo on the other three, which is exact for Lambertian shading at the true placement, so the light cannot bias it
+/// (docs/calibration.md#same-light).
 
 #include <btfx/core/finite.hpp>
 #include <btfx/core/image_set.hpp>
@@ -54,13 +54,13 @@ struct rigid_transform {
 
 /// Knobs of `register_scans`.
 struct registration_params {
-  double max_shift = 0.15;          ///< largest translation searched, as a fraction of the image side
-  double max_rotation_deg = 2.0;    ///< largest residual rotation searched
-  index_t coarse_size = 64;         ///< the coarsest pyramid level is about this many pixels on its short side
-  int iterations = 30;              ///< Gauss–Newton steps per level at most
-  double feature_sigma = 2;         ///< blur of the features, pixels of the full-resolution scan
-  double min_correlation = 0.25;    ///< below this NCC of the aligned feature images the scans do not match
-  double min_overlap = 0.25;        ///< the common area must cover at least this fraction of the first scan
+  double max_shift = 0.15;        ///< largest translation searched, as a fraction of the image side
+  double max_rotation_deg = 2.0;  ///< largest residual rotation searched
+  index_t coarse_size = 64;       ///< the coarsest pyramid level is about this many pixels on its short side
+  int iterations = 30;            ///< Gauss–Newton steps per level at most
+  double feature_sigma = 2;       ///< blur of the features, pixels of the full-resolution scan
+  double min_correlation = 0.25;  ///< below this NCC of the aligned feature images the scans do not match
+  double min_overlap = 0.25;      ///< the common area must cover at least this fraction of the first scan
   /// Second pass: a pixel counts by m² / (m² + (k · median m)²), m the smaller of its chromas in the two scans,
   /// k this knee; 0 = no second pass (every pixel's hue alike).
   double chroma_knee = 0.3;
@@ -73,21 +73,21 @@ struct registration_params {
   /// without hue is refused.
   enum class same_light_use { never, without_hue, always };
   same_light_use same_light = same_light_use::without_hue;
-  int same_light_levels = 2;        ///< the same-light pass runs on this many of the finest pyramid levels
-  unsigned threads = 0;             ///< for the Gauss–Newton sums; 0 = all hardware threads (results do not depend on it)
+  int same_light_levels = 2;  ///< the same-light pass runs on this many of the finest pyramid levels
+  unsigned threads = 0;       ///< for the Gauss–Newton sums; 0 = all hardware threads (results do not depend on it)
   resample_params resampling;
 };
 
 /// What `register_scans` found and made.
 struct registration_result {
-  image_set images;                           ///< registered, cropped, at the texel pitch
-  std::array<rigid_transform, 4> transforms;  ///< scan o's residual misplacement against scan 0, scan pixels
-  std::array<double, 4> correlation{1, 0, 0, 0};  ///< NCC of the aligned feature images (of the last pass)
+  image_set images;                                    ///< registered, cropped, at the texel pitch
+  std::array<rigid_transform, 4> transforms;           ///< scan o's residual misplacement against scan 0, scan pixels
+  std::array<double, 4> correlation{1, 0, 0, 0};       ///< NCC of the aligned feature images (of the last pass)
   std::array<bool, 4> hue{true, false, false, false};  ///< the hue pass found scan o (else it started from luminance)
-  index_t crop_x = 0, crop_y = 0;             ///< first texel of the crop in scan 0's texel grid
-  index_t width = 0, height = 0;              ///< the registered grid, texels
-  double factor = 1;                          ///< scan pixels per texel
-  resample_params resampling;                 ///< the low-pass applied before sampling
+  index_t crop_x = 0, crop_y = 0;                      ///< first texel of the crop in scan 0's texel grid
+  index_t width = 0, height = 0;                       ///< the registered grid, texels
+  double factor = 1;                                   ///< scan pixels per texel
+  resample_params resampling;                          ///< the low-pass applied before sampling
 };
 
 namespace detail {
@@ -101,7 +101,8 @@ using feature_map = image<float>;  ///< registration features, one channel per c
 template <class = void>
 feature_map registration_feature(const image<float>& img, double sigma, const image<float>* weight = nullptr) {
   const index_t w = img.width(), h = img.height(), nc = img.channels();
-  if (nc < 3) fail(errc::invalid_input, "registration: the scans have ", nc, " channels; it matches on colour (RGB) scans");
+  if (nc < 3)
+    fail(errc::invalid_input, "registration: the scans have ", nc, " channels; it matches on colour (RGB) scans");
   feature_map f(w, h, weight ? 3 : 2);
   double opp_sum = 0;
   for (index_t t = 0; t < img.texels(); ++t) {
@@ -129,7 +130,8 @@ feature_map registration_feature(const image<float>& img, double sigma, const im
   for (index_t c = 0; c < 2; ++c) {
     const double mu = f.plane(c).template cast<double>().mean();
     const double sd = std::sqrt((f.plane(c).template cast<double>().array() - mu).square().mean());
-    f.plane(c) = ((f.plane(c).template cast<double>().array() - mu) / (sd > 1e-12 ? sd : 1.0)).template cast<float>().matrix();
+    f.plane(c) =
+        ((f.plane(c).template cast<double>().array() - mu) / (sd > 1e-12 ? sd : 1.0)).template cast<float>().matrix();
   }
   return f;
 }
@@ -158,13 +160,15 @@ image<float> halve(const image<float>& img) {
   return out;
 }
 
-inline Eigen::Vector2d centre_of(const image<float>& img) { return {0.5 * double(img.width() - 1), 0.5 * double(img.height() - 1)}; }
+inline Eigen::Vector2d centre_of(const image<float>& img) {
+  return {0.5 * double(img.width() - 1), 0.5 * double(img.height() - 1)};
+}
 
 /// \brief The second pass's weights of a pair aligned by `t`, in the reference's pixels and in the moving
 /// scan's: the same surface point weighs the same in both (see `registration_params::chroma_knee`).
 template <class = void>
-std::array<image<float>, 2> pair_weights(const image<float>& reference, const image<float>& moving, const rigid_transform& t,
-                                                double knee) {
+std::array<image<float>, 2> pair_weights(const image<float>& reference, const image<float>& moving,
+                                         const rigid_transform& t, double knee) {
   const index_t w = reference.width(), h = reference.height();
   const image<float> c0 = chroma(reference), c1 = chroma(moving);
   const Eigen::Vector2d c = centre_of(reference);
@@ -173,7 +177,8 @@ std::array<image<float>, 2> pair_weights(const image<float>& reference, const im
     for (index_t y = 0; y < h; ++y)
       for (index_t x = 0; x < w; ++x) {
         const Eigen::Vector2d q = map.apply({double(x), double(y)}, c);
-        if (q.x() >= 0 && q.y() >= 0 && q.x() <= double(w - 1) && q.y() <= double(h - 1)) out(x, y, 0) = float(bilinear(from, q.x(), q.y(), 0));
+        if (q.x() >= 0 && q.y() >= 0 && q.x() <= double(w - 1) && q.y() <= double(h - 1))
+          out(x, y, 0) = float(bilinear(from, q.x(), q.y(), 0));
       }
     return out;
   };
@@ -191,7 +196,8 @@ std::array<image<float>, 2> pair_weights(const image<float>& reference, const im
 
 /// NCC of f0(q) and f1(T q) over the pixels of f0 inside `margin` whose image lies inside f1.
 template <class = void>
-double aligned_correlation(const feature_map& f0, const feature_map& f1, const rigid_transform& t, index_t margin, index_t nc = 2) {
+double aligned_correlation(const feature_map& f0, const feature_map& f1, const rigid_transform& t, index_t margin,
+                           index_t nc = 2) {
   const bool weighted = f0.channels() > nc;
   const Eigen::Vector2d c = centre_of(f0);
   double n = 0, sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
@@ -214,13 +220,15 @@ double aligned_correlation(const feature_map& f0, const feature_map& f1, const r
 /// copy serves every shift); returns the transform of the smallest shift among the peaks (local maxima over the
 /// shifts, each at its best rotation) within `peak_tolerance` of the best NCC, and that peak's NCC.
 template <class = void>
-rigid_transform coarse_search(const feature_map& f0, const feature_map& f1, const registration_params& p, double& best_ncc) {
+rigid_transform coarse_search(const feature_map& f0, const feature_map& f1, const registration_params& p,
+                              double& best_ncc) {
   const index_t w = f0.width(), h = f0.height();
   const index_t s = std::max<index_t>(1, index_t(std::ceil(p.max_shift * double(std::min(w, h)))));
   const double step = std::max(0.05, 45.0 / double(std::max(w, h)));  // about half a pixel at the image corner
   const index_t nr = index_t(std::ceil(p.max_rotation_deg / step));
   const index_t margin = s + 1;
-  if (w - 2 * margin < 8 || h - 2 * margin < 8) fail(errc::invalid_input, "registration: the scans are too small (", w, "x", h, ") to register");
+  if (w - 2 * margin < 8 || h - 2 * margin < 8)
+    fail(errc::invalid_input, "registration: the scans are too small (", w, "x", h, ") to register");
   const Eigen::Vector2d c = centre_of(f0);
   const index_t side = 2 * s + 1;
   std::vector<double> peak(size_t(side * side), -2);  // per shift: the best NCC over the rotations …
@@ -250,7 +258,8 @@ rigid_transform coarse_search(const feature_map& f0, const feature_map& f1, cons
         if (ncc > peak[i]) {
           peak[i] = ncc;
           const double a = deg * 3.14159265358979323846 / 180;
-          at[i] = {deg, std::cos(a) * double(sx) - std::sin(a) * double(sy), std::sin(a) * double(sx) + std::cos(a) * double(sy)};
+          at[i] = {deg, std::cos(a) * double(sx) - std::sin(a) * double(sy),
+                   std::sin(a) * double(sx) + std::cos(a) * double(sy)};
         }
       }
   }
@@ -265,7 +274,9 @@ rigid_transform coarse_search(const feature_map& f0, const feature_map& f1, cons
       bool local_max = true;
       for (index_t dy = -1; dy <= 1 && local_max; ++dy)
         for (index_t dx = -1; dx <= 1; ++dx)
-          if (x + dx >= 0 && y + dy >= 0 && x + dx < side && y + dy < side && peak[size_t(x + dx + side * (y + dy))] > peak[i]) local_max = false;
+          if (x + dx >= 0 && y + dy >= 0 && x + dx < side && y + dy < side &&
+              peak[size_t(x + dx + side * (y + dy))] > peak[i])
+            local_max = false;
       const double shift = std::hypot(at[i].dx, at[i].dy);
       if (local_max && (best_ncc < -1 || shift < best_shift || (shift == best_shift && peak[i] > best_ncc)))
         best_ncc = peak[i], best = at[i], best_shift = shift;
@@ -276,7 +287,8 @@ rigid_transform coarse_search(const feature_map& f0, const feature_map& f1, cons
 /// Gauss–Newton on (θ, t, gain, bias) minimising Σ ω(q) (g f1(T q) + b − f0(q))² over f0's interior, ω f0's
 /// weight channel if it has one, else 1.
 template <class = void>
-rigid_transform refine(const feature_map& f0, const feature_map& f1, rigid_transform t, const registration_params& p, index_t nc = 2) {
+rigid_transform refine(const feature_map& f0, const feature_map& f1, rigid_transform t, const registration_params& p,
+                       index_t nc = 2) {
   const index_t w = f0.width(), h = f0.height();
   if (nc < 1 || nc > 3) fail(errc::invalid_argument, "registration: ", nc, " feature channels (1 … 3)");
   const bool weighted = f0.channels() > nc;
@@ -314,7 +326,8 @@ rigid_transform refine(const feature_map& f0, const feature_map& f1, rigid_trans
           const float* p00 = &s[size_t(stride * (x0 + w * y0))];
           const float *p10 = p00 + stride, *p01 = p00 + stride * w, *p11 = p01 + stride;
           double val[9];
-          for (index_t k = 0; k < stride; ++k) val[k] = w00 * double(p00[k]) + w10 * double(p10[k]) + w01 * double(p01[k]) + w11 * double(p11[k]);
+          for (index_t k = 0; k < stride; ++k)
+            val[k] = w00 * double(p00[k]) + w10 * double(p10[k]) + w01 * double(p01[k]) + w11 * double(p11[k]);
           const double omega = weighted ? double(f0(x, y, nc)) : 1.0;
           if (!(omega > 0)) continue;
           const double du = -sn * u0 - cs * v0, dv = cs * u0 - sn * v0;  // ∂q/∂θ
@@ -345,7 +358,8 @@ rigid_transform refine(const feature_map& f0, const feature_map& f1, rigid_trans
     t.rotation_deg += step(0) * 180 / 3.14159265358979323846;
     t.dx += step(1), t.dy += step(2), gain += step(3), bias += step(4);
     // Converged when no corner moves by 0.001 px (the estimate is good to ~0.1 px).
-    if (std::abs(step(1)) < 1e-3 && std::abs(step(2)) < 1e-3 && std::abs(step(0)) * double(std::max(w, h)) < 1e-3) break;
+    if (std::abs(step(1)) < 1e-3 && std::abs(step(2)) < 1e-3 && std::abs(step(0)) * double(std::max(w, h)) < 1e-3)
+      break;
   }
   return t;
 }
@@ -364,7 +378,8 @@ feature_map luminance_feature(const image<float>& img, double sigma, const image
   detail::separable_filter(f.planes(), w, h, detail::gaussian_taps(sigma));
   const double mu = f.plane(0).template cast<double>().mean();
   const double sd = std::sqrt((f.plane(0).template cast<double>().array() - mu).square().mean());
-  f.plane(0) = ((f.plane(0).template cast<double>().array() - mu) / (sd > 1e-12 ? sd : 1.0)).template cast<float>().matrix();
+  f.plane(0) =
+      ((f.plane(0).template cast<double>().array() - mu) / (sd > 1e-12 ? sd : 1.0)).template cast<float>().matrix();
   return f;
 }
 
@@ -373,8 +388,9 @@ feature_map luminance_feature(const image<float>& img, double sigma, const image
 /// there is none; `w0`, `w1` (pyramids alike) weight the features.
 template <class Feature>
 rigid_transform coarse_to_fine(const std::vector<image<float>>& l0, const std::vector<image<float>>& l1,
-                               const std::vector<image<float>>* w0, const std::vector<image<float>>* w1, const rigid_transform* start,
-                               const registration_params& p, double& correlation, const Feature& feature, index_t nc) {
+                               const std::vector<image<float>>* w0, const std::vector<image<float>>* w1,
+                               const rigid_transform* start, const registration_params& p, double& correlation,
+                               const Feature& feature, index_t nc) {
   rigid_transform t;
   const double coarsest = double(index_t(1) << (l0.size() - 1));
   if (start) t = *start, t.dx /= coarsest, t.dy /= coarsest;
@@ -409,7 +425,7 @@ std::vector<image<float>> pyramid(const image<float>& finest, index_t coarse_siz
 /// the other axis to first order (all three only move h_XY), so the sum is flat along joint moves.
 template <class = void>
 void refine_jointly(const std::array<feature_map, 4>& f, const image<float>& sharp, std::array<rigid_transform, 4>& t,
-                           const registration_params& p) {
+                    const registration_params& p) {
   constexpr int np = 13;  // (θ, t_x, t_y, g) for k = 1, 2, 3, then b
   constexpr int nt = np * (np + 1) / 2;
   const index_t w = f[0].width(), h = f[0].height(), nc = f[0].channels(), stride = 3 * nc;
@@ -439,7 +455,8 @@ void refine_jointly(const std::array<feature_map, 4>& f, const image<float>& sha
   // (a defocus spot blurs one scan, a cast shadow) does not pull the fit. A pixel some scan does not cover costs as
   // much as a residual of 2k: a fit cannot pay for itself by turning the bad part out of view.
   const index_t counted = (w - 2 * margin) * (h - 2 * margin) * nc;
-  auto normal_equations = [&](const state& x, Eigen::Matrix<double, np, np>& jtj, Eigen::Matrix<double, np, 1>& jtr, double k2) {
+  auto normal_equations = [&](const state& x, Eigen::Matrix<double, np, np>& jtj, Eigen::Matrix<double, np, 1>& jtr,
+                              double k2) {
     std::vector<std::array<double, nt + np + 2>> rows(static_cast<size_t>(h));
     std::array<double, 4> cs{1, 1, 1, 1}, sn{0, 0, 0, 0};
     for (size_t k = 1; k < 4; ++k) {
@@ -456,7 +473,8 @@ void refine_jointly(const std::array<feature_map, 4>& f, const image<float>& sha
           double dth[4][2];
           bool inside = true;
           for (size_t k = 0; k < 4 && inside; ++k) {
-            const double qx = c.x() + cs[k] * u0 - sn[k] * v0 + x.t[k].dx, qy = c.y() + sn[k] * u0 + cs[k] * v0 + x.t[k].dy;
+            const double qx = c.x() + cs[k] * u0 - sn[k] * v0 + x.t[k].dx,
+                         qy = c.y() + sn[k] * u0 + cs[k] * v0 + x.t[k].dy;
             if (qx < 1 || qy < 1 || qx > double(w - 2) || qy > double(h - 2)) {
               inside = false;
               break;
@@ -547,7 +565,8 @@ void refine_jointly(const std::array<feature_map, 4>& f, const image<float>& sha
 /// its light. The weight multiplies a residual that vanishes at the true placement whatever the weight, so it
 /// cannot move the estimate with the light.
 template <class = void>
-image<float> sharpness_weight(const std::array<std::vector<image<float>>, 4>& levels, size_t lvl, const std::array<rigid_transform, 4>& t) {
+image<float> sharpness_weight(const std::array<std::vector<image<float>>, 4>& levels, size_t lvl,
+                              const std::array<rigid_transform, 4>& t) {
   const index_t w = levels[0][lvl].width(), h = levels[0][lvl].height();
   const Eigen::Vector2d c = centre_of(levels[0][lvl]);
   std::array<image<float>, 4> e;
@@ -590,11 +609,11 @@ image<float> sharpness_weight(const std::array<std::vector<image<float>>, 4>& le
 /// (l_0 + l_180 = l_90 + l_270), so photometric stereo on the other three predicts scan o under its own light
 /// exactly: P_o = I_{o+90} + I_{o−90} − I_{o+180}, whatever the albedo and the relief. The scans are registered
 /// against their predictions all at once (`refine_jointly`, on the linear colour blurred by σ) on the finest
-/// `same_light_levels` pyramid levels (coarsest first). Transforms are scan pixels of scan 0 → scan o (t[0] the identity);
-/// `correlation[o]` receives the NCC of scan o and its prediction on the finest level.
+/// `same_light_levels` pyramid levels (coarsest first). Transforms are scan pixels of scan 0 → scan o (t[0] the
+/// identity); `correlation[o]` receives the NCC of scan o and its prediction on the finest level.
 template <class = void>
 void same_light_pass(const image_set& s, std::array<rigid_transform, 4>& t, const registration_params& p,
-                            std::array<double, 4>& correlation) {
+                     std::array<double, 4>& correlation) {
   std::array<std::vector<image<float>>, 4> levels;
   for (size_t o = 0; o < 4; ++o) levels[o] = pyramid(s[o], p.coarse_size);
   double mean = 0;  // one scale for every scan keeps their relative brightness (the prediction's weights are ±1)
@@ -612,7 +631,8 @@ void same_light_pass(const image_set& s, std::array<rigid_transform, 4>& t, cons
       detail::separable_filter(f[o].planes(), f[o].width(), f[o].height(), detail::gaussian_taps(sigma));
     }
     const index_t w = f[0].width(), h = f[0].height(), nc = f[0].channels();
-    if (nc > 3) fail(errc::invalid_input, "registration: the scans have ", nc, " channels; the same-light pass takes up to 3");
+    if (nc > 3)
+      fail(errc::invalid_input, "registration: the scans have ", nc, " channels; the same-light pass takes up to 3");
     const Eigen::Vector2d c = centre_of(f[0]);
     std::array<rigid_transform, 4> tl = t;
     for (auto& x : tl) x.dx *= to_level, x.dy *= to_level;
@@ -661,7 +681,8 @@ image<float> resample_registered(const image<float>& scan, size_t o, const regis
   image<float> out(r.width, r.height, scan.channels());
   for (index_t y = 0; y < r.height; ++y)
     for (index_t x = 0; x < r.width; ++x) {
-      const Eigen::Vector2d q = r.transforms[o].apply({(double(x + r.crop_x) + 0.5) * f - 0.5, (double(y + r.crop_y) + 0.5) * f - 0.5}, c);
+      const Eigen::Vector2d q =
+          r.transforms[o].apply({(double(x + r.crop_x) + 0.5) * f - 0.5, (double(y + r.crop_y) + 0.5) * f - 0.5}, c);
       for (index_t ch = 0; ch < out.channels(); ++ch) out(x, y, ch) = float(detail::bicubic(blurred, q.x(), q.y(), ch));
     }
   return out;
@@ -672,16 +693,21 @@ image<float> resample_registered(const image<float>& scan, size_t o, const regis
 /// the weighted pass when there is one, `registration_params::chroma_knee`).
 template <class = void>
 rigid_transform estimate_rigid_transform(const image<float>& reference, const image<float>& moving,
-                                                const registration_params& p, double& correlation) {
+                                         const registration_params& p, double& correlation) {
   if (reference.width() != moving.width() || reference.height() != moving.height())
-    detail::fail(errc::invalid_input, "registration: scans of ", reference.width(), "x", reference.height(), " and ", moving.width(),
-                 "x", moving.height(), " pixels; the four scans must have one size (the same scan area)");
-  const std::vector<image<float>> l0 = detail::pyramid(reference, p.coarse_size), l1 = detail::pyramid(moving, p.coarse_size);
-  auto hue = [](const image<float>& img, double sigma, const image<float>* w) { return detail::registration_feature(img, sigma, w); };
+    detail::fail(errc::invalid_input, "registration: scans of ", reference.width(), "x", reference.height(), " and ",
+                 moving.width(), "x", moving.height(),
+                 " pixels; the four scans must have one size (the same scan area)");
+  const std::vector<image<float>> l0 = detail::pyramid(reference, p.coarse_size),
+                                  l1 = detail::pyramid(moving, p.coarse_size);
+  auto hue = [](const image<float>& img, double sigma, const image<float>* w) {
+    return detail::registration_feature(img, sigma, w);
+  };
   rigid_transform t = detail::coarse_to_fine(l0, l1, nullptr, nullptr, nullptr, p, correlation, hue, 2);
   if (p.chroma_knee > 0 && correlation >= p.min_correlation) {
     const auto w = detail::pair_weights(reference, moving, t, p.chroma_knee);
-    const std::vector<image<float>> w0 = detail::pyramid(w[0], p.coarse_size), w1 = detail::pyramid(w[1], p.coarse_size);
+    const std::vector<image<float>> w0 = detail::pyramid(w[0], p.coarse_size),
+                                    w1 = detail::pyramid(w[1], p.coarse_size);
     t = detail::coarse_to_fine(l0, l1, &w0, &w1, &t, p, correlation, hue, 2);
   }
   return t;
@@ -693,18 +719,19 @@ rigid_transform estimate_rigid_transform(const image<float>& reference, const im
 /// \throws btfx::error when the images differ in size, do not match (NCC below `min_correlation`: they show
 /// different areas or do not overlap) or their common area is below `min_overlap`.
 template <class = void>
-registration_result register_scans(const image_set& scans, double scan_dpi, double texel_dpi, const registration_params& p = {},
-                                          bool glass_frame = true) {
-  if (!std::isfinite(scan_dpi) || !std::isfinite(texel_dpi) || !(scan_dpi > 0) || !(texel_dpi > 0) || scan_dpi < texel_dpi)
+registration_result register_scans(const image_set& scans, double scan_dpi, double texel_dpi,
+                                   const registration_params& p = {}, bool glass_frame = true) {
+  if (!std::isfinite(scan_dpi) || !std::isfinite(texel_dpi) || !(scan_dpi > 0) || !(texel_dpi > 0) ||
+      scan_dpi < texel_dpi)
     detail::fail(errc::invalid_argument, "registration: scan ", scan_dpi, " dpi and texel pitch ", texel_dpi,
                  " dpi must be finite and positive, the scan at least as fine as the texels");
-  if (!(p.max_shift > 0 && p.max_shift < 0.5) || !(p.max_rotation_deg >= 0 && p.max_rotation_deg <= 20) || p.coarse_size < 16 ||
-      p.iterations < 1 || !(p.chroma_knee >= 0 && p.chroma_knee <= 100) || !(p.peak_tolerance >= 0 && p.peak_tolerance <= 1) ||
-      p.same_light_levels < 1)
-    detail::fail(errc::invalid_argument, "registration: max shift ", p.max_shift, " (0 … 0.5), max rotation ", p.max_rotation_deg,
-                 "° (0 … 20), coarse size ", p.coarse_size, " (≥ 16), ", p.iterations, " iterations (≥ 1), chroma knee ",
-                 p.chroma_knee, " (0 … 100), peak tolerance ", p.peak_tolerance, " (0 … 1), same-light pass on ",
-                 p.same_light_levels, " levels (≥ 1)");
+  if (!(p.max_shift > 0 && p.max_shift < 0.5) || !(p.max_rotation_deg >= 0 && p.max_rotation_deg <= 20) ||
+      p.coarse_size < 16 || p.iterations < 1 || !(p.chroma_knee >= 0 && p.chroma_knee <= 100) ||
+      !(p.peak_tolerance >= 0 && p.peak_tolerance <= 1) || p.same_light_levels < 1)
+    detail::fail(errc::invalid_argument, "registration: max shift ", p.max_shift, " (0 … 0.5), max rotation ",
+                 p.max_rotation_deg, "° (0 … 20), coarse size ", p.coarse_size, " (≥ 16), ", p.iterations,
+                 " iterations (≥ 1), chroma knee ", p.chroma_knee, " (0 … 100), peak tolerance ", p.peak_tolerance,
+                 " (0 … 1), same-light pass on ", p.same_light_levels, " levels (≥ 1)");
   image_set s;
   for (size_t o = 0; o < 4; ++o) {
     require_finite(scans[o], "scan " + std::to_string(o * 90) + "°");
@@ -713,8 +740,9 @@ registration_result register_scans(const image_set& scans, double scan_dpi, doub
   validate_image_set(s, "scan");
   registration_result r;
   auto refuse = [&](size_t o, const char* cue) {
-    detail::fail(errc::invalid_input, "registration: scan ", o * 90, "° does not match scan 0° (", cue, " correlation ", r.correlation[o],
-                 " < ", p.min_correlation, "): the scans do not show the same area or do not overlap");
+    detail::fail(errc::invalid_input, "registration: scan ", o * 90, "° does not match scan 0° (", cue, " correlation ",
+                 r.correlation[o], " < ", p.min_correlation,
+                 "): the scans do not show the same area or do not overlap");
   };
   for (size_t o = 1; o < 4; ++o) {
     r.transforms[o] = estimate_rigid_transform(s[0], s[o], p, r.correlation[o]);
@@ -723,10 +751,16 @@ registration_result register_scans(const image_set& scans, double scan_dpi, doub
     if (p.same_light == registration_params::same_light_use::never) refuse(o, "hue");
     // No hue to match on: start from luminance, biased by the light but inside the same-light pass's basin.
     const auto l0 = detail::pyramid(s[0], p.coarse_size), l1 = detail::pyramid(s[o], p.coarse_size);
-    r.transforms[o] = detail::coarse_to_fine(l0, l1, nullptr, nullptr, nullptr, p, r.correlation[o], [](const image<float>& img, double sigma, const image<float>*) { return detail::luminance_feature(img, sigma); }, 1);
+    r.transforms[o] = detail::coarse_to_fine(
+        l0, l1, nullptr, nullptr, nullptr, p, r.correlation[o],
+        [](const image<float>& img, double sigma, const image<float>*) {
+          return detail::luminance_feature(img, sigma);
+        },
+        1);
   }
-  const bool same_light = p.same_light == registration_params::same_light_use::always ||
-                          (p.same_light == registration_params::same_light_use::without_hue && !(r.hue[1] && r.hue[2] && r.hue[3]));
+  const bool same_light =
+      p.same_light == registration_params::same_light_use::always ||
+      (p.same_light == registration_params::same_light_use::without_hue && !(r.hue[1] && r.hue[2] && r.hue[3]));
   if (same_light) detail::same_light_pass(s, r.transforms, p, r.correlation);
   for (size_t o = 1; o < 4; ++o)
     if (!(r.correlation[o] >= p.min_correlation)) refuse(o, same_light ? "same-light" : "hue");
@@ -750,8 +784,9 @@ registration_result register_scans(const image_set& scans, double scan_dpi, doub
   const index_t nx = index_t(std::floor((double(w) - m) / f + 1e-9)) - r.crop_x;
   const index_t ny = index_t(std::floor((double(h) - m) / f + 1e-9)) - r.crop_y;
   if (nx < 1 || ny < 1 || double(nx * ny) * f * f < p.min_overlap * double(w * h))
-    detail::fail(errc::invalid_input, "registration: the four scans overlap in ", std::max<index_t>(nx, 0), "x", std::max<index_t>(ny, 0),
-                 " texels only, below ", p.min_overlap * 100, " % of the first scan: the scans do not overlap enough");
+    detail::fail(errc::invalid_input, "registration: the four scans overlap in ", std::max<index_t>(nx, 0), "x",
+                 std::max<index_t>(ny, 0), " texels only, below ", p.min_overlap * 100,
+                 " % of the first scan: the scans do not overlap enough");
   r.width = nx, r.height = ny, r.resampling = p.resampling;
   for (size_t o = 0; o < 4; ++o) r.images[o] = resample_registered(s[o], o, r);
   return r;

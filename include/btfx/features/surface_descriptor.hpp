@@ -57,10 +57,8 @@ struct surface_descriptor {
     n.array() -= mu;
     const double sigma = std::sqrt(n.squaredNorm() / double(n.size()));
     const double rms = std::sqrt(mu * mu + sigma * sigma);
-    if (sigma > 1e-6 * rms && sigma > 1e-300)
-      n /= sigma;
-    else
-      n.setZero();
+    if (sigma > 1e-6 * rms && sigma > 1e-300) n /= sigma;
+    else n.setZero();
   }
   static void compute(const image_set& s, Eigen::Ref<constraint_matrix> out) {
     Eigen::VectorXd n1, n2;

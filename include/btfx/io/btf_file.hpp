@@ -35,10 +35,10 @@ inline btf_kind parse_btf_kind(const std::string& name, const std::string& what 
 
 /// How `btf_file::write` writes. Unset fields keep the file's own layout and colour model.
 struct btf_write_options {
-  std::optional<btf_kind> format;        ///< the layout to write
-  int scalar_size = 4;                   ///< 2, 4 or 8 bytes (f16, f32, f64)
-  std::optional<colour_model> colour;    ///< DFMF output: the colour model (a change re-compresses)
-  index_t components = 0;                ///< keep at most this many components per channel; 0 = all
+  std::optional<btf_kind> format;      ///< the layout to write
+  int scalar_size = 4;                 ///< 2, 4 or 8 bytes (f16, f32, f64)
+  std::optional<colour_model> colour;  ///< DFMF output: the colour model (a change re-compresses)
+  index_t components = 0;              ///< keep at most this many components per channel; 0 = all
 };
 
 /// \brief A .btf file as read or as extrapolated: an FMF or a DFMF BTF, and the path it was read from.
@@ -91,7 +91,9 @@ class btf_file {
   index_t width() const noexcept { return kind_ == btf_kind::fmf ? fmf_.width() : dfmf_.width(); }
   index_t height() const noexcept { return kind_ == btf_kind::fmf ? fmf_.height() : dfmf_.height(); }
   const btf_metadata& metadata() const noexcept { return kind_ == btf_kind::fmf ? fmf_.metadata() : dfmf_.metadata(); }
-  const angular_sampling& sampling() const noexcept { return kind_ == btf_kind::fmf ? fmf_.sampling() : dfmf_.sampling(); }
+  const angular_sampling& sampling() const noexcept {
+    return kind_ == btf_kind::fmf ? fmf_.sampling() : dfmf_.sampling();
+  }
   /// RGB for FMF; the DFMF's colour model.
   colour_model colour() const noexcept { return kind_ == btf_kind::fmf ? colour_model::rgb : dfmf_.colour().model; }
 
@@ -117,7 +119,9 @@ class btf_file {
   }
   /// The TSVD form: the FMF itself, or the DFMF converted (exact for RGB, a re-compression otherwise).
   template <class = void>
-  tsvd_btf<float> to_tsvd() const { return kind_ == btf_kind::fmf ? fmf_ : btfx::to_tsvd(dfmf_); }
+  tsvd_btf<float> to_tsvd() const {
+    return kind_ == btf_kind::fmf ? fmf_ : btfx::to_tsvd(dfmf_);
+  }
 
   /// Where the parts of this file's layout with a `width` × `height` VΣ lie (`progressive_btf_writer`).
   template <class = void>

@@ -31,8 +31,8 @@ BTFX_BEGIN_NAMESPACE
 
 /// \brief How `write_dfmf` / `encode_dfmf` lay out the file.
 struct dfmf_write_options {
-  int scalar_size = 4;         ///< 2 = IEEE f16, 4 = f32, 8 = f64, for all channels
-  std::uint32_t version = 4;   ///< meta data version 1…4; ≤ 3 stores no channel names, so needs 3 channels
+  int scalar_size = 4;        ///< 2 = IEEE f16, 4 = f32, 8 = f64, for all channels
+  std::uint32_t version = 4;  ///< meta data version 1…4; ≤ 3 stores no channel names, so needs 3 channels
 };
 
 /// \brief Knobs for `read_dfmf` / `decode_dfmf`.
@@ -43,25 +43,25 @@ struct dfmf_read_options {
 /// \brief The header of one channel block.
 struct dfmf_channel_info {
   int scalar_size = 0;
-  index_t components = 0;          ///< K_c
-  index_t rows = 0, cols = 0;      ///< nL·nV and w·h
-  std::uint64_t header_offset = 0; ///< byte offset of the channel's scalar-size field
-  std::uint64_t data_offset = 0;   ///< byte offset of its S
+  index_t components = 0;           ///< K_c
+  index_t rows = 0, cols = 0;       ///< nL·nV and w·h
+  std::uint64_t header_offset = 0;  ///< byte offset of the channel's scalar-size field
+  std::uint64_t data_offset = 0;    ///< byte offset of its S
 };
 
 /// \brief Every header field of a DFMF file, plus the sizes derived from them (what `btfx info` shows).
 struct dfmf_info {
-  std::string signature;          ///< "!DFMF08FCR"
+  std::string signature;  ///< "!DFMF08FCR"
   std::uint32_t meta_size = 0;
   std::uint32_t version = 0;
-  btf_metadata meta;              ///< no FMF12 fields: dynamic_range_log is false, no height map
+  btf_metadata meta;  ///< no FMF12 fields: dynamic_range_log is false, no height map
   angular_sampling sampling;
   index_t width = 0, height = 0;
   std::uint32_t max_components_field = 0;  ///< K_max as stated
   std::int32_t colour_model_field = 0;     ///< as stated
   colour_transform colour;                 ///< model, mean, matrix
   index_t channels = 0;
-  int scalar_size = 0;                     ///< the one scalar size of all channels
+  int scalar_size = 0;  ///< the one scalar size of all channels
   std::vector<dfmf_channel_info> channel_blocks;
   std::uint64_t file_size = 0;
 };
@@ -95,7 +95,8 @@ void walk_dfmf_channel(Io& io, dfmf_channel_info& ch, const dfmf_info& h, index_
   const std::uint64_t at_cols = io.offset();
   io.u32("cols", ch.cols);
   if (ch.scalar_size != 2 && ch.scalar_size != 4 && ch.scalar_size != 8)
-    io.reject("scalar size", at_ss, "channel ", c, ": scalar size ", ch.scalar_size, " is not 2 (f16), 4 (f32) or 8 (f64)");
+    io.reject("scalar size", at_ss, "channel ", c, ": scalar size ", ch.scalar_size,
+              " is not 2 (f16), 4 (f32) or 8 (f64)");
   if (c > 0 && ch.scalar_size != h.channel_blocks[0].scalar_size)
     io.reject("scalar size", at_ss, "channel ", c, ": scalar size ", ch.scalar_size, " differs from channel 0's ",
               h.channel_blocks[0].scalar_size, "; one scalar size for all channels (as btf.hh reads it)");
@@ -150,8 +151,8 @@ inline dfmf_info parse_dfmf_header(const std::uint8_t* data, std::size_t size, c
 }
 
 template <class Real, int Size>
-tsvd_btf<Real> decode_dfmf_channel(const std::uint8_t* data, const dfmf_info& h, const dfmf_channel_info& ch,
-                                   index_t k, const std::string& name) {
+tsvd_btf<Real> decode_dfmf_channel(const std::uint8_t* data, const dfmf_info& h, const dfmf_channel_info& ch, index_t k,
+                                   const std::string& name) {
   btf_metadata plane_meta;
   plane_meta.channel_names = {"C"};
   return decode_factor_block<Real, Size>(data, ch.data_offset, ch.components, k, ch.rows, ch.cols, name)

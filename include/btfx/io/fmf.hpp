@@ -70,23 +70,23 @@ struct fmf_read_options {
 
 /// \brief Every header field of an FMF file, plus the sizes derived from them (what `btfx info` shows).
 struct fmf_info {
-  std::string signature;              ///< e.g. "!FMF12FCER"
-  std::uint32_t meta_size = 0;        ///< bytes from the meta-size field through the channel names
-  std::uint32_t version = 0;          ///< meta data version (1…4)
+  std::string signature;        ///< e.g. "!FMF12FCER"
+  std::uint32_t meta_size = 0;  ///< bytes from the meta-size field through the channel names
+  std::uint32_t version = 0;    ///< meta data version (1…4)
   /// Strings, ppmm, rgb_scale, cosine flag, XML, channel names, rotations, FMF12 dynamic-range flag and
   /// height map. Fields the file's version lacks read as absent (cosine false, empty XML); without stored
   /// channel names (version ≤ 3) the names are generated ("R","G","B" or "C0"…).
   btf_metadata meta;
-  angular_sampling sampling;          ///< views and the (one) light list, radians as stored (f32)
-  index_t width = 0, height = 0;      ///< texels
-  int header_version = -1;            ///< FMF12 block version (0…2); -1 for signatures without the block
+  angular_sampling sampling;      ///< views and the (one) light list, radians as stored (f32)
+  index_t width = 0, height = 0;  ///< texels
+  int header_version = -1;        ///< FMF12 block version (0…2); -1 for signatures without the block
   std::array<std::uint32_t, 2> component_fields{0, 0};  ///< K as stated twice in the file
-  int scalar_size = 0;                ///< 2, 4 or 8 bytes
-  index_t components = 0;             ///< min of component_fields: what the file holds per row
-  index_t channels = 0;               ///< rows / (lights · views)
-  index_t rows = 0, cols = 0;         ///< U is rows × components, SxV is cols × components
-  std::uint64_t data_offset = 0;      ///< byte offset of S, the first factor value
-  std::uint64_t file_size = 0;        ///< bytes
+  int scalar_size = 0;                                  ///< 2, 4 or 8 bytes
+  index_t components = 0;                               ///< min of component_fields: what the file holds per row
+  index_t channels = 0;                                 ///< rows / (lights · views)
+  index_t rows = 0, cols = 0;                           ///< U is rows × components, SxV is cols × components
+  std::uint64_t data_offset = 0;                        ///< byte offset of S, the first factor value
+  std::uint64_t file_size = 0;                          ///< bytes
 };
 
 namespace detail {
@@ -156,7 +156,6 @@ void walk_fmf_header(Io& io, fmf_info& h) {
               std::uint64_t(h.width) * std::uint64_t(h.height));
 }
 
-
 /// Parses and checks the header of an FMF file held in memory, including that the file length is exactly
 /// what the header implies. Touches only the header bytes.
 template <class = void>
@@ -175,8 +174,8 @@ fmf_info parse_fmf_header(const std::uint8_t* data, std::size_t size, const std:
   const std::uint64_t u_end = sat_add(s_end, sat_mul(sat_mul(std::uint64_t(h.rows), k), ss));
   const std::uint64_t v_end = sat_add(u_end, sat_mul(sat_mul(std::uint64_t(h.cols), k), ss));
   const auto truncated = [&](const char* field, std::uint64_t at, std::uint64_t end) {
-    io.reject(field, at, "the file ends after ", size, " bytes, but K = ", k, ", rows = ", h.rows, ", cols = ",
-              h.cols, " and scalar size ", ss, " put its end at byte ", end, ": truncated file?");
+    io.reject(field, at, "the file ends after ", size, " bytes, but K = ", k, ", rows = ", h.rows, ", cols = ", h.cols,
+              " and scalar size ", ss, " put its end at byte ", end, ": truncated file?");
   };
   if (size < s_end) truncated("S", h.data_offset, s_end);
   if (size < u_end) truncated("U", s_end, u_end);
@@ -190,7 +189,6 @@ fmf_info parse_fmf_header(const std::uint8_t* data, std::size_t size, const std:
   return h;
 }
 
-
 template <class Real>
 tsvd_btf<Real> decode_fmf_view(const std::uint8_t* data, std::size_t size, const fmf_read_options& o,
                                const std::string& name) {
@@ -200,9 +198,15 @@ tsvd_btf<Real> decode_fmf_view(const std::uint8_t* data, std::size_t size, const
   const fmf_info h = parse_fmf_header(data, size, name);
   const index_t k = (o.max_components == 0 || o.max_components > h.components) ? h.components : o.max_components;
   switch (h.scalar_size) {
-    case 2: return decode_factor_block<Real, 2>(data, h.data_offset, h.components, k, h.rows, h.cols, name).to_btf(h.sampling, h.width, h.height, h.channels, h.meta);
-    case 4: return decode_factor_block<Real, 4>(data, h.data_offset, h.components, k, h.rows, h.cols, name).to_btf(h.sampling, h.width, h.height, h.channels, h.meta);
-    default: return decode_factor_block<Real, 8>(data, h.data_offset, h.components, k, h.rows, h.cols, name).to_btf(h.sampling, h.width, h.height, h.channels, h.meta);  // the header check allows only 2, 4, 8
+    case 2:
+      return decode_factor_block<Real, 2>(data, h.data_offset, h.components, k, h.rows, h.cols, name)
+          .to_btf(h.sampling, h.width, h.height, h.channels, h.meta);
+    case 4:
+      return decode_factor_block<Real, 4>(data, h.data_offset, h.components, k, h.rows, h.cols, name)
+          .to_btf(h.sampling, h.width, h.height, h.channels, h.meta);
+    default:
+      return decode_factor_block<Real, 8>(data, h.data_offset, h.components, k, h.rows, h.cols, name)
+          .to_btf(h.sampling, h.width, h.height, h.channels, h.meta);  // the header check allows only 2, 4, 8
   }
 }
 
@@ -219,17 +223,18 @@ fmf_info make_fmf_info(const tsvd_btf<Real>& btf, const fmf_write_options& o, co
          " must be 2 (f16), 4 (f32) or 8 (f64)");
   h.version = o.version;
   h.meta = btf.metadata();
-  if (h.meta.channel_names.size() != std::size_t(btf.channels())) h.meta.channel_names = default_channel_names(btf.channels());
+  if (h.meta.channel_names.size() != std::size_t(btf.channels()))
+    h.meta.channel_names = default_channel_names(btf.channels());
   if (o.signature == fmf_signature::fmf12fcer) {
     h.header_version = 2;
     if (h.meta.height_map_width < 0 || h.meta.height_map_height < 0 ||
         h.meta.height_map.size() != std::size_t(h.meta.height_map_width * h.meta.height_map_height))
       fail(errc::invalid_argument, name, ": the metadata height map has ", h.meta.height_map.size(),
-           " values but height_map_width·height_map_height = ", h.meta.height_map_width, "·",
-           h.meta.height_map_height);
+           " values but height_map_width·height_map_height = ", h.meta.height_map_width, "·", h.meta.height_map_height);
   } else if (h.meta.dynamic_range_log || !h.meta.height_map.empty() || h.meta.height_map_width != 0 ||
              h.meta.height_map_height != 0) {
-    fail(errc::invalid_argument, name, ": only !FMF12FCER stores the dynamic-range flag and the height map; write with ",
+    fail(errc::invalid_argument, name,
+         ": only !FMF12FCER stores the dynamic-range flag and the height map; write with ",
          "fmf_signature::fmf12fcer or clear them in the metadata");
   }
   if (o.signature == fmf_signature::fmf06fc && !h.meta.rotations.empty())
@@ -279,8 +284,8 @@ template <class Real = float>
 std::vector<std::uint8_t> encode_fmf(const tsvd_btf<Real>& btf, const fmf_write_options& o = {}) {
   const std::string name = "<memory>";
   std::vector<std::uint8_t> out = detail::encode_fmf_header(btf, o, name);
-  const auto body = std::uint64_t(btf.components()) * std::uint64_t(1 + btf.rows() + btf.texels()) *
-                    std::uint64_t(o.scalar_size);
+  const auto body =
+      std::uint64_t(btf.components()) * std::uint64_t(1 + btf.rows() + btf.texels()) * std::uint64_t(o.scalar_size);
   out.reserve(out.size() + std::size_t(body));
   detail::vector_sink sink{out};
   detail::write_factor_block(sink, btf, o.scalar_size, name);

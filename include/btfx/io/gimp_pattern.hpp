@@ -36,8 +36,9 @@ inline image<float> decode_gimp_pattern(const std::vector<unsigned char>& bytes,
          " bytes (corrupt file?)");
   check_raster_size(path, "GIMP pattern", width, height, int(channels), 1, header_size, bytes.size());
   const unsigned char* raster = bytes.data() + header_size;
-  return dequantise(index_t(width), index_t(height), index_t(channels), 255u,
-                    [raster](std::size_t i) { return unsigned(raster[i]); }, path);
+  return dequantise(
+      index_t(width), index_t(height), index_t(channels), 255u, [raster](std::size_t i) { return unsigned(raster[i]); },
+      path);
 }
 
 }  // namespace detail

@@ -5,8 +5,9 @@
 ///
 /// Two ways to name the images:
 /// - **UBO2003 names**: a file name containing `tl<θ_l> pl<φ_l> tv<θ_v> pv<φ_v>` in degrees (separators
-///   `_`, ` `, `-` or none; case-insensitive; integer or decimal), e.g. `WoolPKNT256_00084_tl015_pl000_tv015_pv120.jpg`,
-///   matched against a given sampling within 0.5° (any φ at θ = 0). Every (light, view) needs exactly one file.
+///   `_`, ` `, `-` or none; case-insensitive; integer or decimal), e.g.
+///   `WoolPKNT256_00084_tl015_pl000_tv015_pv120.jpg`, matched against a given sampling within 0.5° (any φ at θ = 0).
+///   Every (light, view) needs exactly one file.
 /// - **a sampling list**: a text file of lines `θ_l φ_l θ_v φ_v FILE` (degrees; `#` starts a comment; FILE
 ///   relative to the list's folder). Lights and views are the distinct directions in order of appearance,
 ///   and every pair must be listed once.
@@ -56,8 +57,7 @@ struct image_folder {
 inline bool parse_ubo2003_name(const std::string& file_name, double& theta_l, double& phi_l, double& theta_v,
                                double& phi_v) {
   static const std::regex pattern(
-      R"(tl(\d+(?:\.\d+)?)[ _-]*pl(\d+(?:\.\d+)?)[ _-]*tv(\d+(?:\.\d+)?)[ _-]*pv(\d+(?:\.\d+)?))",
-      std::regex::icase);
+      R"(tl(\d+(?:\.\d+)?)[ _-]*pl(\d+(?:\.\d+)?)[ _-]*tv(\d+(?:\.\d+)?)[ _-]*pv(\d+(?:\.\d+)?))", std::regex::icase);
   std::smatch m;
   if (!std::regex_search(file_name, m, pattern)) return false;
   theta_l = std::stod(m[1]), phi_l = std::stod(m[2]), theta_v = std::stod(m[3]), phi_v = std::stod(m[4]);
@@ -105,10 +105,12 @@ inline image_folder find_ubo2003_images(const std::string& dir, const angular_sa
   }
   for (index_t i = 0; i < nl * nv; ++i)
     if (f.paths[size_t(i)].empty())
-      detail::fail(errc::invalid_input, "'", dir, "': no image for light ", i % nl, " (", rad_to_deg(sampling.lights[size_t(i % nl)].theta),
-                   "°, ", rad_to_deg(sampling.lights[size_t(i % nl)].phi), "°) and view ", i / nl, " (",
-                   rad_to_deg(sampling.views[size_t(i / nl)].theta), "°, ", rad_to_deg(sampling.views[size_t(i / nl)].phi),
-                   "°) of the '", sampling.name, "' sampling (", nl * nv, " images expected, names like tl000_pl000_tv000_pv000.jpg)");
+      detail::fail(errc::invalid_input, "'", dir, "': no image for light ", i % nl, " (",
+                   rad_to_deg(sampling.lights[size_t(i % nl)].theta), "°, ",
+                   rad_to_deg(sampling.lights[size_t(i % nl)].phi), "°) and view ", i / nl, " (",
+                   rad_to_deg(sampling.views[size_t(i / nl)].theta), "°, ",
+                   rad_to_deg(sampling.views[size_t(i / nl)].phi), "°) of the '", sampling.name, "' sampling (",
+                   nl * nv, " images expected, names like tl000_pl000_tv000_pv000.jpg)");
   return f;
 }
 
@@ -134,7 +136,8 @@ inline image_folder read_sampling_list(const std::string& list_path) {
     if (!(ls >> tl)) continue;  // blank line
     if (!(ls >> pl >> tv >> pv >> file) || !std::isfinite(tl) || !std::isfinite(pl) || !std::isfinite(tv) ||
         !std::isfinite(pv) || tl < 0 || tl > 90 || tv < 0 || tv > 90)
-      detail::fail(errc::format, "'", list_path, "' line ", n, ": expected 'θ_l φ_l θ_v φ_v FILE' in degrees with θ in [0, 90]");
+      detail::fail(errc::format, "'", list_path, "' line ", n,
+                   ": expected 'θ_l φ_l θ_v φ_v FILE' in degrees with θ in [0, 90]");
     entries.push_back({direction::from_degrees(tl, pl), direction::from_degrees(tv, pv), file, n});
   }
   if (entries.empty()) detail::fail(errc::format, "'", list_path, "': no images listed");
@@ -148,7 +151,8 @@ inline image_folder read_sampling_list(const std::string& list_path) {
     return index_t(list.size() - 1);
   };
   std::vector<std::pair<index_t, index_t>> at;
-  for (const entry& e : entries) at.emplace_back(index_of(f.sampling.lights, e.light), index_of(f.sampling.views, e.view));
+  for (const entry& e : entries)
+    at.emplace_back(index_of(f.sampling.lights, e.light), index_of(f.sampling.views, e.view));
   const index_t nl = f.sampling.light_count(), nv = f.sampling.view_count();
   f.paths.assign(size_t(nl * nv), std::string());
   for (size_t i = 0; i < entries.size(); ++i) {
@@ -191,7 +195,8 @@ class image_folder_source {
         detail::fail(errc::invalid_input, "'", f.paths[size_t(i)], "' is ", img.width(), "x", img.height(), ", but '",
                      f.paths[0], "' is ", width_, "x", height_, ": all images of a BTF must have one size");
       if (img.channels() != 1 && img.channels() != 3)
-        detail::fail(errc::invalid_input, "'", f.paths[size_t(i)], "' has ", img.channels(), " channels; gray or RGB needed");
+        detail::fail(errc::invalid_input, "'", f.paths[size_t(i)], "' has ", img.channels(),
+                     " channels; gray or RGB needed");
       std::uint16_t* out = data_ + std::size_t(i) * std::size_t(texels()) * 3;
       for (index_t t = 0; t < texels(); ++t)
         for (index_t c = 0; c < 3; ++c) {

@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// \brief Module header `btfx/io/image_io` (CMake target btfx::image_io): PNG, JPEG (read), binary PGM/PPM, PFM and image folders.
+/// \brief Module header `btfx/io/image_io` (CMake target btfx::image_io): PNG, JPEG (read), binary PGM/PPM, PFM and
+/// image folders.
 ///
 /// Images in memory hold linear values; integer files map v ↔ v / maxval, and `write_png_srgb8` is the one
 /// display-encoded writer (for renderings). Every writer is atomic (`btfx::atomic_file`).

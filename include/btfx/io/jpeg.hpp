@@ -33,7 +33,8 @@ inline image<float> decode_jpeg(const std::vector<unsigned char>& bytes, const s
   if (!stbi_info_from_memory(bytes.data(), int(bytes.size()), &w, &h, &channels))
     fail(errc::format, "'", path, "': cannot read the JPEG header (corrupt file?)");
   if (std::uint64_t(w) * std::uint64_t(h) > (std::uint64_t(1) << 28))
-    fail(errc::format, "'", path, "': JPEG header claims a ", w, "x", h, " image, more than the 2^28 pixels btfx reads");
+    fail(errc::format, "'", path, "': JPEG header claims a ", w, "x", h,
+         " image, more than the 2^28 pixels btfx reads");
   const int want = channels >= 3 ? 3 : 1;
   const std::unique_ptr<stbi_uc, void (*)(void*)> pixels(
       stbi_load_from_memory(bytes.data(), int(bytes.size()), &w, &h, &channels, want), stbi_image_free);
@@ -43,7 +44,8 @@ inline image<float> decode_jpeg(const std::vector<unsigned char>& bytes, const s
          " (truncated or corrupt file?)");
   }
   const stbi_uc* p = pixels.get();
-  return dequantise(w, h, want, 255, [p](std::size_t i) { return unsigned(p[i]); }, path);
+  return dequantise(
+      w, h, want, 255, [p](std::size_t i) { return unsigned(p[i]); }, path);
 }
 
 }  // namespace detail

@@ -174,9 +174,9 @@ class json_value {
   bool boolean_ = false;
   double number_ = 0.0;
   std::string string_;
-  std::vector<json_value> items_;          // array elements or object values, in document order
-  std::vector<std::string> keys_;          // object keys, parallel to items_
-  std::vector<std::uint32_t> sorted_;      // object: indices into keys_ sorted by key, for find()
+  std::vector<json_value> items_;      // array elements or object values, in document order
+  std::vector<std::string> keys_;      // object keys, parallel to items_
+  std::vector<std::uint32_t> sorted_;  // object: indices into keys_ sorted by key, for find()
   std::shared_ptr<const std::string> source_;
   std::uint32_t line_ = 0, column_ = 0;
 };
@@ -268,8 +268,7 @@ class json_parser {
   }
 
   void enter(int depth) const {
-    if (depth >= json_max_depth)
-      fail_at("arrays and objects are nested more than ", json_max_depth, " deep");
+    if (depth >= json_max_depth) fail_at("arrays and objects are nested more than ", json_max_depth, " deep");
   }
 
   void array(json_value& v, int depth) {
@@ -327,8 +326,7 @@ class json_parser {
       if (v.keys_[v.sorted_[i]] == v.keys_[v.sorted_[i - 1]]) {
         const auto [l, c] = key_pos[v.sorted_[i]];
         fail(errc::format, "'", *source_, "':", l, ':', c, ": duplicate member name \"", v.keys_[v.sorted_[i]],
-             "\" (first at line ", key_pos[v.sorted_[i - 1]].first, ", column ", key_pos[v.sorted_[i - 1]].second,
-             ")");
+             "\" (first at line ", key_pos[v.sorted_[i - 1]].first, ", column ", key_pos[v.sorted_[i - 1]].second, ")");
       }
     advance();  // '}'
   }
@@ -339,7 +337,10 @@ class json_parser {
     for (int i = 0; i < 4; ++i) {
       if (at_end()) fail_at("\\u escape cut off by the end of the text (it needs four hex digits)");
       const unsigned char c = peek();
-      const int d = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
+      const int d = c >= '0' && c <= '9'   ? c - '0'
+                    : c >= 'a' && c <= 'f' ? c - 'a' + 10
+                    : c >= 'A' && c <= 'F' ? c - 'A' + 10
+                                           : -1;
       if (d < 0) fail_at("\\u escape needs four hex digits, found ", describe());
       u = u * 16 + std::uint32_t(d);
       advance();
@@ -367,7 +368,9 @@ class json_parser {
 
   /// Length of the well-formed UTF-8 sequence at pos_ (RFC 3629: no overlongs, no surrogates, ≤ U+10FFFF), or 0.
   std::size_t utf8_length() const noexcept {
-    const auto byte = [&](std::size_t i) { return pos_ + i < text_.size() ? static_cast<unsigned char>(text_[pos_ + i]) : 0u; };
+    const auto byte = [&](std::size_t i) {
+      return pos_ + i < text_.size() ? static_cast<unsigned char>(text_[pos_ + i]) : 0u;
+    };
     const auto cont = [&](std::size_t i) { return (byte(i) & 0xC0u) == 0x80u; };
     const unsigned c = byte(0), c1 = byte(1);
     if (c >= 0xC2 && c <= 0xDF) return cont(1) ? 2 : 0;
@@ -393,7 +396,8 @@ class json_parser {
         advance();
         return out;
       }
-      if (c < 0x20) fail_at("control character ", describe(), " in ", what, " (write it as an escape, e.g. \\n or \\u00XX)");
+      if (c < 0x20)
+        fail_at("control character ", describe(), " in ", what, " (write it as an escape, e.g. \\n or \\u00XX)");
       if (c == '\\') {
         advance();
         if (at_end()) fail_at("escape cut off by the end of the text");
@@ -410,20 +414,25 @@ class json_parser {
           case 'u': {
             advance();
             std::uint32_t cp = hex4();
-            if (cp >= 0xDC00 && cp <= 0xDFFF) fail_at("\\u escape: lone low surrogate U+", hex(cp), " without a high surrogate before it");
+            if (cp >= 0xDC00 && cp <= 0xDFFF)
+              fail_at("\\u escape: lone low surrogate U+", hex(cp), " without a high surrogate before it");
             if (cp >= 0xD800 && cp <= 0xDBFF) {
               if (text_.substr(pos_, 2) != "\\u")
-                fail_at("\\u escape: high surrogate U+", hex(cp), " must be followed by a \\u low surrogate (DC00-DFFF)");
+                fail_at("\\u escape: high surrogate U+", hex(cp),
+                        " must be followed by a \\u low surrogate (DC00-DFFF)");
               advance(2);
               const std::uint32_t lo = hex4();
               if (lo < 0xDC00 || lo > 0xDFFF)
-                fail_at("\\u escape: high surrogate U+", hex(cp), " followed by U+", hex(lo), ", not a low surrogate (DC00-DFFF)");
+                fail_at("\\u escape: high surrogate U+", hex(cp), " followed by U+", hex(lo),
+                        ", not a low surrogate (DC00-DFFF)");
               cp = 0x10000 + ((cp - 0xD800) << 10) + (lo - 0xDC00);
             }
             append_utf8(out, cp);
             continue;  // hex4 has advanced past the digits
           }
-          default: fail_at("invalid escape: '\\' followed by ", describe(), " (valid: \\\" \\\\ \\/ \\b \\f \\n \\r \\t \\uXXXX)");
+          default:
+            fail_at("invalid escape: '\\' followed by ", describe(),
+                    " (valid: \\\" \\\\ \\/ \\b \\f \\n \\r \\t \\uXXXX)");
         }
         advance();
         continue;
@@ -482,8 +491,9 @@ class json_parser {
     if (ec == std::errc::result_out_of_range) {
       // The decimal magnitude tells overflow from underflow: a value below 1 that is out of range rounds to
       // zero (accepted), one above is too large (refused: as_number promises a finite value).
-      const long long lead = integer != "0" ? static_cast<long long>(integer.size())
-                                            : -static_cast<long long>(std::min(fraction.find_first_not_of('0'), fraction.size()));
+      const long long lead = integer != "0"
+                                 ? static_cast<long long>(integer.size())
+                                 : -static_cast<long long>(std::min(fraction.find_first_not_of('0'), fraction.size()));
       if (lead + exponent <= 0) return t.front() == '-' ? -0.0 : 0.0;
       pos_ = begin;  // report at the start of the number
       fail_at("number ", t.substr(0, 40), t.size() > 40 ? "..." : "", " is too large for a double");

@@ -64,7 +64,9 @@ inline image<float> decode_pfm(const std::vector<unsigned char>& bytes, const st
 /// \brief Reads a PFM file ("PF": 3 channels, "Pf": 1 channel) of either byte order into an image whose row 0 is
 /// the top row; values are multiplied by |scale| when it is not 1, and non-finite values are kept.
 /// \throws btfx::error `errc::io` if the file cannot be read, `errc::format` if it is not a valid PFM file.
-inline image<float> read_pfm(const std::string& path) { return detail::decode_pfm(detail::read_file_bytes(path), path); }
+inline image<float> read_pfm(const std::string& path) {
+  return detail::decode_pfm(detail::read_file_bytes(path), path);
+}
 
 /// \brief Writes `img` (1 or 3 channels) as a little-endian PFM (scale −1.0), rows bottom to top.
 ///
@@ -74,8 +76,8 @@ inline image<float> read_pfm(const std::string& path) { return detail::decode_pf
 inline void write_pfm(const image<float>& img, const std::string& path) {
   detail::require_writable(img, path, "PFM", {1, 3});
   const index_t w = img.width(), h = img.height(), channels = img.channels();
-  const std::string header = std::string(channels == 3 ? "PF\n" : "Pf\n") + std::to_string(w) + " " +
-                             std::to_string(h) + "\n-1.0\n";
+  const std::string header =
+      std::string(channels == 3 ? "PF\n" : "Pf\n") + std::to_string(w) + " " + std::to_string(h) + "\n-1.0\n";
   atomic_file file(path);
   file.write(header.data(), header.size());
   std::vector<unsigned char> row(static_cast<std::size_t>(w * channels) * 4);

@@ -95,7 +95,8 @@ inline image<float> decode_png(const std::vector<unsigned char>& bytes, const st
          " (truncated or corrupt file?)");
   }
   const stbi_us* p = pixels.get();
-  return dequantise(w, h, channels, 65535, [p](std::size_t i) { return unsigned(p[i]); }, path);
+  return dequantise(
+      w, h, channels, 65535, [p](std::size_t i) { return unsigned(p[i]); }, path);
 }
 
 /// What the libpng callbacks share. Trivially destructible: libpng longjmps across the frames that hold it.
@@ -147,10 +148,8 @@ inline bool png_encode(png_sink& sink, png_uint_32 width, png_uint_32 height, in
   png_set_IHDR(png, info, width, height, depth, colour_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                PNG_FILTER_TYPE_DEFAULT);
   // Say what the codes mean, for viewers that honour it: sRGB for renderings, gamma 1 for linear data.
-  if (srgb)
-    png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
-  else
-    png_set_gAMA_fixed(png, info, PNG_GAMMA_LINEAR);
+  if (srgb) png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+  else png_set_gAMA_fixed(png, info, PNG_GAMMA_LINEAR);
   png_write_info(png, info);
   png_write_image(png, rows);
   png_write_end(png, info);
@@ -163,7 +162,8 @@ template <class Encoding>
 void write_png_encoded(const image<float>& img, const std::string& path, int bit_depth, Encoding encode, bool srgb) {
   require_writable(img, path, "PNG", {1, 2, 3, 4});
   if (std::uint64_t(img.width()) > PNG_UINT_31_MAX || std::uint64_t(img.height()) > PNG_UINT_31_MAX)
-    fail(errc::invalid_argument, "cannot write '", path, "': ", img.width(), "x", img.height(), " is too large for PNG");
+    fail(errc::invalid_argument, "cannot write '", path, "': ", img.width(), "x", img.height(),
+         " is too large for PNG");
   std::vector<unsigned char> samples = quantise(img, bit_depth, encode, path);
   const std::size_t stride = samples.size() / std::size_t(img.height());
   std::vector<png_bytep> rows(static_cast<std::size_t>(img.height()));
@@ -185,7 +185,9 @@ void write_png_encoded(const image<float>& img, const std::string& path, int bit
 /// Gray, gray+alpha, RGB and RGBA give 1, 2, 3 and 4 channels; palette images give 3 (4 with transparency).
 /// \throws btfx::error `errc::io` if the file cannot be read, `errc::format` if it is not a valid PNG
 /// (the message carries stb's reason).
-inline image<float> read_png(const std::string& path) { return detail::decode_png(detail::read_file_bytes(path), path); }
+inline image<float> read_png(const std::string& path) {
+  return detail::decode_png(detail::read_file_bytes(path), path);
+}
 
 /// \brief Writes `img` (1–4 channels: gray, gray+alpha, RGB, RGBA) as a linear PNG of `bit_depth` 8 or 16;
 /// values are clamped to [0, 1] and rounded to nearest, and the file is tagged gamma 1.

@@ -38,16 +38,19 @@ inline image<float> decode_pnm(const std::vector<unsigned char>& bytes, const st
   const unsigned char* raster = bytes.data() + header.offset();
   const auto w = index_t(width), h = index_t(height);
   if (sample_bytes == 1)
-    return dequantise(w, h, channels, unsigned(maxval), [raster](std::size_t i) { return unsigned(raster[i]); }, path);
-  return dequantise(w, h, channels, unsigned(maxval),
-                    [raster](std::size_t i) { return unsigned(load_be16(raster + 2 * i)); }, path);
+    return dequantise(
+        w, h, channels, unsigned(maxval), [raster](std::size_t i) { return unsigned(raster[i]); }, path);
+  return dequantise(
+      w, h, channels, unsigned(maxval), [raster](std::size_t i) { return unsigned(load_be16(raster + 2 * i)); }, path);
 }
 
 }  // namespace detail
 
 /// \brief Reads a binary PGM (P5, 1 channel) or PPM (P6, 3 channels); sample v becomes v / maxval.
 /// \throws btfx::error `errc::io` if the file cannot be read, `errc::format` if it is not a valid P5/P6 file.
-inline image<float> read_pnm(const std::string& path) { return detail::decode_pnm(detail::read_file_bytes(path), path); }
+inline image<float> read_pnm(const std::string& path) {
+  return detail::decode_pnm(detail::read_file_bytes(path), path);
+}
 
 /// \brief Writes `img` as binary PGM (1 channel) or PPM (3 channels) with maxval 255 (`bit_depth` 8) or
 /// 65535 (`bit_depth` 16, big-endian samples); values are clamped to [0, 1] and rounded to nearest.

@@ -60,7 +60,8 @@ template <class Real>
 std::vector<std::uint8_t> encode_s_and_u(const tsvd_btf<Real>& plane, int size, const std::string& name) {
   std::vector<std::uint8_t> out;
   vector_sink sink{out};
-  const tsvd_btf<Real> frame_only = plane.with_eigen_textures(typename tsvd_btf<Real>::matrix(0, plane.components()), 0, 0);
+  const tsvd_btf<Real> frame_only =
+      plane.with_eigen_textures(typename tsvd_btf<Real>::matrix(0, plane.components()), 0, 0);
   write_factor_block(sink, frame_only, size, name);
   return out;
 }
@@ -119,8 +120,8 @@ inline std::uint64_t tile_row_bytes(const btf_file_layout& l, index_t block, ind
   if (block < 0 || block >= index_t(l.blocks.size()))
     fail(errc::invalid_argument, name, ": eigen-texture block ", block, " of ", l.blocks.size());
   if (w < 1 || h < 1 || x < 0 || y < 0 || x > l.width - w || y > l.height - h)
-    fail(errc::invalid_argument, name, ": tile at (", x, ", ", y, ") of ", w, "x", h, " is not a part of the ",
-         l.width, "x", l.height, " output");
+    fail(errc::invalid_argument, name, ": tile at (", x, ", ", y, ") of ", w, "x", h, " is not a part of the ", l.width,
+         "x", l.height, " output");
   return l.blocks[size_t(block)].row_bytes;
 }
 inline void require_row_shape(const btf_file_layout& l, std::uint64_t row_bytes, index_t w, index_t h, index_t rows,
@@ -157,7 +158,8 @@ void encode_tile_rows(const btf_file_layout& l, index_t block, index_t x, index_
   out.resize(std::size_t(rows.rows()) * std::size_t(row_bytes));
   byte_cursor cursor{out.data()};
   if constexpr (rows_are_file_bytes<Derived>(4) || rows_are_file_bytes<Derived>(8)) {
-    if (rows_are_file_bytes<Derived>(l.scalar_size) && rows.derived().outerStride() == rows.cols() && all_finite(rows)) {
+    if (rows_are_file_bytes<Derived>(l.scalar_size) && rows.derived().outerStride() == rows.cols() &&
+        all_finite(rows)) {
       std::memcpy(out.data(), rows.derived().data(), out.size());
       return;
     }
@@ -211,8 +213,7 @@ inline void write_frame(atomic_file& f, const btf_file_layout& l) {
 class progressive_btf_writer {
  public:
   progressive_btf_writer(btf_file_layout layout, const std::string& path)
-      : layout_(std::move(layout)), file_(path),
-        done_(layout_.width, layout_.height, layout_.blocks.size()) {
+      : layout_(std::move(layout)), file_(path), done_(layout_.width, layout_.height, layout_.blocks.size()) {
     detail::write_frame(file_, layout_);
   }
   const btf_file_layout& layout() const noexcept { return layout_; }
@@ -231,15 +232,16 @@ class progressive_btf_writer {
   /// straight from `source` (each source row is checked finite once); otherwise they are encoded through
   /// one reused buffer. The bytes are those of `write_tile` with the gathered rows.
   template <class Derived>
-  void write_tile_rows(index_t block, index_t x, index_t y, index_t w, index_t h, const Eigen::MatrixBase<Derived>& source,
-                       const std::vector<index_t>& index) {
+  void write_tile_rows(index_t block, index_t x, index_t y, index_t w, index_t h,
+                       const Eigen::MatrixBase<Derived>& source, const std::vector<index_t>& index) {
     const std::uint64_t row_bytes = detail::tile_row_bytes(layout_, block, x, y, w, h, file_.path());
     detail::require_row_shape(layout_, row_bytes, w, h, index_t(index.size()), source.cols(), file_.path());
     for (index_t j : index)
       if (j < 0 || j >= source.rows())
         detail::fail(errc::invalid_argument, file_.path(), ": source row ", j, " of ", source.rows());
     if constexpr (detail::rows_are_file_bytes<Derived>(4) || detail::rows_are_file_bytes<Derived>(8)) {
-      if (detail::rows_are_file_bytes<Derived>(layout_.scalar_size) && source.derived().outerStride() == source.cols()) {
+      if (detail::rows_are_file_bytes<Derived>(layout_.scalar_size) &&
+          source.derived().outerStride() == source.cols()) {
         check_source_rows(block, source, index);
         done_.mark(block, x, y, w, h, file_.path());
         gather_.resize(std::size_t(w));
@@ -249,8 +251,9 @@ class progressive_btf_writer {
           for (index_t c = 0; c < w; ++c)
             gather_[size_t(c)] = {const_cast<std::uint8_t*>(base + std::size_t(index[size_t(c + w * r)]) * row_bytes),
                                   std::size_t(row_bytes)};
-          file_.write_gather_at(b.offset + (std::uint64_t(x) + std::uint64_t(layout_.width) * std::uint64_t(y + r)) * row_bytes,
-                                gather_.data(), gather_.size());
+          file_.write_gather_at(
+              b.offset + (std::uint64_t(x) + std::uint64_t(layout_.width) * std::uint64_t(y + r)) * row_bytes,
+              gather_.data(), gather_.size());
         }
         return;
       }
@@ -292,8 +295,8 @@ class progressive_btf_writer {
   btf_file_layout layout_;
   atomic_file file_;
   detail::coverage done_;
-  std::vector<std::uint8_t> bytes_;                   ///< one tile's encoded rows, reused
-  std::vector<::iovec> gather_;                       ///< one image row of a tile, as pieces of the source
+  std::vector<std::uint8_t> bytes_;  ///< one tile's encoded rows, reused
+  std::vector<::iovec> gather_;      ///< one image row of a tile, as pieces of the source
   std::vector<checked> checked_ = std::vector<checked>(layout_.blocks.size());
 };
 
@@ -463,23 +466,25 @@ inline void merge_btf_parts(const std::vector<std::string>& paths, const std::st
   std::vector<std::string> seen(size_t(first.parts));
   for (const auto& p : parts) {
     if (p.parts != first.parts)
-      detail::fail(errc::invalid_argument, "merge: '", p.path, "' is a part of ", p.parts, ", '", first.path,
-                   "' of ", first.parts, ": they come from different splits");
+      detail::fail(errc::invalid_argument, "merge: '", p.path, "' is a part of ", p.parts, ", '", first.path, "' of ",
+                   first.parts, ": they come from different splits");
     if (p.job != first.job)
-      detail::fail(errc::invalid_argument, "merge: '", p.path, "' and '", first.path,
-                   "' come from different jobs: '", p.job, "' vs '", first.job, "'");
+      detail::fail(errc::invalid_argument, "merge: '", p.path, "' and '", first.path, "' come from different jobs: '",
+                   p.job, "' vs '", first.job, "'");
     if (!detail::same_layout(p.layout, first.layout))
       detail::fail(errc::invalid_argument, "merge: '", p.path, "' and '", first.path, "' describe different files");
     if (p.part < 1 || p.part > p.parts)
       detail::fail(errc::format, "merge: '", p.path, "' says it is part ", p.part, " of ", p.parts);
     std::string& s = seen[size_t(p.part - 1)];
-    if (!s.empty()) detail::fail(errc::invalid_argument, "merge: part ", p.part, " of ", p.parts, " given twice: '", s, "' and '", p.path, "'");
+    if (!s.empty())
+      detail::fail(errc::invalid_argument, "merge: part ", p.part, " of ", p.parts, " given twice: '", s, "' and '",
+                   p.path, "'");
     s = p.path;
   }
   for (size_t i = 0; i < seen.size(); ++i)
     if (seen[i].empty())
-      detail::fail(errc::invalid_argument, "merge: part ", i + 1, " of ", first.parts, " is missing (btfx extrapolate --tiles ",
-                   i + 1, "/", first.parts, ")");
+      detail::fail(errc::invalid_argument, "merge: part ", i + 1, " of ", first.parts,
+                   " is missing (btfx extrapolate --tiles ", i + 1, "/", first.parts, ")");
   const btf_file_layout& l = first.layout;
   detail::coverage done(l.width, l.height, l.blocks.size());
   for (const auto& p : parts)

@@ -34,12 +34,12 @@ struct tile_part {
 
 /// Where and how `extrapolate_to_file` writes.
 struct extrapolation_output {
-  std::string path;                  ///< --out: the .btf, or the part file with `tiles`
-  std::string report;                ///< --report: the JSON report (and its distance map beside); empty = none
-  std::optional<btf_kind> format;    ///< --format; unset = the sample's (a conversion holds the output in memory)
-  int scalar_size = 4;               ///< --precision: 2, 4 or 8 bytes
-  std::optional<tile_part> tiles;    ///< --tiles I/N: only those tiles, into a part file (`merge_btf_parts` joins them)
-  double read_seconds = 0;           ///< the caller's time reading the inputs, for the report
+  std::string path;                ///< --out: the .btf, or the part file with `tiles`
+  std::string report;              ///< --report: the JSON report (and its distance map beside); empty = none
+  std::optional<btf_kind> format;  ///< --format; unset = the sample's (a conversion holds the output in memory)
+  int scalar_size = 4;             ///< --precision: 2, 4 or 8 bytes
+  std::optional<tile_part> tiles;  ///< --tiles I/N: only those tiles, into a part file (`merge_btf_parts` joins them)
+  double read_seconds = 0;         ///< the caller's time reading the inputs, for the report
   /// After each tile written, on the calling thread: (tiles done, tiles of this run).
   std::function<void(index_t done, index_t total)> progress;
 };
@@ -65,7 +65,7 @@ std::vector<std::string> job_inputs(const btf_file& sample, const prepared_scans
 /// between machines).
 template <class = void>
 std::string job_description(const btf_file& sample, const prepared_scans& prepared, const pipeline_params& p,
-                                   const extrapolation_output& out) {
+                            const extrapolation_output& out) {
   auto file = [](const std::string& path) {
     std::error_code ec;
     const auto size = std::filesystem::file_size(path, ec);
@@ -101,15 +101,17 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
 /// The rules of `extrapolate_to_file`, checked before any work; each message names the CLI option.
 template <class = void>
 void check_extrapolation_job(const btf_file& sample, const prepared_scans& prepared, const pipeline_params& p,
-                                    const extrapolation_output& out) {
+                             const extrapolation_output& out) {
   if (out.path.empty()) fail(errc::invalid_argument, "extrapolate_to_file: no output path");
   if (out.tiles && out.format.value_or(sample.kind()) != sample.kind())
     fail(errc::invalid_argument, "--tiles writes the sample's format (", to_string(sample.kind()),
          "); convert the merged file with btfx convert");
   if (p.method != extrapolation_method::pixel) {
     if (sample.kind() != btf_kind::fmf)
-      fail(errc::invalid_argument, "--method ", to_string(p.method), " needs an FMF (TSVD) sample: btfx convert --format fmf first");
-    if (out.tiles) fail(errc::invalid_argument, "--tiles needs --method pixel (", to_string(p.method), " is not tiled)");
+      fail(errc::invalid_argument, "--method ", to_string(p.method),
+           " needs an FMF (TSVD) sample: btfx convert --format fmf first");
+    if (out.tiles)
+      fail(errc::invalid_argument, "--tiles needs --method pixel (", to_string(p.method), " is not tiled)");
   }
   for (const std::string& file : output_files(out)) require_not_an_input(file, job_inputs(sample, prepared));
 }
@@ -140,12 +142,15 @@ void extrapolate_tiles(const btf_file& sample, prepared_scans& prepared, const p
   std::optional<btf_part_writer> piece;
   if (same_format) {
     btf_file_layout layout = sample.layout(r.width, r.height, out.scalar_size, out.path);
-    if (out.tiles) piece.emplace(std::move(layout), out.path, out.tiles->part, out.tiles->parts, job_description(sample, prepared, p, out));
+    if (out.tiles)
+      piece.emplace(std::move(layout), out.path, out.tiles->part, out.tiles->parts,
+                    job_description(sample, prepared, p, out));
     else whole.emplace(std::move(layout), out.path);
   }
   std::vector<btf_file::matrix> in_memory;  // only for a format conversion
   if (!same_format)
-    for (index_t b = 0; b < sample.blocks(); ++b) in_memory.emplace_back(r.width * r.height, sample.eigen_textures(b).cols());
+    for (index_t b = 0; b < sample.blocks(); ++b)
+      in_memory.emplace_back(r.width * r.height, sample.eigen_textures(b).cols());
   // The mean and max distance, summed as the tiles arrive (in texel order): all of them would cost 8 bytes per texel.
   double sum = 0;
   std::size_t count = 0;
@@ -194,7 +199,8 @@ void extrapolate_whole(Extrapolator&& x, const btf_file& sample, prepared_scans&
   auto e = x.run(sample.fmf(), std::move(prepared.images), p.extrapolation);
   r.topview = e.topview;
   const std::vector<double>& d = e.matches.distance;
-  for (index_t t = 0; t < index_t(d.size()) && !r.distance_map.empty(); ++t) r.distance_map.planes()(t, 0) = float(d[size_t(t)]);
+  for (index_t t = 0; t < index_t(d.size()) && !r.distance_map.empty(); ++t)
+    r.distance_map.planes()(t, 0) = float(d[size_t(t)]);
   double sum = 0;
   for (double v : d) sum += v, r.distance_max = std::max(r.distance_max, v);
   r.distance_mean = sum / double(std::max<std::size_t>(1, d.size()));
@@ -222,7 +228,7 @@ void extrapolate_whole(Extrapolator&& x, const btf_file& sample, prepared_scans&
 /// \throws btfx::error errc::invalid_argument for a job that cannot work; whatever reading or writing throws
 template <class = void>
 extrapolation_report extrapolate_to_file(const btf_file& sample, prepared_scans prepared, const pipeline_params& p,
-                                                const extrapolation_output& out) {
+                                         const extrapolation_output& out) {
   detail::check_extrapolation_job(sample, prepared, p, out);
   const auto start = std::chrono::steady_clock::now();
   extrapolation_report r;
@@ -248,13 +254,15 @@ extrapolation_report extrapolate_to_file(const btf_file& sample, prepared_scans 
   r.prepare_seconds = prepared.seconds;
   if (!out.report.empty() && !out.tiles) r.distance_map = image<float>(r.width, r.height, 1);
   if (p.method == extrapolation_method::texture_optimisation)
-    detail::extrapolate_whole(texture_optimisation_extrapolator<detail::pipeline_features>(), sample, prepared, p, out, r);
+    detail::extrapolate_whole(texture_optimisation_extrapolator<detail::pipeline_features>(), sample, prepared, p, out,
+                              r);
   else if (p.method == extrapolation_method::knn_regression && p.knn_learned_metric)
     detail::extrapolate_whole(knn_regression_extrapolator<detail::pipeline_features, learned_metric<>>(
                                   p.knn, learned_metric<>(sample.fmf().eigen_textures())),
                               sample, prepared, p, out, r);
   else if (p.method == extrapolation_method::knn_regression)
-    detail::extrapolate_whole(knn_regression_extrapolator<detail::pipeline_features>(p.knn), sample, prepared, p, out, r);
+    detail::extrapolate_whole(knn_regression_extrapolator<detail::pipeline_features>(p.knn), sample, prepared, p, out,
+                              r);
   else
     with_search_policy(p.search, p.search_params,
                        [&](auto search) { detail::extrapolate_tiles(sample, prepared, p, out, std::move(search), r); });

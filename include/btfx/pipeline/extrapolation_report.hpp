@@ -24,23 +24,23 @@ BTFX_BEGIN_NAMESPACE
 /// The report of one extrapolation job (`match_report`'s f_c, dimensions and stage times; `matches` stays
 /// empty: the streamed run keeps only the distance statistics and, when asked, their map).
 struct extrapolation_report : match_report {
-  std::string sample, output;                ///< the files
-  std::vector<std::string> scans;            ///< the scans' files
-  std::string calibration;                   ///< the calibration's file, or empty
+  std::string sample, output;      ///< the files
+  std::vector<std::string> scans;  ///< the scans' files
+  std::string calibration;         ///< the calibration's file, or empty
   btf_kind sample_format = btf_kind::fmf, output_format = btf_kind::fmf;
-  pipeline_params params;                    ///< the settings of the run
-  index_t width = 0, height = 0;             ///< the output, texels
+  pipeline_params params;         ///< the settings of the run
+  index_t width = 0, height = 0;  ///< the output, texels
   index_t sample_width = 0, sample_height = 0;
-  bool split = false;                        ///< a part file of a split job
-  index_t part = 1, parts = 1;               ///< tile range `part` of `parts`
-  index_t tile_count = 0, grid_tiles = 1;    ///< tiles written, tiles of the whole output
-  topview_selection topview;                 ///< the sample directions paired with the scans
-  std::optional<double> scan_dpi;            ///< the raw scans' resolution, when given
-  double texel_dpi = 0;                      ///< the texel pitch
+  bool split = false;                               ///< a part file of a split job
+  index_t part = 1, parts = 1;                      ///< tile range `part` of `parts`
+  index_t tile_count = 0, grid_tiles = 1;           ///< tiles written, tiles of the whole output
+  topview_selection topview;                        ///< the sample directions paired with the scans
+  std::optional<double> scan_dpi;                   ///< the raw scans' resolution, when given
+  double texel_dpi = 0;                             ///< the texel pitch
   std::optional<registration_result> registration;  ///< with register_scans (no images)
-  std::optional<defocus_map> defocus;        ///< with repair_defocus
-  double distance_mean = 0, distance_max = 0;  ///< of the matches' constraint distances
-  image<float> distance_map;                 ///< per output texel, when a report file was asked for (a whole file)
+  std::optional<defocus_map> defocus;               ///< with repair_defocus
+  double distance_mean = 0, distance_max = 0;       ///< of the matches' constraint distances
+  image<float> distance_map;  ///< per output texel, when a report file was asked for (a whole file)
   double read_seconds = 0, prepare_seconds = 0, write_seconds = 0, total_seconds = 0;
 };
 
@@ -58,7 +58,9 @@ std::string extrapolation_report_json(const extrapolation_report& r, const std::
   const pipeline_params& p = r.params;
   json_writer j;
   j.begin_object();
-  j.value("sample", r.sample).value("sample_format", to_string(r.sample_format)).value("output_format", to_string(r.output_format));
+  j.value("sample", r.sample)
+      .value("sample_format", to_string(r.sample_format))
+      .value("output_format", to_string(r.output_format));
   j.values("scans", r.scans).value("output", r.output);
   j.begin_object("parameters")
       .value("radius", (long long)p.extrapolation.features.radius)
@@ -74,8 +76,14 @@ std::string extrapolation_report_json(const extrapolation_report& r, const std::
       .value("threads", resolve_threads(p.extrapolation.search.threads))
       .value("tile_size", (long long)p.extrapolation.tile_width)
       .end();
-  j.value("dimensions", (long long)r.dimensions).value("width", (long long)r.width).value("height", (long long)r.height);
-  j.begin_object("tiles").value("part", (long long)r.part).value("parts", (long long)r.parts).value("count", (long long)r.tile_count).end();
+  j.value("dimensions", (long long)r.dimensions)
+      .value("width", (long long)r.width)
+      .value("height", (long long)r.height);
+  j.begin_object("tiles")
+      .value("part", (long long)r.part)
+      .value("parts", (long long)r.parts)
+      .value("count", (long long)r.tile_count)
+      .end();
   j.begin_object("topview")
       .value("view", (long long)r.topview.view)
       .value("light_theta_deg", rad_to_deg(r.topview.light_theta))

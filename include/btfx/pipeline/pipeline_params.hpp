@@ -20,11 +20,11 @@ BTFX_BEGIN_NAMESPACE
 struct scan_preparation_params {
   std::optional<colour_correction> calibration;  ///< --calibration: linearise each scan with the chart's correction
   std::string calibration_file;                  ///< the file it came from (the job's inputs, the report)
-  std::optional<double> scan_dpi;                ///< --scan-dpi: the scans' resolution; unset = already on the texel grid
-  std::optional<double> texel_dpi;               ///< --texel-dpi; unset = the sample's ppmm · 25.4, else 300
-  bool register_scans = false;                   ///< --register: align the four scans (needs scan_dpi)
-  bool repair_defocus = false;                   ///< --repair-defocus: needs register_scans
-  bool fine_descriptors = false;                 ///< --fine-descriptors: L̃ before downsampling (needs scan_dpi, w_s > 0)
+  std::optional<double> scan_dpi;   ///< --scan-dpi: the scans' resolution; unset = already on the texel grid
+  std::optional<double> texel_dpi;  ///< --texel-dpi; unset = the sample's ppmm · 25.4, else 300
+  bool register_scans = false;      ///< --register: align the four scans (needs scan_dpi)
+  bool repair_defocus = false;      ///< --repair-defocus: needs register_scans
+  bool fine_descriptors = false;    ///< --fine-descriptors: L̃ before downsampling (needs scan_dpi, w_s > 0)
 };
 
 /// Sec. 3.3 pixel by pixel (tiled, streamed to the file), Sec. 4.1's texture optimisation or K-nearest
@@ -32,7 +32,9 @@ struct scan_preparation_params {
 enum class extrapolation_method { pixel, texture_optimisation, knn_regression };
 
 inline const char* to_string(extrapolation_method m) noexcept {
-  return m == extrapolation_method::pixel ? "pixel" : m == extrapolation_method::knn_regression ? "knn" : "texture-optimisation";
+  return m == extrapolation_method::pixel            ? "pixel"
+         : m == extrapolation_method::knn_regression ? "knn"
+                                                     : "texture-optimisation";
 }
 /// "pixel", "texture-optimisation" or "knn"; `what` names the setting in the message (e.g. "--method").
 inline extrapolation_method parse_extrapolation_method(const std::string& name, const std::string& what = "method") {
@@ -47,12 +49,12 @@ struct pipeline_params {
   extrapolation_params extrapolation;   ///< --radius, --ws, --wc, --threads, --eps, --tile-size
   scan_preparation_params preparation;  ///< --calibration, --scan-dpi, --texel-dpi, --register, …
   extrapolation_method method = extrapolation_method::pixel;  ///< --method
-  knn_regression_params knn;            ///< --neighbours, --bandwidth (method knn)
+  knn_regression_params knn;                                  ///< --neighbours, --bandwidth (method knn)
   /// --metric (method knn): match in the ridge metric learned on the sample (`learned_metric`, the default:
   /// the lowest e on the photograph set of docs/fidelity.md) or in plain Euclidean constraint space.
   bool knn_learned_metric = true;
-  search_choice search = search_choice::default_policy;      ///< --search
-  search_choice_params search_params;   ///< --pca-components, --pca-candidates, --seed
+  search_choice search = search_choice::default_policy;  ///< --search
+  search_choice_params search_params;                    ///< --pca-components, --pca-candidates, --seed
 };
 
 BTFX_END_NAMESPACE

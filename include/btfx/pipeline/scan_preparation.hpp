@@ -30,10 +30,10 @@ struct raw_scans {
 
 /// The constraint images and what `prepare_scans` did to make them.
 struct prepared_scans {
-  image_set images;                  ///< on the texel grid: the scans of Eq. 1–5 (with L̃ after fine descriptors)
-  std::vector<std::string> inputs;   ///< files read: the scans, the calibration
-  double texel_dpi = 0;              ///< the texel pitch the scans were brought to
-  std::optional<double> scan_dpi;    ///< the scans' own resolution, when given
+  image_set images;                 ///< on the texel grid: the scans of Eq. 1–5 (with L̃ after fine descriptors)
+  std::vector<std::string> inputs;  ///< files read: the scans, the calibration
+  double texel_dpi = 0;             ///< the texel pitch the scans were brought to
+  std::optional<double> scan_dpi;   ///< the scans' own resolution, when given
   std::optional<registration_result> registration;  ///< with register_scans (its images moved to `images`)
   std::optional<defocus_map> defocus;               ///< with repair_defocus: `blurred[o]` texels repaired in scan o
   bool fine_descriptors = false;                    ///< L̃ came from the scans before downsampling
@@ -41,7 +41,7 @@ struct prepared_scans {
   std::optional<image_set> sample_topviews;         ///< decoded when a step needed them; reused by the extrapolation
   double topview_seconds = 0;                       ///< decoding them
   std::vector<std::pair<std::string, double>> stage_seconds;  ///< calibrate, register / resample, defocus, fine
-  double seconds = 0;                               ///< the whole preparation, wall time
+  double seconds = 0;                                         ///< the whole preparation, wall time
 };
 
 /// \brief The sample's four topview images for `prepared.topview`, decoded on first use and kept in `prepared`.
@@ -60,17 +60,23 @@ namespace detail {
 template <class = void>
 void check_scan_preparation(const scan_preparation_params& s, const feature_params& f) {
   if (s.texel_dpi && !(*s.texel_dpi > 0 && std::isfinite(*s.texel_dpi)))
-    fail(errc::invalid_argument, "--texel-dpi must be positive, got ", *s.texel_dpi, " (scan_preparation_params::texel_dpi)");
+    fail(errc::invalid_argument, "--texel-dpi must be positive, got ", *s.texel_dpi,
+         " (scan_preparation_params::texel_dpi)");
   if (s.scan_dpi && !(*s.scan_dpi > 0 && std::isfinite(*s.scan_dpi)))
-    fail(errc::invalid_argument, "--scan-dpi must be positive, got ", *s.scan_dpi, " (scan_preparation_params::scan_dpi)");
+    fail(errc::invalid_argument, "--scan-dpi must be positive, got ", *s.scan_dpi,
+         " (scan_preparation_params::scan_dpi)");
   if (s.register_scans && !s.scan_dpi)
-    fail(errc::invalid_argument, "--register needs --scan-dpi N, the scans' resolution (register_scans needs scan_dpi)");
+    fail(errc::invalid_argument,
+         "--register needs --scan-dpi N, the scans' resolution (register_scans needs scan_dpi)");
   if (s.repair_defocus && !s.register_scans)
-    fail(errc::invalid_argument, "--repair-defocus needs --register: it compares the aligned scans (repair_defocus needs register_scans)");
+    fail(errc::invalid_argument,
+         "--repair-defocus needs --register: it compares the aligned scans (repair_defocus needs register_scans)");
   if (s.fine_descriptors && !s.scan_dpi)
-    fail(errc::invalid_argument, "--fine-descriptors needs --scan-dpi N, scans finer than the texels (fine_descriptors needs scan_dpi)");
+    fail(errc::invalid_argument,
+         "--fine-descriptors needs --scan-dpi N, scans finer than the texels (fine_descriptors needs scan_dpi)");
   if (s.fine_descriptors && !(f.w_s > 0))
-    fail(errc::invalid_argument, "--fine-descriptors needs --ws > 0: with w_s = 0 the surface descriptor is left out "
+    fail(errc::invalid_argument,
+         "--fine-descriptors needs --ws > 0: with w_s = 0 the surface descriptor is left out "
          "(fine_descriptors needs features.w_s > 0)");
 }
 /// Wall time since `t0` as stage `name`; restarts `t0`.

@@ -32,10 +32,15 @@ enum class search_choice {
 };
 
 /// Every choice with its name, in the order the message lists them.
-inline constexpr std::array<std::pair<search_choice, const char*>, 8> search_choices{{
-    {search_choice::default_policy, "default"}, {search_choice::kd, "kd"}, {search_choice::brute, "brute"},
-    {search_choice::pca, "pca"}, {search_choice::pca_exact, "pca-exact"}, {search_choice::pca_reduced, "pca-reduced"},
-    {search_choice::naive, "naive"}, {search_choice::random, "random"}}};
+inline constexpr std::array<std::pair<search_choice, const char*>, 8> search_choices{
+    {{search_choice::default_policy, "default"},
+     {search_choice::kd, "kd"},
+     {search_choice::brute, "brute"},
+     {search_choice::pca, "pca"},
+     {search_choice::pca_exact, "pca-exact"},
+     {search_choice::pca_reduced, "pca-reduced"},
+     {search_choice::naive, "naive"},
+     {search_choice::random, "random"}}};
 
 inline const char* to_string(search_choice c) noexcept {
   for (const auto& [choice, name] : search_choices)
@@ -47,8 +52,8 @@ inline const char* to_string(search_choice c) noexcept {
 inline search_choice parse_search_choice(const std::string& name, const std::string& what = "search policy") {
   for (const auto& [choice, name_of] : search_choices)
     if (name == name_of) return choice;
-  detail::fail(errc::invalid_argument, what, " must be default, kd, brute, pca, pca-exact, pca-reduced, naive or random, got '",
-               name, "'");
+  detail::fail(errc::invalid_argument, what,
+               " must be default, kd, brute, pca, pca-exact, pca-reduced, naive or random, got '", name, "'");
 }
 
 /// The knobs of the policies that have any.

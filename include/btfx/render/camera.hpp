@@ -53,7 +53,10 @@ class orthographic_camera {
  public:
   orthographic_camera(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& up,
                       double half_width, double half_height)
-      : b_(detail::look_at_basis(eye, target, up, "orthographic_camera")), eye_(eye), hw_(half_width), hh_(half_height) {
+      : b_(detail::look_at_basis(eye, target, up, "orthographic_camera")),
+        eye_(eye),
+        hw_(half_width),
+        hh_(half_height) {
     if (!std::isfinite(half_width) || !std::isfinite(half_height) || !(half_width > 0) || !(half_height > 0))
       detail::fail(errc::invalid_argument, "orthographic_camera: half extents ", half_width, " x ", half_height,
                    " must be finite and positive");

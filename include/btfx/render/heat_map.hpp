@@ -23,17 +23,17 @@ BTFX_BEGIN_NAMESPACE
 
 /// \brief Scale, enlargement and labels of a heat map.
 struct heat_map_params {
-  double max_value = 0;     ///< top of the scale; 0 = the 99th percentile rounded up to 1, 2 or 5 × 10ⁿ
-  double label_scale = 1;   ///< labels show value × label_scale (100 for percent)
-  std::string unit;         ///< appended to the labels, e.g. "%" (only digits, '.', '%' can be drawn)
-  index_t scale = 0;        ///< integer enlargement of the map; 0 = so that the shorter side is at least 256
+  double max_value = 0;    ///< top of the scale; 0 = the 99th percentile rounded up to 1, 2 or 5 × 10ⁿ
+  double label_scale = 1;  ///< labels show value × label_scale (100 for percent)
+  std::string unit;        ///< appended to the labels, e.g. "%" (only digits, '.', '%' can be drawn)
+  index_t scale = 0;       ///< integer enlargement of the map; 0 = so that the shorter side is at least 256
 };
 
 namespace detail {
 /// sRGB viridis at t = 0, 1/8, …, 1.
 inline Eigen::Array3d viridis_srgb(double t) noexcept {
-  static const double lut[9][3] = {{68, 1, 84},    {71, 44, 122},  {59, 81, 139},  {44, 113, 142}, {33, 144, 141},
-                                   {39, 173, 129}, {92, 200, 99},  {170, 220, 50}, {253, 231, 37}};
+  static const double lut[9][3] = {{68, 1, 84},    {71, 44, 122}, {59, 81, 139},  {44, 113, 142}, {33, 144, 141},
+                                   {39, 173, 129}, {92, 200, 99}, {170, 220, 50}, {253, 231, 37}};
   t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0) * 8;
   const int i = std::min(7, int(t));
   const double f = t - i;
@@ -103,8 +103,9 @@ inline image<float> heat_map(const image<float>& values, const heat_map_params& 
   if (values.empty()) detail::fail(errc::invalid_argument, "heat_map: the image is empty");
   if (!std::isfinite(p.label_scale)) detail::fail(errc::invalid_argument, "heat_map: the label scale is not finite");
   const double top = heat_map_scale(values, p);
-  const index_t s = p.scale > 0 ? p.scale : std::max<index_t>(1, (256 + std::min(values.width(), values.height()) - 1) /
-                                                                     std::min(values.width(), values.height()));
+  const index_t s = p.scale > 0 ? p.scale
+                                : std::max<index_t>(1, (256 + std::min(values.width(), values.height()) - 1) /
+                                                           std::min(values.width(), values.height()));
   const index_t mw = values.width() * s, mh = std::max<index_t>(values.height() * s, 64), font = mh >= 200 ? 2 : 1;
   const std::string labels[3] = {detail::label(0, top * p.label_scale / 2) + p.unit,
                                  detail::label(top * p.label_scale / 2, top * p.label_scale / 2) + p.unit,

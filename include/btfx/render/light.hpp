@@ -59,14 +59,17 @@ inline light_sample sample_light(const scene_light& l, const Eigen::Vector3d& p)
 inline std::vector<scene_light> checked_lights(std::vector<scene_light> lights) {
   for (std::size_t i = 0; i < lights.size(); ++i) {
     if (auto* d = std::get_if<directional_light>(&lights[i])) {
-      if (!detail::all_finite(d->to_light) || !(d->to_light.norm() > 0) || !detail::all_finite(d->intensity) || (d->intensity < 0).any())
-        detail::fail(errc::invalid_argument, "light ", i, ": a directional light needs a finite non-zero direction and a "
+      if (!detail::all_finite(d->to_light) || !(d->to_light.norm() > 0) || !detail::all_finite(d->intensity) ||
+          (d->intensity < 0).any())
+        detail::fail(errc::invalid_argument, "light ", i,
+                     ": a directional light needs a finite non-zero direction and a "
                      "finite non-negative intensity");
       d->to_light.normalize();
     } else {
       const auto& p = std::get<point_light>(lights[i]);
       if (!detail::all_finite(p.position) || !detail::all_finite(p.intensity) || (p.intensity < 0).any())
-        detail::fail(errc::invalid_argument, "light ", i, ": a point light needs a finite position and a finite "
+        detail::fail(errc::invalid_argument, "light ", i,
+                     ": a point light needs a finite position and a finite "
                      "non-negative intensity");
     }
   }

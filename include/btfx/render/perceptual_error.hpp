@@ -30,7 +30,7 @@ struct viewing_condition {
 /// light (75°, 90°: relief).
 inline std::vector<viewing_condition> standard_conditions() {
   const auto d = [](double t, double p) { return direction::from_degrees(t, p); };
-  return {{d(45, 0), d(0, 0)},   {d(45, 90), d(0, 0)},    {d(45, 180), d(0, 0)},
+  return {{d(45, 0), d(0, 0)},   {d(45, 90), d(0, 0)},   {d(45, 180), d(0, 0)},
           {d(45, 270), d(0, 0)}, {d(45, 0), d(45, 180)}, {d(75, 90), d(45, 180)}};
 }
 
@@ -85,7 +85,8 @@ inline double laplacian_energy(const image<float>& luma) {
   double sum = 0;
   for (index_t y = 1; y + 1 < luma.height(); ++y)
     for (index_t x = 1; x + 1 < luma.width(); ++x) {
-      const double l = 4.0 * luma(x, y, 0) - luma(x - 1, y, 0) - luma(x + 1, y, 0) - luma(x, y - 1, 0) - luma(x, y + 1, 0);
+      const double l =
+          4.0 * luma(x, y, 0) - luma(x - 1, y, 0) - luma(x + 1, y, 0) - luma(x, y - 1, 0) - luma(x, y + 1, 0);
       sum += l * l;
     }
   return sum;

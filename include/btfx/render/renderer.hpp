@@ -69,10 +69,11 @@ struct render_params {
 /// \throws btfx::error `errc::invalid_argument` for bad parameters or lights, `errc::invalid_input` for
 /// non-finite BTF factors
 template <class Evaluator, class Camera, class Shape>
-image<float> render(const Evaluator& material, const Camera& camera, const Shape& shape, const std::vector<scene_light>& lights,
-                    const render_params& p = {}) {
-  static_assert(is_shape_v<Shape>, "btfx::render: the shape needs `bool intersect(const ray&, surface_hit&) const` "
-                                   "(docs/rendering.md#shapes)");
+image<float> render(const Evaluator& material, const Camera& camera, const Shape& shape,
+                    const std::vector<scene_light>& lights, const render_params& p = {}) {
+  static_assert(is_shape_v<Shape>,
+                "btfx::render: the shape needs `bool intersect(const ray&, surface_hit&) const` "
+                "(docs/rendering.md#shapes)");
   if (p.width < 1 || p.height < 1 || p.width > 65536 || p.height > 65536)
     detail::fail(errc::invalid_argument, "render: image size ", p.width, "x", p.height, " must be 1 … 65536 each");
   if (p.supersampling < 1 || p.supersampling > 16)
@@ -81,8 +82,7 @@ image<float> render(const Evaluator& material, const Camera& camera, const Shape
     detail::fail(errc::invalid_argument, "render: tile width ", p.tile_width, " must be finite and positive");
   if (!detail::all_finite(p.background)) detail::fail(errc::invalid_argument, "render: the background is not finite");
   const auto& btf = material.btf();
-  if (!detail::factors_finite(btf))
-    detail::fail(errc::invalid_input, "render: the BTF has non-finite factors");
+  if (!detail::factors_finite(btf)) detail::fail(errc::invalid_input, "render: the BTF has non-finite factors");
   const std::vector<scene_light> scene = checked_lights(lights);
   const bool multiply_cosine = !btf.metadata().cosine_included;
   const double tile_w = p.tile_width, tile_h = p.tile_width * double(btf.height()) / double(btf.width());
@@ -118,7 +118,8 @@ image<float> render(const Evaluator& material, const Camera& camera, const Shape
               sum += material.eval(u, v, wi_l, wo_l).template cast<double>() * ls.intensity * cosine;
             }
           }
-        for (index_t c = 0; c < 3; ++c) out(px, py, c) = float(std::clamp(sum(c) * weight, -3e38, 3e38));  // stays finite
+        for (index_t c = 0; c < 3; ++c)
+          out(px, py, c) = float(std::clamp(sum(c) * weight, -3e38, 3e38));  // stays finite
       }
       if (p.progress) {
         const std::lock_guard<std::mutex> lock(progress_lock);

@@ -24,12 +24,12 @@ BTFX_BEGIN_NAMESPACE
 
 /// \brief Where a ray meets a shape: distance, point, frame and texture coordinates (arc lengths).
 struct surface_hit {
-  double t = 0;                       ///< ray parameter
-  Eigen::Vector3d point{0, 0, 0};     ///< hit point
-  Eigen::Vector3d normal{0, 0, 1};    ///< outward unit normal (z of the local frame)
-  Eigen::Vector3d tangent{1, 0, 0};   ///< unit ∂p/∂s (x of the local frame)
-  Eigen::Vector3d bitangent{0, 1, 0}; ///< normal × tangent (y of the local frame, towards texture row 0)
-  double s = 0, r = 0;                ///< texture coordinates in world units: column and row direction
+  double t = 0;                        ///< ray parameter
+  Eigen::Vector3d point{0, 0, 0};      ///< hit point
+  Eigen::Vector3d normal{0, 0, 1};     ///< outward unit normal (z of the local frame)
+  Eigen::Vector3d tangent{1, 0, 0};    ///< unit ∂p/∂s (x of the local frame)
+  Eigen::Vector3d bitangent{0, 1, 0};  ///< normal × tangent (y of the local frame, towards texture row 0)
+  double s = 0, r = 0;                 ///< texture coordinates in world units: column and row direction
 };
 
 /// Rays start this far along (world units) so a ray leaving a surface does not hit it again.
@@ -111,9 +111,11 @@ struct cylinder {
 template <class S, class = void>
 struct is_shape : std::false_type {};
 template <class S>
-struct is_shape<S, std::enable_if_t<std::is_same_v<decltype(std::declval<const S&>().intersect(std::declval<const ray&>(),
-                                                                                                  std::declval<surface_hit&>())),
-                                                   bool>>> : std::true_type {};
+struct is_shape<
+    S,
+    std::enable_if_t<std::is_same_v<
+        decltype(std::declval<const S&>().intersect(std::declval<const ray&>(), std::declval<surface_hit&>())), bool>>>
+    : std::true_type {};
 template <class S>
 inline constexpr bool is_shape_v = is_shape<S>::value;
 

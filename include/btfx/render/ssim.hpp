@@ -22,8 +22,8 @@ BTFX_BEGIN_NAMESPACE
 struct ssim_params {
   double dynamic_range = 255;  ///< L
   double k1 = 0.01, k2 = 0.03;
-  int window = 11;             ///< odd window size
-  double sigma = 1.5;          ///< Gaussian σ in pixels
+  int window = 11;     ///< odd window size
+  double sigma = 1.5;  ///< Gaussian σ in pixels
 };
 
 /// \brief The mean SSIM and, on request, the map (width − window + 1) × (height − window + 1).
@@ -67,9 +67,11 @@ inline std::vector<double> gaussian_taps(int n, double sigma) {
 /// \brief SSIM of two single-channel images of the same size, at least `window` pixels in each direction.
 /// \throws btfx::error `errc::invalid_argument` for mismatched or too small images or bad parameters,
 /// `errc::invalid_input` for non-finite pixels.
-inline ssim_result ssim(const image<float>& a, const image<float>& b, const ssim_params& p = {}, bool keep_map = false) {
-  if (p.window < 1 || p.window % 2 == 0 || !std::isfinite(p.sigma) || !(p.sigma > 0) || !std::isfinite(p.dynamic_range) ||
-      !(p.dynamic_range > 0) || !std::isfinite(p.k1) || !std::isfinite(p.k2) || !(p.k1 > 0) || !(p.k2 > 0))
+inline ssim_result ssim(const image<float>& a, const image<float>& b, const ssim_params& p = {},
+                        bool keep_map = false) {
+  if (p.window < 1 || p.window % 2 == 0 || !std::isfinite(p.sigma) || !(p.sigma > 0) ||
+      !std::isfinite(p.dynamic_range) || !(p.dynamic_range > 0) || !std::isfinite(p.k1) || !std::isfinite(p.k2) ||
+      !(p.k1 > 0) || !(p.k2 > 0))
     detail::fail(errc::invalid_argument, "ssim: the window must be odd and σ, L, K1, K2 finite and positive");
   if (a.channels() != 1 || b.channels() != 1 || a.width() != b.width() || a.height() != b.height())
     detail::fail(errc::invalid_argument, "ssim: needs two single-channel images of one size, got ", a.width(), "x",
@@ -88,7 +90,8 @@ inline ssim_result ssim(const image<float>& a, const image<float>& b, const ssim
   const Eigen::MatrixXd sxx = detail::filter_valid(x.cwiseProduct(x), g) - mx.cwiseProduct(mx);
   const Eigen::MatrixXd syy = detail::filter_valid(y.cwiseProduct(y), g) - my.cwiseProduct(my);
   const Eigen::MatrixXd sxy = detail::filter_valid(x.cwiseProduct(y), g) - mx.cwiseProduct(my);
-  const double c1 = (p.k1 * p.dynamic_range) * (p.k1 * p.dynamic_range), c2 = (p.k2 * p.dynamic_range) * (p.k2 * p.dynamic_range);
+  const double c1 = (p.k1 * p.dynamic_range) * (p.k1 * p.dynamic_range),
+               c2 = (p.k2 * p.dynamic_range) * (p.k2 * p.dynamic_range);
   ssim_result r;
   if (keep_map) r.map = image<float>(mx.cols(), mx.rows(), 1);
   double sum = 0;

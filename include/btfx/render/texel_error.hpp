@@ -5,8 +5,8 @@
 ///
 /// An ABRDF is U w with w a row of VΣ. With A = [U_ref U_test] and its (k₁ + k₂)² Gram matrix G = AᵀA (double),
 /// ‖U_ref w_ref − U_test w_test‖² = aᵀ G a for a = (w_ref, −w_test), and ‖U_ref w_ref‖² = w_refᵀ G₁₁ w_ref: k × k work
-/// per texel instead of one per measurement row. When both share U, the difference is (w_ref − w_test)ᵀ G₁₁ (w_ref − w_test), so identical
-/// inputs give exactly 0.
+/// per texel instead of one per measurement row. When both share U, the difference is (w_ref − w_test)ᵀ G₁₁ (w_ref −
+/// w_test), so identical inputs give exactly 0.
 
 #include <btfx/core/finite.hpp>
 #include <btfx/btf/relative_error.hpp>
@@ -32,9 +32,9 @@ inline constexpr double texel_error_cap = 1e6;
 template <class Real>
 image<float> texel_relative_error(const tsvd_btf<Real>& reference, const tsvd_btf<Real>& test, unsigned threads = 0) {
   if (reference.rows() != test.rows() || reference.width() != test.width() || reference.height() != test.height())
-    detail::fail(errc::invalid_argument, "texel_relative_error: layouts differ (reference ", reference.rows(), " rows × ",
-                 reference.width(), "x", reference.height(), ", test ", test.rows(), " rows × ", test.width(), "x",
-                 test.height(), ")");
+    detail::fail(errc::invalid_argument, "texel_relative_error: layouts differ (reference ", reference.rows(),
+                 " rows × ", reference.width(), "x", reference.height(), ", test ", test.rows(), " rows × ",
+                 test.width(), "x", test.height(), ")");
   if (!detail::all_finite(reference.eigen_abrdfs()) || !detail::all_finite(reference.eigen_textures()) ||
       !detail::all_finite(test.eigen_abrdfs()) || !detail::all_finite(test.eigen_textures()))
     detail::fail(errc::invalid_input, "texel_relative_error: a BTF factor has non-finite values");

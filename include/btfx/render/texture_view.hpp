@@ -15,7 +15,8 @@ BTFX_BEGIN_NAMESPACE
 
 /// \brief Decompresses the texture of the measured (light, view) pair nearest to the given directions.
 template <class Real>
-image<float> texture_view(const tsvd_btf<Real>& btf, const direction& light, const direction& view, unsigned threads = 0) {
+image<float> texture_view(const tsvd_btf<Real>& btf, const direction& light, const direction& view,
+                          unsigned threads = 0) {
   const index_t l = angular_sampling::nearest(btf.sampling().lights, light);
   const index_t v = angular_sampling::nearest(btf.sampling().views, view);
   const index_t nc = btf.channels();

@@ -29,9 +29,9 @@ BTFX_BEGIN_NAMESPACE
 
 /// \brief Level of detail of `prepare_viewer_data`.
 struct viewer_lod_params {
-  index_t max_components = 0;            ///< 0 = all
-  index_t min_components = 32;           ///< the budget drops components down to this before it lowers the resolution
-  int mip = -1;                          ///< −1 = the finest level that fits the budget; else exactly this level
+  index_t max_components = 0;              ///< 0 = all
+  index_t min_components = 32;             ///< the budget drops components down to this before it lowers the resolution
+  int mip = -1;                            ///< −1 = the finest level that fits the budget; else exactly this level
   double budget_bytes = 96.0 * (1 << 20);  ///< U and VΣ as half textures
 };
 
@@ -45,11 +45,11 @@ struct viewer_data {
   index_t components = 0, channels = 0;
   int mip = 0;
   bool cosine_included = true;
-  double scale = 1;                          ///< s: U was multiplied, VΣ divided by it
+  double scale = 1;  ///< s: U was multiplied, VΣ divided by it
   std::vector<direction> lights, views;
-  std::vector<std::uint16_t> u;              ///< binary16 bits, rows × 4⌈k/4⌉, padded to whole texture rows
-  std::vector<std::uint16_t> vs;             ///< binary16 bits, ⌈k/4⌉ layers × h × w × 4
-  std::vector<std::uint16_t> error;          ///< optional per-texel error at `mip` (binary16, h × w), e.g. texel_relative_error
+  std::vector<std::uint16_t> u;      ///< binary16 bits, rows × 4⌈k/4⌉, padded to whole texture rows
+  std::vector<std::uint16_t> vs;     ///< binary16 bits, ⌈k/4⌉ layers × h × w × 4
+  std::vector<std::uint16_t> error;  ///< optional per-texel error at `mip` (binary16, h × w), e.g. texel_relative_error
   index_t layers() const noexcept { return (components + 3) / 4; }
   index_t rows() const noexcept { return channels * index_t(lights.size()) * index_t(views.size()); }
   double texture_bytes() const noexcept { return 2.0 * double(u.size() + vs.size() + error.size()); }
@@ -58,8 +58,10 @@ struct viewer_data {
 namespace detail {
 /// Bytes of the two textures for `k` components at `mip` of a w × h BTF with `rows` measurement rows.
 inline double viewer_bytes(index_t rows, index_t w, index_t h, index_t k, int mip) noexcept {
-  const double layers = double((k + 3) / 4), wm = double(std::max<index_t>(1, w >> mip)), hm = double(std::max<index_t>(1, h >> mip));
-  const double u_texels = std::ceil(double(rows) * layers / double(viewer_u_texture_width)) * double(viewer_u_texture_width);
+  const double layers = double((k + 3) / 4), wm = double(std::max<index_t>(1, w >> mip)),
+               hm = double(std::max<index_t>(1, h >> mip));
+  const double u_texels =
+      std::ceil(double(rows) * layers / double(viewer_u_texture_width)) * double(viewer_u_texture_width);
   return 8.0 * (u_texels + layers * wm * hm);
 }
 inline std::uint16_t half_bits(double v) noexcept { return Eigen::numext::bit_cast<std::uint16_t>(half(float(v))); }
@@ -80,16 +82,20 @@ inline std::vector<double> box_reduce(const std::vector<double>& in, index_t w, 
 }  // namespace detail
 
 /// \brief The components and mip level `prepare_viewer_data` chooses (see the file comment).
-inline std::pair<index_t, int> viewer_level_of_detail(index_t rows, index_t w, index_t h, index_t k, const viewer_lod_params& p) {
-  if (!(p.budget_bytes > 0) || !std::isfinite(p.budget_bytes) || p.max_components < 0 || p.min_components < 1 || p.mip < -1 || p.mip > 20)
-    detail::fail(errc::invalid_argument, "viewer level of detail: budget ", p.budget_bytes, ", components ", p.max_components,
-                 " / ", p.min_components, ", mip ", p.mip, " (need a positive budget, components ≥ 0, mip −1 … 20)");
+inline std::pair<index_t, int> viewer_level_of_detail(index_t rows, index_t w, index_t h, index_t k,
+                                                      const viewer_lod_params& p) {
+  if (!(p.budget_bytes > 0) || !std::isfinite(p.budget_bytes) || p.max_components < 0 || p.min_components < 1 ||
+      p.mip < -1 || p.mip > 20)
+    detail::fail(errc::invalid_argument, "viewer level of detail: budget ", p.budget_bytes, ", components ",
+                 p.max_components, " / ", p.min_components, ", mip ", p.mip,
+                 " (need a positive budget, components ≥ 0, mip −1 … 20)");
   index_t kk = p.max_components > 0 ? std::min(k, p.max_components) : k;
   if (p.mip >= 0) return {kk, p.mip};
   const index_t floor_k = std::min(kk, p.min_components);
   while (kk > floor_k && detail::viewer_bytes(rows, w, h, kk, 0) > p.budget_bytes) --kk;
   int mip = 0;
-  while (detail::viewer_bytes(rows, w, h, kk, mip) > p.budget_bytes && ((w >> (mip + 1)) >= 1 || (h >> (mip + 1)) >= 1)) ++mip;
+  while (detail::viewer_bytes(rows, w, h, kk, mip) > p.budget_bytes && ((w >> (mip + 1)) >= 1 || (h >> (mip + 1)) >= 1))
+    ++mip;
   return {kk, mip};
 }
 
@@ -114,10 +120,12 @@ inline viewer_data prepare_viewer_data(const tsvd_btf<float>& btf, const viewer_
     for (index_t j = 0; j < k; ++j) umax = std::max(umax, std::abs(double(U(r, j))));
   for (index_t t = 0; t < VS.rows(); ++t)
     for (index_t j = 0; j < k; ++j) vmax = std::max(vmax, std::abs(double(VS(t, j))));
-  if (!std::isfinite(umax) || !std::isfinite(vmax)) detail::fail(errc::invalid_input, "viewer: the BTF has non-finite factors");
+  if (!std::isfinite(umax) || !std::isfinite(vmax))
+    detail::fail(errc::invalid_input, "viewer: the BTF has non-finite factors");
   d.scale = umax > 0 && vmax > 0 ? std::sqrt(vmax / umax) : 1.0;
   const index_t layers = d.layers(), stride = 4 * layers;
-  const index_t u_texels = (rows_used * layers + viewer_u_texture_width - 1) / viewer_u_texture_width * viewer_u_texture_width;
+  const index_t u_texels =
+      (rows_used * layers + viewer_u_texture_width - 1) / viewer_u_texture_width * viewer_u_texture_width;
   d.u.assign(size_t(4 * u_texels), 0);
   // Rows c + nC·(l + nL·v) of the first min(3, channels) channels, renumbered for nC' = d.channels.
   const index_t nl = index_t(d.lights.size()), nv = index_t(d.views.size());
@@ -134,7 +142,8 @@ inline viewer_data prepare_viewer_data(const tsvd_btf<float>& btf, const viewer_
     for (index_t t = 0; t < btf.texels(); ++t) plane[size_t(t)] = double(VS(t, j)) / d.scale;
     const std::vector<double> reduced = mip > 0 ? detail::box_reduce(plane, btf.width(), btf.height(), mip) : plane;
     const index_t layer = j / 4, lane = j % 4;
-    for (index_t t = 0; t < texels; ++t) d.vs[size_t((layer * texels + t) * 4 + lane)] = detail::half_bits(reduced[size_t(t)]);
+    for (index_t t = 0; t < texels; ++t)
+      d.vs[size_t((layer * texels + t) * 4 + lane)] = detail::half_bits(reduced[size_t(t)]);
   }
   return d;
 }
@@ -145,7 +154,8 @@ inline void set_viewer_error(viewer_data& d, const image<float>& map) {
     detail::fail(errc::invalid_argument, "viewer: the error map is ", map.width(), "x", map.height(), ", the BTF ",
                  d.source_width, "x", d.source_height);
   std::vector<double> plane(size_t(map.texels()));
-  for (index_t t = 0; t < map.texels(); ++t) plane[size_t(t)] = std::isfinite(map.planes()(t, 0)) ? double(map.planes()(t, 0)) : 0.0;
+  for (index_t t = 0; t < map.texels(); ++t)
+    plane[size_t(t)] = std::isfinite(map.planes()(t, 0)) ? double(map.planes()(t, 0)) : 0.0;
   const std::vector<double> reduced = detail::box_reduce(plane, d.source_width, d.source_height, d.mip);
   d.error.resize(reduced.size());
   for (size_t t = 0; t < reduced.size(); ++t) d.error[t] = detail::half_bits(std::min(reduced[t], 6e4));
@@ -159,7 +169,8 @@ inline std::string base64(const std::uint16_t* data, std::size_t count) {
   std::string s;
   s.reserve((n + 2) / 3 * 4);
   for (std::size_t i = 0; i < n; i += 3) {
-    const unsigned v = unsigned(b[i]) << 16 | (i + 1 < n ? unsigned(b[i + 1]) << 8 : 0u) | (i + 2 < n ? unsigned(b[i + 2]) : 0u);
+    const unsigned v =
+        unsigned(b[i]) << 16 | (i + 1 < n ? unsigned(b[i + 1]) << 8 : 0u) | (i + 2 < n ? unsigned(b[i + 2]) : 0u);
     s += abc[v >> 18 & 63], s += abc[v >> 12 & 63];
     s += i + 1 < n ? abc[v >> 6 & 63] : '=';
     s += i + 2 < n ? abc[v & 63] : '=';
@@ -184,12 +195,13 @@ inline std::string js_string(const std::string& s) {
 inline std::string viewer_data_script(const viewer_data& d, const std::string& key, const std::string& name) {
   std::string js = "(window.btfxViewer = window.btfxViewer || {})[" + detail::js_string(key) + "] = {\n";
   char buf[256];
-  std::snprintf(buf, sizeof buf,
-                "width: %lld, height: %lld, sourceWidth: %lld, sourceHeight: %lld, components: %lld, sourceComponents: %lld, "
-                "channels: %lld, mip: %d, cosineIncluded: %s, uTextureWidth: %lld,\n",
-                (long long)d.width, (long long)d.height, (long long)d.source_width, (long long)d.source_height,
-                (long long)d.components, (long long)d.source_components, (long long)d.channels, d.mip,
-                d.cosine_included ? "true" : "false", (long long)viewer_u_texture_width);
+  std::snprintf(
+      buf, sizeof buf,
+      "width: %lld, height: %lld, sourceWidth: %lld, sourceHeight: %lld, components: %lld, sourceComponents: %lld, "
+      "channels: %lld, mip: %d, cosineIncluded: %s, uTextureWidth: %lld,\n",
+      (long long)d.width, (long long)d.height, (long long)d.source_width, (long long)d.source_height,
+      (long long)d.components, (long long)d.source_components, (long long)d.channels, d.mip,
+      d.cosine_included ? "true" : "false", (long long)viewer_u_texture_width);
   js += buf;
   js += "name: " + detail::js_string(name) + ",\n";
   auto dirs = [&](const char* what, const std::vector<direction>& v) {

@@ -28,7 +28,8 @@ using local_effects = shading<lambert, ggx_specular>;
 
 /// Names of the built-in scenes.
 inline std::vector<std::string> scene_names() {
-  return {leather::name(), woven_cloth::name(), embossed_wallpaper::name(), finished_wood::name(), cobblestones::name()};
+  return {leather::name(), woven_cloth::name(), embossed_wallpaper::name(), finished_wood::name(),
+          cobblestones::name()};
 }
 
 /// Calls `f(scene)` with the built-in scene called `name`, seeded with `seed`.

@@ -34,7 +34,7 @@ struct cobblestones {
 
   surface_point at(double x, double y) const noexcept {
     const worley_result w = worley(seed, x / stone, y / stone);
-    const double gap = (w.f2 - w.f1) * stone;              // texels from the joint
+    const double gap = (w.f2 - w.f1) * stone;                  // texels from the joint
     const double dome = std::sqrt(smoothstep(0.6, 6.0, gap));  // steep flanks, rounded top
     const double grit = fbm(hash_combine(seed, 41), x / 2.0, y / 2.0, 3);
     const double tone = lattice(hash_combine(seed, 42), w.cell_x, w.cell_y);

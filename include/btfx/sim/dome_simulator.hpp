@@ -23,8 +23,8 @@ namespace detail {
 
 /// What the neighbourhood effects leave for one light: visibility and the (transported) diffuse light.
 struct light_state {
-  std::vector<float> visibility;  ///< per padded texel
-  btfx::detail::planar_map diffuse;             ///< padded texels × 3
+  std::vector<float> visibility;     ///< per padded texel
+  btfx::detail::planar_map diffuse;  ///< padded texels × 3
 };
 
 template <class E, class = void>
@@ -61,7 +61,8 @@ class neighbourhood_effects<shading<Effects...>> {
       for (index_t t = b; t < e; ++t) {
         const Eigen::Vector3d& n = m.padded_normals[size_t(t)];
         // Diffuse terms are view-independent: evaluated with ω_o = n, masked per view at lookup.
-        const Eigen::Array3d d = config::template eval_part<1>(m.padded_points[size_t(t)], n, wi, n) * double(s.visibility[size_t(t)]);
+        const Eigen::Array3d d =
+            config::template eval_part<1>(m.padded_points[size_t(t)], n, wi, n) * double(s.visibility[size_t(t)]);
         s.diffuse.row(t) = d.cast<float>().matrix().transpose();
       }
     });
@@ -70,7 +71,8 @@ class neighbourhood_effects<shading<Effects...>> {
   }
 
   /// The padded texel seen through each padded texel from `wo` (identity without a view-visibility effect).
-  std::vector<std::int32_t> view(const surface_map& m, const Eigen::Vector3d& wo, const effect_params& ep, unsigned threads) const {
+  std::vector<std::int32_t> view(const surface_map& m, const Eigen::Vector3d& wo, const effect_params& ep,
+                                 unsigned threads) const {
     std::vector<std::int32_t> seen(size_t(m.padded_texels()));
     for (index_t t = 0; t < m.padded_texels(); ++t) seen[size_t(t)] = std::int32_t(t);
     auto remap = [&](auto tag) {
@@ -87,12 +89,14 @@ class neighbourhood_effects<shading<Effects...>> {
     const Eigen::Vector3d& n = m.padded_normals[size_t(q)];
     if (!(n.dot(wo) > 0) || !(wo.z() > 0)) return Eigen::Array3d::Zero();
     Eigen::Array3d v = ls.diffuse.row(q).transpose().template cast<double>().array();
-    if constexpr (has_specular) v += double(ls.visibility[size_t(q)]) * config::template eval_part<0>(m.padded_points[size_t(q)], n, wi, wo);
+    if constexpr (has_specular)
+      v += double(ls.visibility[size_t(q)]) * config::template eval_part<0>(m.padded_points[size_t(q)], n, wi, wo);
     return v;
   }
 
  private:
-  static constexpr bool has_specular = ((Effects::kind == effect_kind::local_term && !detail::is_term_v<Effects, true>()) || ...);
+  static constexpr bool has_specular =
+      ((Effects::kind == effect_kind::local_term && !detail::is_term_v<Effects, true>()) || ...);
 
   template <class E>
   static typename map_state_of<E>::type prepare(const surface_map& m, const effect_params& ep, unsigned threads) {
@@ -145,7 +149,8 @@ class dome_simulator : private detail::effects_holder<Shading> {
  public:
   using shading_type = Shading;
 
-  dome_simulator(const surface_map& map, angular_sampling sampling, unsigned threads = 0, const effect_params& params = {})
+  dome_simulator(const surface_map& map, angular_sampling sampling, unsigned threads = 0,
+                 const effect_params& params = {})
       : holder(map, params, threads), map_(map), sampling_(std::move(sampling)), threads_(threads), params_(params) {
     for (const auto& d : sampling_.lights) light_vec_.push_back(d.vector());
     for (const auto& d : sampling_.views) view_vec_.push_back(d.vector());
@@ -165,7 +170,8 @@ class dome_simulator : private detail::effects_holder<Shading> {
           const size_t t = size_t(first + j);
           for (index_t v = 0; v < nv; ++v)
             for (index_t l = 0; l < nl; ++l) {
-              const Eigen::Array3d rgb = Shading::eval(map_.points[t], map_.normals[t], light_vec_[size_t(l)], view_vec_[size_t(v)]);
+              const Eigen::Array3d rgb =
+                  Shading::eval(map_.points[t], map_.normals[t], light_vec_[size_t(l)], view_vec_[size_t(v)]);
               out.block<3, 1>(3 * (l + nl * v), j) = rgb.matrix();
             }
         }
@@ -186,7 +192,8 @@ class dome_simulator : private detail::effects_holder<Shading> {
             const index_t q = c.views[size_t(v)][size_t(p)];
             for (index_t l = 0; l < nl; ++l)
               out.block<3, 1>(3 * (l + nl * v), j) =
-                  effects_type::value(map_, c.lights[size_t(l)], q, light_vec_[size_t(l)], view_vec_[size_t(v)]).matrix();
+                  effects_type::value(map_, c.lights[size_t(l)], q, light_vec_[size_t(l)], view_vec_[size_t(v)])
+                      .matrix();
           }
         }
       });

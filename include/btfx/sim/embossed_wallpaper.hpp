@@ -52,7 +52,7 @@ struct embossed_wallpaper {
     const Eigen::Array3d ground = Eigen::Array3d(0.80, 0.74, 0.62) * (0.93 + 0.1 * cloud);
     const Eigen::Array3d ink(0.55, 0.40, 0.16);
     p.albedo = (ground + (ink - ground) * m) * (0.96 + 0.08 * paper);
-    p.specular = 0.03 + 0.35 * m;   // metallic ink
+    p.specular = 0.03 + 0.35 * m;  // metallic ink
     p.roughness = 0.55 - 0.3 * m;
     return p;
   }

@@ -23,7 +23,8 @@ struct finished_wood {
   static std::string name() { return "finished_wood"; }
 
   surface_point at(double x, double y) const noexcept {
-    const double bend = 26.0 * fbm(hash_combine(seed, 31), x / 90.0, y / 260.0, 3) + 3.0 * fbm(hash_combine(seed, 32), x / 9.0, y / 45.0, 2);
+    const double bend = 26.0 * fbm(hash_combine(seed, 31), x / 90.0, y / 260.0, 3) +
+                        3.0 * fbm(hash_combine(seed, 32), x / 9.0, y / 45.0, 2);
     const double d = (x + bend) / ring_spacing;
     const double ring = d - std::floor(d);
     const double late = smoothstep(0.55, 0.85, ring) * (1 - smoothstep(0.9, 1.0, ring));

@@ -51,7 +51,8 @@ struct supersampled_scene {
 /// Output samples of margin around a window whose footprint (reduction by `s`) must not reach the render's border.
 inline index_t footprint_margin(index_t s, const resample_params& rp = {}) {
   if (s <= 1) return 0;
-  const index_t r = rp.sigma_per_factor > 0 ? index_t(btfx::detail::gaussian_taps(rp.sigma_per_factor * double(s)).size()) - 1 : 0;
+  const index_t r =
+      rp.sigma_per_factor > 0 ? index_t(btfx::detail::gaussian_taps(rp.sigma_per_factor * double(s)).size()) - 1 : 0;
   return (r + 1 + s - 1) / s;  // the taps reach r + 1 fine pixels (the interpolation adds one) from a texel centre
 }
 
@@ -70,7 +71,8 @@ Eigen::MatrixXd measure_with_footprint(const Scene& scene, index_t x0, index_t y
   const supersampled_scene<Scene> fine{&scene, s};
   const surface_map map = surface_map::of(fine, (x0 - m) * s, (y0 - m) * s, hw, hh, threads, Shading::halo(eps));
   const dome_simulator<Shading> dome(map, sampling, threads, eps);
-  const std::vector<resampling_taps> wx = resampling_weights(hw, ww, double(s), rp), wy = resampling_weights(hh, wh, double(s), rp);
+  const std::vector<resampling_taps> wx = resampling_weights(hw, ww, double(s), rp),
+                                     wy = resampling_weights(hh, wh, double(s), rp);
   Eigen::MatrixXd out = Eigen::MatrixXd::Zero(dome.rows(), w * h), line(dome.rows(), hw), across(dome.rows(), w);
   for (index_t y = 0; y < hh; ++y) {  // one fine row at a time: x reduced, then added to the rows whose y taps hold it
     dome.read_columns(y * hw, hw, line);

@@ -14,11 +14,11 @@ BTFX_BEGIN_NAMESPACE
 namespace sim {
 
 struct ground_truth_params {
-  index_t size = 128;         ///< the large sample is size × size texels
-  index_t sample_size = 48;   ///< the measured cut-out is sample_size² texels
+  index_t size = 128;                  ///< the large sample is size × size texels
+  index_t sample_size = 48;            ///< the measured cut-out is sample_size² texels
   index_t sample_x = 0, sample_y = 0;  ///< top-left texel of the cut-out in the large sample
   angular_sampling sampling = angular_sampling::coarse();
-  compression_params compression;      ///< k and the randomized SVD's knobs
+  compression_params compression;  ///< k and the randomized SVD's knobs
   unsigned threads = 0;
   double topview_theta_deg = 22.0;
   /// 1: a texel is the surface at its centre. s > 1: a texel integrates the sensor footprint of `resample` by s
@@ -44,13 +44,14 @@ struct scene_shading {};
 /// Both maps carry the halo the effects need, so the cut-out is shaded exactly as inside the whole.
 template <class ShadingChoice = scene_shading, class Real = float, class Scene>
 ground_truth<Real> simulate_ground_truth(const Scene& scene, const ground_truth_params& p) {
-  using Shading = std::conditional_t<std::is_same_v<ShadingChoice, scene_shading>, scene_effects_t<Scene>, ShadingChoice>;
+  using Shading =
+      std::conditional_t<std::is_same_v<ShadingChoice, scene_shading>, scene_effects_t<Scene>, ShadingChoice>;
   const effect_params ep = scene_effect_params(scene);
   const index_t halo = Shading::halo(ep);
   if (p.size < 1 || p.sample_size < 1 || p.sample_x < 0 || p.sample_y < 0 || p.sample_x + p.sample_size > p.size ||
       p.sample_y + p.sample_size > p.size)
-    btfx::detail::fail(errc::invalid_argument, "simulate: the ", p.sample_size, "² cut-out at (", p.sample_x, ", ", p.sample_y,
-                 ") must lie inside the ", p.size, "² material");
+    btfx::detail::fail(errc::invalid_argument, "simulate: the ", p.sample_size, "² cut-out at (", p.sample_x, ", ",
+                       p.sample_y, ") must lie inside the ", p.size, "² material");
   if (p.supersampling < 1 || p.supersampling > 16)
     btfx::detail::fail(errc::invalid_argument, "simulate: supersampling ", p.supersampling, " must be in 1 … 16");
   ground_truth<Real> g;
@@ -61,16 +62,19 @@ ground_truth<Real> simulate_ground_truth(const Scene& scene, const ground_truth_
   const direction view = p.sampling.views[size_t(g.topview.view)];
   if (p.supersampling > 1) {
     const index_t s = p.supersampling, nl = p.sampling.light_count();
-    const Eigen::MatrixXd whole = measure_with_footprint<Shading>(scene, 0, 0, p.size, p.size, s, p.sampling, p.threads, ep);
-    g.reference = make_tsvd_btf<Real>(randomized_svd::compress(matrix_source(whole), p.compression), p.sampling, p.size, p.size, 3, meta);
-    const Eigen::MatrixXd cut = measure_with_footprint<Shading>(scene, p.sample_x, p.sample_y, p.sample_size, p.sample_size, s,
-                                                                p.sampling, p.threads, ep);
-    g.sample = make_tsvd_btf<Real>(randomized_svd::compress(matrix_source(cut), p.compression), p.sampling, p.sample_size,
-                                   p.sample_size, 3, meta);
+    const Eigen::MatrixXd whole =
+        measure_with_footprint<Shading>(scene, 0, 0, p.size, p.size, s, p.sampling, p.threads, ep);
+    g.reference = make_tsvd_btf<Real>(randomized_svd::compress(matrix_source(whole), p.compression), p.sampling, p.size,
+                                      p.size, 3, meta);
+    const Eigen::MatrixXd cut = measure_with_footprint<Shading>(scene, p.sample_x, p.sample_y, p.sample_size,
+                                                                p.sample_size, s, p.sampling, p.threads, ep);
+    g.sample = make_tsvd_btf<Real>(randomized_svd::compress(matrix_source(cut), p.compression), p.sampling,
+                                   p.sample_size, p.sample_size, 3, meta);
     for (size_t o = 0; o < 4; ++o) {  // the topview rows of the uncompressed measurement
       g.scans[o] = image<float>(p.size, p.size, 3);
       for (index_t c = 0; c < 3; ++c)
-        g.scans[o].plane(c) = whole.row(c + 3 * (g.topview.lights[o] + nl * g.topview.view)).transpose().template cast<float>();
+        g.scans[o].plane(c) =
+            whole.row(c + 3 * (g.topview.lights[o] + nl * g.topview.view)).transpose().template cast<float>();
     }
     return g;
   }

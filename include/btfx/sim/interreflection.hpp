@@ -45,9 +45,8 @@ struct interreflection {
           double sum = 0;
           for (const auto& r : rays) {
             double tan_beta = 0;
-            detail::march(m, x, y, r, p.sky_reach, [&](index_t s, double ex, double, double) {
-              tan_beta = std::max(tan_beta, ex / double(s));
-            });
+            detail::march(m, x, y, r, p.sky_reach,
+                          [&](index_t s, double ex, double, double) { tan_beta = std::max(tan_beta, ex / double(s)); });
             sum += 1.0 / (1.0 + tan_beta * tan_beta);  // cos²β
           }
           st.sky[size_t(x + pw * y)] = float(sum / double(k));
@@ -57,9 +56,11 @@ struct interreflection {
   }
 
   /// Adds the bounce to `diffuse` (padded texels × 3, the reflected diffuse light of each texel).
-  static void transport(const surface_map& m, const map_state& st, const effect_params& p, btfx::detail::planar_map& diffuse) {
+  static void transport(const surface_map& m, const map_state& st, const effect_params& p,
+                        btfx::detail::planar_map& diffuse) {
     btfx::detail::planar_map gathered = diffuse;
-    btfx::detail::separable_filter(gathered, m.padded_width(), m.padded_height(), btfx::detail::box_taps(p.bounce_radius));
+    btfx::detail::separable_filter(gathered, m.padded_width(), m.padded_height(),
+                                   btfx::detail::box_taps(p.bounce_radius));
     for (index_t t = 0; t < m.padded_texels(); ++t) {
       const double occluded = (1.0 - double(st.sky[size_t(t)])) * p.bounce_strength;
       const Eigen::Array3d& rho = m.padded_points[size_t(t)].albedo;

@@ -22,8 +22,8 @@ struct masking {
   static index_t reach(const effect_params& p) noexcept { return p.march_reach; }
 
   /// Sets `seen[p]` (padded texel p) to the padded texel seen through p from direction `wo`.
-  static void seen(const surface_map& m, const Eigen::Vector3d& wo, const effect_params& p, std::vector<std::int32_t>& seen,
-                   unsigned threads) {
+  static void seen(const surface_map& m, const Eigen::Vector3d& wo, const effect_params& p,
+                   std::vector<std::int32_t>& seen, unsigned threads) {
     const detail::height_ray ray(wo);
     const index_t pw = m.padded_width(), ph = m.padded_height();
     parallel_for(ph, threads, [&](index_t b, index_t e) {

@@ -46,13 +46,14 @@ class photo_material {
   explicit photo_material(const image<float>& photo, const photo_params& p = {}) : p_(p) {
     if (photo.empty() || (photo.channels() != 1 && photo.channels() < 3) || photo.channels() > 4)
       btfx::fail(errc::invalid_argument, "photo_material: the photo must have 1, 3 or 4 channels and pixels (it is ",
-                   photo.width(), "x", photo.height(), "x", photo.channels(), ")");
-    if (!btfx::detail::all_finite(photo.planes())) btfx::fail(errc::invalid_input, "photo_material: the photo has a NaN or Inf pixel");
+                 photo.width(), "x", photo.height(), "x", photo.channels(), ")");
+    if (!btfx::detail::all_finite(photo.planes()))
+      btfx::fail(errc::invalid_input, "photo_material: the photo has a NaN or Inf pixel");
     if (!(p.texels_per_pixel > 0 && p.texels_per_pixel <= 1e4) || !(p.relief >= 0 && p.relief <= 1e3) ||
         !(p.relief_blur >= 0 && p.relief_blur <= 100) || !(p.roughness > 0 && p.roughness <= 1) ||
         !(p.specular >= 0 && p.specular <= 1))
       btfx::fail(errc::invalid_argument, "photo_material: texels_per_pixel must be in (0, 1e4], relief in [0, 1e3], ",
-                   "relief_blur in [0, 100], roughness in (0, 1], specular in [0, 1]");
+                 "relief_blur in [0, 100], roughness in (0, 1], specular in [0, 1]");
     auto d = std::make_shared<data>();
     d->width = photo.width(), d->height = photo.height();
     const index_t n = photo.texels();
@@ -60,7 +61,8 @@ class photo_material {
     std::vector<double> lightness(static_cast<size_t>(n));
     for (index_t t = 0; t < n; ++t) {
       Eigen::Array3d display;
-      for (index_t c = 0; c < 3; ++c) display[c] = std::clamp(double(photo.planes()(t, photo.channels() == 1 ? 0 : c)), 0.0, 1.0);
+      for (index_t c = 0; c < 3; ++c)
+        display[c] = std::clamp(double(photo.planes()(t, photo.channels() == 1 ? 0 : c)), 0.0, 1.0);
       Eigen::Array3d linear = display;
       if (p.srgb)
         for (index_t c = 0; c < 3; ++c) linear[c] = srgb_decode(display[c]);
@@ -91,7 +93,9 @@ class photo_material {
     s.height = w00 * d.relief[size_t(t00)] + w10 * d.relief[size_t(t10)] + w01 * d.relief[size_t(t01)] +
                w11 * d.relief[size_t(t11)];
     s.albedo = (w00 * d.albedo.row(t00).cast<double>() + w10 * d.albedo.row(t10).cast<double>() +
-                w01 * d.albedo.row(t01).cast<double>() + w11 * d.albedo.row(t11).cast<double>()).transpose().array();
+                w01 * d.albedo.row(t01).cast<double>() + w11 * d.albedo.row(t11).cast<double>())
+                   .transpose()
+                   .array();
     s.specular = p_.specular;
     s.roughness = p_.roughness;
     return s;
@@ -120,9 +124,11 @@ class photo_material {
       for (index_t x = 0; x < w; ++x) out[size_t(x + w * y)] = m(x + r + pw * (y + r), 0);
     std::vector<double> sorted = out;
     std::sort(sorted.begin(), sorted.end());
-    const double lo = sorted[size_t(0.02 * double(sorted.size() - 1))], hi = sorted[size_t(0.98 * double(sorted.size() - 1))];
+    const double lo = sorted[size_t(0.02 * double(sorted.size() - 1))],
+                 hi = sorted[size_t(0.98 * double(sorted.size() - 1))];
     const double range = hi - lo;
-    for (double& v : out) v = range > 1e-6 ? p.relief * std::clamp((v - lo) / range, 0.0, 1.0) : 0.0;  // flat photo: flat
+    for (double& v : out)
+      v = range > 1e-6 ? p.relief * std::clamp((v - lo) / range, 0.0, 1.0) : 0.0;  // flat photo: flat
     return out;
   }
 

@@ -31,7 +31,8 @@ struct self_shadowing {
       for (index_t y = b; y < e; ++y)
         for (index_t x = 0; x < pw; ++x) {
           double excess = 0;
-          detail::march(m, x, y, ray, p.march_reach, [&](index_t, double ex, double, double) { excess = std::max(excess, ex); });
+          detail::march(m, x, y, ray, p.march_reach,
+                        [&](index_t, double ex, double, double) { excess = std::max(excess, ex); });
           v[size_t(x + pw * y)] *= float(std::clamp(1.0 - excess / soft, 0.0, 1.0));
         }
     });

@@ -108,8 +108,9 @@ Eigen::Array3d local_sum(const shading_context& c) noexcept {
 template <class... Effects>
 struct shading {
   static_assert(sizeof...(Effects) > 0, "btfx: shading<> needs at least one effect, e.g. shading<lambert>");
-  static_assert(((Effects::kind == effect_kind::local_term) || ...),
-                "btfx: shading<...> needs a local reflectance term (lambert or ggx_specular) for the effects to act on");
+  static_assert(
+      ((Effects::kind == effect_kind::local_term) || ...),
+      "btfx: shading<...> needs a local reflectance term (lambert or ggx_specular) for the effects to act on");
   static_assert((int(Effects::kind == effect_kind::view_visibility) + ... + 0) <= 1,
                 "btfx: shading<...> lists more than one view-visibility (masking) effect");
 
@@ -183,10 +184,8 @@ struct has_effect_settings<S, std::void_t<decltype(effect_params(std::declval<co
 /// The effect knobs a scene asks for: `scene.effect_settings()` when it has one, else the defaults.
 template <class Scene>
 effect_params scene_effect_params(const Scene& s) {
-  if constexpr (detail::has_effect_settings<Scene>::value)
-    return s.effect_settings();
-  else
-    return effect_params{};
+  if constexpr (detail::has_effect_settings<Scene>::value) return s.effect_settings();
+  else return effect_params{};
 }
 
 }  // namespace sim

@@ -22,8 +22,10 @@ struct subsurface_blur {
 
   struct map_state {};
   static map_state prepare(const surface_map&, const effect_params&, unsigned) { return {}; }
-  static void transport(const surface_map& m, const map_state&, const effect_params& p, btfx::detail::planar_map& diffuse) {
-    btfx::detail::separable_filter(diffuse, m.padded_width(), m.padded_height(), btfx::detail::gaussian_taps(p.blur_sigma));
+  static void transport(const surface_map& m, const map_state&, const effect_params& p,
+                        btfx::detail::planar_map& diffuse) {
+    btfx::detail::separable_filter(diffuse, m.padded_width(), m.padded_height(),
+                                   btfx::detail::gaussian_taps(p.blur_sigma));
   }
 };
 

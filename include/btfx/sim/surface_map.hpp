@@ -30,8 +30,8 @@ struct surface_map {
   std::vector<Eigen::Vector3d> normals;      ///< window texel x + width·y
   std::vector<surface_point> padded_points;  ///< padded texel (x + halo) + padded_width()·(y + halo)
   std::vector<Eigen::Vector3d> padded_normals;
-  std::vector<double> padded_heights;        ///< the same heights, contiguous, for ray marches
-  double min_height = 0, max_height = 0;     ///< over the padded region
+  std::vector<double> padded_heights;     ///< the same heights, contiguous, for ray marches
+  double min_height = 0, max_height = 0;  ///< over the padded region
 
   index_t padded_width() const noexcept { return width + 2 * halo; }
   index_t padded_height() const noexcept { return height + 2 * halo; }
@@ -58,11 +58,12 @@ struct surface_map {
   template <class Scene>
   static surface_map of(const Scene& scene, index_t x0, index_t y0, index_t width, index_t height, unsigned threads = 0,
                         index_t halo = 0) {
-    static_assert(is_scene_v<Scene>, "btfx: not a Scene: it needs `surface_point at(double x, double y) const` and "
-                                     "`static std::string name()` (docs/concepts.md#scene)");
+    static_assert(is_scene_v<Scene>,
+                  "btfx: not a Scene: it needs `surface_point at(double x, double y) const` and "
+                  "`static std::string name()` (docs/concepts.md#scene)");
     if (width < 1 || height < 1 || halo < 0)
       btfx::detail::fail(errc::invalid_argument, "surface_map: window ", width, "x", height, " with halo ", halo,
-                   " must be at least 1x1 with a non-negative halo");
+                         " must be at least 1x1 with a non-negative halo");
     surface_map m;
     m.width = width;
     m.height = height;
@@ -87,8 +88,8 @@ struct surface_map {
         m.padded_normals[size_t(x + pw * y)] = Eigen::Vector3d(-hx, -hy, 1.0).normalized();
         m.padded_heights[size_t(x + pw * y)] = H(0, 0);
         if (!std::isfinite(H(0, 0)) || !std::isfinite(hx) || !std::isfinite(hy))
-          btfx::detail::fail(errc::invalid_input, "surface_map: scene '", Scene::name(), "' has a non-finite height near texel (",
-                       x0 - halo + x, ", ", y0 - halo + y, ")");
+          btfx::detail::fail(errc::invalid_input, "surface_map: scene '", Scene::name(),
+                             "' has a non-finite height near texel (", x0 - halo + x, ", ", y0 - halo + y, ")");
       }
     const auto mm = std::minmax_element(m.padded_heights.begin(), m.padded_heights.end());
     m.min_height = *mm.first;

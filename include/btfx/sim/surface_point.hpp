@@ -15,10 +15,10 @@ namespace sim {
 
 /// Height field, albedo and BRDF parameters at one point (texel units).
 struct surface_point {
-  double height = 0;                            ///< in texels, z up
-  Eigen::Array3d albedo{0.5, 0.5, 0.5};         ///< diffuse albedo, linear RGB
-  double specular = 0.04;                       ///< Fresnel reflectance at normal incidence
-  double roughness = 0.5;                       ///< GGX α
+  double height = 0;                     ///< in texels, z up
+  Eigen::Array3d albedo{0.5, 0.5, 0.5};  ///< diffuse albedo, linear RGB
+  double specular = 0.04;                ///< Fresnel reflectance at normal incidence
+  double roughness = 0.5;                ///< GGX α
 };
 
 /// \brief `albedo` with its colour scaled by `chroma` about its luminance (Rec. 709 weights): 1 keeps it, 0 is
@@ -35,8 +35,9 @@ inline Eigen::Array3d desaturate(const Eigen::Array3d& albedo, double chroma) no
 template <class S, class = void>
 struct is_scene : std::false_type {};
 template <class S>
-struct is_scene<S, std::void_t<decltype(surface_point(std::declval<const S&>().at(0.0, 0.0))),
-                               decltype(std::string(S::name()))>> : std::true_type {};
+struct is_scene<
+    S, std::void_t<decltype(surface_point(std::declval<const S&>().at(0.0, 0.0))), decltype(std::string(S::name()))>>
+    : std::true_type {};
 template <class S>
 inline constexpr bool is_scene_v = is_scene<S>::value;
 #ifdef __cpp_concepts

@@ -9,11 +9,16 @@ using btfx_test::small_request;
 
 TEST_CASE("injected read errors map to device errors and leave the device usable", "[device][sane][errors]") {
   const std::vector<std::pair<std::string, std::string>> statuses{
-      {"SANE_STATUS_UNSUPPORTED", "does not support"},  {"SANE_STATUS_CANCELLED", "cancelled"},
-      {"SANE_STATUS_DEVICE_BUSY", "busy"},              {"SANE_STATUS_INVAL", "rejected"},
-      {"SANE_STATUS_JAMMED", "clear the paper path"},   {"SANE_STATUS_NO_DOCS", "no document in the feeder"},
-      {"SANE_STATUS_COVER_OPEN", "close it"},           {"SANE_STATUS_IO_ERROR", "saned runs"},
-      {"SANE_STATUS_NO_MEM", "lower resolution"},       {"SANE_STATUS_ACCESS_DENIED", "permissions"},
+      {"SANE_STATUS_UNSUPPORTED", "does not support"},
+      {"SANE_STATUS_CANCELLED", "cancelled"},
+      {"SANE_STATUS_DEVICE_BUSY", "busy"},
+      {"SANE_STATUS_INVAL", "rejected"},
+      {"SANE_STATUS_JAMMED", "clear the paper path"},
+      {"SANE_STATUS_NO_DOCS", "no document in the feeder"},
+      {"SANE_STATUS_COVER_OPEN", "close it"},
+      {"SANE_STATUS_IO_ERROR", "saned runs"},
+      {"SANE_STATUS_NO_MEM", "lower resolution"},
+      {"SANE_STATUS_ACCESS_DENIED", "permissions"},
       {"SANE_STATUS_EOF", "the frame ended after 0 of"}};  // EOF at once: a short frame, not an empty image
   for (const auto& name : btfx_test::sane_transports()) {
     const bool net = name.rfind("net:", 0) == 0;

@@ -125,8 +125,8 @@ TEST_CASE("line padding (ppl-loss) is skipped using bytes_per_line", "[device][s
 TEST_CASE("read limits, delays and byte order give the same samples", "[device][sane][scan]") {
   const sane_scan plain = scan_on("test:0", {}, small_request(16), "Color");
   // 37-byte reads split samples and lines; the delay makes saned send GOOD with 0 bytes.
-  const std::vector<setting> limited{{"read-limit", true}, {"read-limit-size", 37}, {"read-delay", true},
-                                     {"read-delay-duration", 1000}};
+  const std::vector<setting> limited{
+      {"read-limit", true}, {"read-limit-size", 37}, {"read-delay", true}, {"read-delay-duration", 1000}};
   CHECK(scan_both(limited, small_request(16), "Color").samples == plain.samples);
   const sane_scan swapped = scan_both({{"invert-endianess", true}}, small_request(16), "Color");
   REQUIRE(swapped.samples.size() == plain.samples.size());

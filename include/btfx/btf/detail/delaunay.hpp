@@ -97,7 +97,8 @@ class planar_delaunay {
     double sum = 0;
     for (int i = 0; i < 3; ++i) {
       r.v[size_t(i)] = v[size_t(i)];
-      r.w[size_t(i)] = std::max(0.0, orient2d(pts_[size_t(v[size_t((i + 1) % 3)])], pts_[size_t(v[size_t((i + 2) % 3)])], p));
+      r.w[size_t(i)] =
+          std::max(0.0, orient2d(pts_[size_t(v[size_t((i + 1) % 3)])], pts_[size_t(v[size_t((i + 2) % 3)])], p));
       sum += r.w[size_t(i)];
     }
     if (!(sum > 0)) return clamp(p);
@@ -219,7 +220,8 @@ class planar_delaunay {
     if (!(axis.squaredNorm() > 0)) return;  // all points equal: clamp gives vertex 0
     std::vector<int> order(static_cast<size_t>(n));
     std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return pts_[size_t(a)].dot(axis) < pts_[size_t(b)].dot(axis); });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return pts_[size_t(a)].dot(axis) < pts_[size_t(b)].dot(axis); });
     for (int i = 0; i + 1 < n; ++i) hull_.push_back({order[size_t(i)], order[size_t(i + 1)]});
   }
 

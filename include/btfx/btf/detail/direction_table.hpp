@@ -18,7 +18,9 @@ namespace detail {
 
 /// Parabolic coordinates (x/(1+z), y/(1+z)) of a unit vector with z ≥ 0: the unit disk, conformal.
 template <class = void>
-Eigen::Vector2d to_parabolic(const Eigen::Vector3d& w) noexcept { return {w.x() / (1 + w.z()), w.y() / (1 + w.z())}; }
+Eigen::Vector2d to_parabolic(const Eigen::Vector3d& w) noexcept {
+  return {w.x() / (1 + w.z()), w.y() / (1 + w.z())};
+}
 /// The inverse of `to_parabolic`; points outside the unit disk are pulled onto its rim (the horizon).
 template <class = void>
 Eigen::Vector3d from_parabolic(Eigen::Vector2d p) noexcept {
@@ -35,7 +37,8 @@ inline bool above_horizon(const Eigen::Vector3d& w) noexcept {
 }
 
 /// Any direction as a unit vector on or above the horizon: z < 0 is clamped to 0, non-finite or zero
-/// vectors become the normal, any finite length works (no overflow). Deterministic, so a measured direction maps to the same bits every time.
+/// vectors become the normal, any finite length works (no overflow). Deterministic, so a measured direction maps to the
+/// same bits every time.
 template <class = void>
 Eigen::Vector3d upper_unit(const Eigen::Vector3d& w_in) noexcept {
   if (!std::isfinite(w_in.x()) || !std::isfinite(w_in.y()) || !std::isfinite(w_in.z())) return {0, 0, 1};
@@ -91,7 +94,8 @@ class direction_table {
   template <int N>
   int nearest(const Eigen::Vector3f& w, std::array<int, N>& idx, std::array<float, N>& dist) const noexcept {
     const float s = 1 / (1 + w.z()), px = w.x() * s, py = w.y() * s;
-    const int cx = std::clamp(int((px + 1) * 0.5f * grid), 0, grid - 1), cy = std::clamp(int((py + 1) * 0.5f * grid), 0, grid - 1);
+    const int cx = std::clamp(int((px + 1) * 0.5f * grid), 0, grid - 1),
+              cy = std::clamp(int((py + 1) * 0.5f * grid), 0, grid - 1);
     const int cell = cy * grid + cx;
     int found = 0;
     for (int k = offsets_[size_t(cell)]; k < offsets_[size_t(cell + 1)]; ++k) {

@@ -46,8 +46,9 @@ class piecewise_constant_2d {
     marginal_[size_t(n)] = 1.f;
     for (int t = 0; t < n; ++t)
       for (int s = 0; s < n; ++s)
-        density_[size_t(t * n + s)] = float(n) * float(n) * (marginal_[size_t(t + 1)] - marginal_[size_t(t)]) *
-                                      (conditional_[size_t(t * (n + 1) + s + 1)] - conditional_[size_t(t * (n + 1) + s)]);
+        density_[size_t(t * n + s)] =
+            float(n) * float(n) * (marginal_[size_t(t + 1)] - marginal_[size_t(t)]) *
+            (conditional_[size_t(t * (n + 1) + s + 1)] - conditional_[size_t(t * (n + 1) + s)]);
   }
 
   int resolution() const noexcept { return n_; }

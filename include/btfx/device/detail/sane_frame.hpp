@@ -89,7 +89,8 @@ class sane_frame_assembler {
     const long long got = static_cast<long long>(row_) * params_.bytes_per_line + static_cast<long long>(filled_);
     if (params_.lines > 0 && (row_ != params_.lines || filled_ != 0))
       bad("the frame ended after ", got, " of ", static_cast<long long>(params_.lines) * params_.bytes_per_line,
-          " bytes (", row_, " of ", params_.lines, " lines): the scan is incomplete; check the connection and scan again");
+          " bytes (", row_, " of ", params_.lines,
+          " lines): the scan is incomplete; check the connection and scan again");
     if (filled_ != 0)
       bad("the frame ended inside line ", row_ + 1, " (", filled_, " of ", params_.bytes_per_line,
           " bytes): the scan is incomplete; scan again");

@@ -71,7 +71,8 @@ class sane_library {
     if (sane_references() == 0) {
       SANE_Int version = 0;
       // The first init reads SANE_CONFIG_DIR and loads the backends named in dll.conf.
-      if (const SANE_Status s = sane_init(&version, nullptr); s != SANE_STATUS_GOOD) sane_fail(s, "(library)", "sane_init");
+      if (const SANE_Status s = sane_init(&version, nullptr); s != SANE_STATUS_GOOD)
+        sane_fail(s, "(library)", "sane_init");
     }
     ++sane_references();
   }

@@ -58,7 +58,9 @@ inline std::string sane_value_json(const sane_value& v) {
 
 namespace detail {
 
-inline double sane_word_value(SANE_Value_Type type, SANE_Word w) { return type == SANE_TYPE_FIXED ? SANE_UNFIX(w) : double(w); }
+inline double sane_word_value(SANE_Value_Type type, SANE_Word w) {
+  return type == SANE_TYPE_FIXED ? SANE_UNFIX(w) : double(w);
+}
 
 /// Copies descriptor `index` of `h`; the caller holds the SANE mutex.
 inline sane_option read_sane_option(SANE_Handle h, int index) {
@@ -139,8 +141,8 @@ inline void encode_sane_value(const sane_option& o, const sane_value& v, std::ve
       }
       // Backends may write the value back into this buffer, so it has the descriptor's size (SANE.md pitfall 3).
       if (s.size() + 1 > buffer.size())
-        fail(errc::invalid_argument, "SANE device '", device, "': option ", o.name, " holds at most ", buffer.size() - 1,
-             " characters, got ", s.size());
+        fail(errc::invalid_argument, "SANE device '", device, "': option ", o.name, " holds at most ",
+             buffer.size() - 1, " characters, got ", s.size());
       std::memcpy(buffer.data(), s.c_str(), s.size() + 1);
       return;
     }

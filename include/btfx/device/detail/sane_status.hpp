@@ -37,7 +37,8 @@ inline const char* sane_status_name(SANE_Status s) noexcept {
 inline const char* sane_status_advice(SANE_Status s) noexcept {
   switch (s) {
     case SANE_STATUS_GOOD: return "no error";
-    case SANE_STATUS_UNSUPPORTED: return "the device does not support this; `scanimage --help -d DEVICE` lists what it does";
+    case SANE_STATUS_UNSUPPORTED:
+      return "the device does not support this; `scanimage --help -d DEVICE` lists what it does";
     case SANE_STATUS_CANCELLED: return "the scan was cancelled; start it again";
     case SANE_STATUS_DEVICE_BUSY:
       return "the device is busy: another program or another handle in this process has it open, or it is still "

@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// \brief The one place that speaks nanoflann 1.4.3's (pre-1.5) API: every other header speaks to it through here, so a nanoflann upgrade changes one file.
+/// \brief The one place that speaks nanoflann 1.4.3's (pre-1.5) API: every other header speaks to it through here, so a
+/// nanoflann upgrade changes one file.
 
 #include <btfx/features/feature_params.hpp>
 
@@ -19,7 +20,9 @@ struct constraint_cloud {
   std::size_t kdtree_get_point_count() const noexcept { return std::size_t(m->rows()); }
   float kdtree_get_pt(std::size_t i, std::size_t d) const noexcept { return (*m)(index_t(i), index_t(d)); }
   template <class BBox>
-  bool kdtree_get_bbox(BBox&) const noexcept { return false; }
+  bool kdtree_get_bbox(BBox&) const noexcept {
+    return false;
+  }
 };
 
 using kd_tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, constraint_cloud, float>,

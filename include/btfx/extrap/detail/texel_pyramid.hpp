@@ -37,7 +37,8 @@ texel_rows<Scalar> box_downsample(const Eigen::MatrixBase<Derived>& rows, index_
       acc.setZero();
       index_t n = 0;
       for (index_t yy = y * s; yy < std::min(height, y * s + s); ++yy)
-        for (index_t xx = x * s; xx < std::min(width, x * s + s); ++xx, ++n) acc += rows.row(xx + width * yy).template cast<double>();
+        for (index_t xx = x * s; xx < std::min(width, x * s + s); ++xx, ++n)
+          acc += rows.row(xx + width * yy).template cast<double>();
       out.rows.row(x + out.width * y) = (acc / double(n)).template cast<Scalar>();
     }
   return out;
@@ -59,15 +60,17 @@ texel_rows<Scalar> replicate_upsample(const texel_rows<Scalar>& coarse, index_t 
 /// {−R, −R + tap, …, R}², window rows outer, the first `columns` entries of the texel's row times
 /// `weight`; texels beyond the border repeat the edge. Written into `out` from column `col`.
 template <class Scalar, class Out>
-void gather_neighbourhoods(const texel_rows<Scalar>& img, index_t columns, float weight, const std::vector<index_t>& centres,
-                           index_t radius, index_t tap, Out& out, index_t col, index_t stride, unsigned threads) {
+void gather_neighbourhoods(const texel_rows<Scalar>& img, index_t columns, float weight,
+                           const std::vector<index_t>& centres, index_t radius, index_t tap, Out& out, index_t col,
+                           index_t stride, unsigned threads) {
   parallel_for(index_t(centres.size()), threads, [&](index_t b, index_t e) {
     for (index_t k = b; k < e; ++k) {
       const index_t x = centres[size_t(k)] % img.width, y = centres[size_t(k)] / img.width;
       index_t c = col;
       for (index_t dy = -radius; dy <= radius; dy += tap)
         for (index_t dx = -radius; dx <= radius; dx += tap, c += stride)
-          out.row(k).segment(c, columns) = img.rows.row(img.at(x + dx, y + dy)).head(columns).template cast<float>() * weight;
+          out.row(k).segment(c, columns) =
+              img.rows.row(img.at(x + dx, y + dy)).head(columns).template cast<float>() * weight;
     }
   });
 }

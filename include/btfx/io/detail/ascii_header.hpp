@@ -19,8 +19,8 @@ namespace detail {
 class ascii_header {
  public:
   /// \param comments whether `#` starts a comment running to the end of the line (PNM, not PFM).
-  ascii_header(const std::vector<unsigned char>& bytes, const std::string& path, const char* format,
-               std::size_t start, bool comments)
+  ascii_header(const std::vector<unsigned char>& bytes, const std::string& path, const char* format, std::size_t start,
+               bool comments)
       : bytes_(bytes), path_(path), format_(format), pos_(start), comments_(comments) {
     if (pos_ < bytes_.size() && !is_space(bytes_[pos_]) && !(comments_ && bytes_[pos_] == '#'))
       fail_at(pos_, "magic number", " must be followed by whitespace (not a ", format_, " file?)");
@@ -75,12 +75,10 @@ class ascii_header {
   }
   void skip_separators(const char* field) {
     while (pos_ < bytes_.size()) {
-      if (is_space(bytes_[pos_]))
-        ++pos_;
+      if (is_space(bytes_[pos_])) ++pos_;
       else if (comments_ && bytes_[pos_] == '#')
         while (pos_ < bytes_.size() && bytes_[pos_] != '\n' && bytes_[pos_] != '\r') ++pos_;
-      else
-        return;
+      else return;
     }
     fail_at(pos_, field, " is missing: the header ends at the end of the file (truncated?)");
   }

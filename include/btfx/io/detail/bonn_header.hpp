@@ -30,7 +30,6 @@
 BTFX_BEGIN_NAMESPACE
 namespace detail {
 
-
 // ---------------------------------------------------------------------------------------------------------
 // IEEE binary16 by hand (round to nearest, ties to even; subnormals; ±inf; NaN stays NaN, made quiet).
 
@@ -109,7 +108,7 @@ std::vector<std::string> default_channel_names(index_t channels) {
 /// Every Bonn signature, longest first: the reference readers take the longest match, so `!FMF06FC` followed
 /// by a meta size whose low byte is 'R' reads as `!FMF06FCR`.
 inline constexpr const char* bonn_signatures[] = {"!DFMF08FCR", "!FMF12FCER", "!BDIF06R2!", "!FMF06FCR",
-                                                 "!PVF06FCR",  "!FMF06FC",   "!PVF06FC"};
+                                                  "!PVF06FCR",  "!FMF06FC",   "!PVF06FC"};
 
 /// The Bonn signature at the start of `data` ("" when none matches).
 template <class = void>
@@ -235,15 +234,14 @@ class bonn_reader {
   template <class = void>
   void fits(const char* field, std::uint64_t at, std::uint64_t n, std::uint64_t item_bytes) const {
     if (sat_mul(n, item_bytes) > remaining())
-      reject(field, at, "claims ", n, " entries of ", item_bytes, "+ bytes, but only ", remaining(),
-             " bytes follow");
+      reject(field, at, "claims ", n, " entries of ", item_bytes, "+ bytes, but only ", remaining(), " bytes follow");
   }
   /// Checks the meta size stated at `begin` against the bytes the meta data block really spans.
   template <class = void>
   void meta_end(std::uint64_t begin, std::uint32_t& meta_size) const {
     if (pos_ - begin != meta_size)
-      reject("meta size", begin, "states ", meta_size, " bytes, but the meta data (meta size through channel names) spans ",
-             pos_ - begin, " bytes");
+      reject("meta size", begin, "states ", meta_size,
+             " bytes, but the meta data (meta size through channel names) spans ", pos_ - begin, " bytes");
   }
 
  private:
@@ -269,7 +267,9 @@ class bonn_writer {
     fail(errc::invalid_argument, field, at, std::forward<Parts>(parts)...);
   }
 
-  void signature(const std::string& s, std::initializer_list<const char*>) { bytes_.insert(bytes_.end(), s.begin(), s.end()); }
+  void signature(const std::string& s, std::initializer_list<const char*>) {
+    bytes_.insert(bytes_.end(), s.begin(), s.end());
+  }
 
   template <class Int>
   void u8(const char* field, const Int& v) {
@@ -332,7 +332,8 @@ class bonn_writer {
   template <class = void>
   void meta_end(std::uint64_t begin, std::uint32_t& meta_size) {
     const std::uint64_t n = offset() - begin;
-    if (n > 0xffffffffu) reject("meta size", begin, "the meta data (XML, channel names) spans ", n, " bytes, more than a u32 holds");
+    if (n > 0xffffffffu)
+      reject("meta size", begin, "the meta data (XML, channel names) spans ", n, " bytes, more than a u32 holds");
     meta_size = std::uint32_t(n);
     store_le32(bytes_.data() + begin, meta_size);
   }
@@ -432,7 +433,6 @@ void walk_common_header(Io& io, Info& h, std::initializer_list<const char*> acce
     for (auto& r : m.rotations)
       for (float& x : r) io.f32("rotation", x);
   }
-
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -459,8 +459,8 @@ void decode_rows(const std::uint8_t* data, std::uint64_t begin, index_t stride, 
     for (index_t c = 0; c < out.cols(); ++c) {
       const auto x = load_scalar<Size>(data + row_at + std::uint64_t(c) * Size);
       if (!std::isfinite(x))
-        fail(errc::invalid_input, name, ": field '", field, "' at byte ", row_at + std::uint64_t(c) * Size, ": row ",
-             r, ", component ", c, " is not finite (NaN or ±inf)");
+        fail(errc::invalid_input, name, ": field '", field, "' at byte ", row_at + std::uint64_t(c) * Size, ": row ", r,
+             ", component ", c, " is not finite (NaN or ±inf)");
       if constexpr (sizeof(real) < sizeof(x)) {
         if (std::fabs(x) > double(std::numeric_limits<real>::max()))
           fail(errc::invalid_input, name, ": field '", field, "' at byte ", row_at + std::uint64_t(c) * Size, ": row ",
@@ -566,7 +566,6 @@ void encode_rows(Out& out, const Matrix& m, int size, const char* field, const s
     }
 }
 
-
 /// S, U and SxV of `btf` (an FMF body or one DFMF channel) as file scalars of `size` bytes.
 template <class Real, class Sink>
 void write_factor_block(Sink& sink, const tsvd_btf<Real>& btf, int size, const std::string& name) {
@@ -595,7 +594,6 @@ struct atomic_file_sink {
   atomic_file& file;
   void write(const std::uint8_t* p, std::size_t n) { file.write(p, n); }
 };
-
 
 }  // namespace detail
 BTFX_END_NAMESPACE

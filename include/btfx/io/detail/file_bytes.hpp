@@ -22,8 +22,7 @@ inline std::vector<unsigned char> read_file_bytes(const std::string& path) {
   // Only a regular file has a size to trust: seeking to the end of a folder reports an absurd one.
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::is_regular_file(status))
-    fail(errc::io, "cannot read '", path, "': not a regular file");
+  if (ec || !std::filesystem::is_regular_file(status)) fail(errc::io, "cannot read '", path, "': not a regular file");
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
   if (ec) fail(errc::io, "cannot read '", path, "': ", ec.message());
   std::vector<unsigned char> bytes(static_cast<std::size_t>(size));

@@ -50,10 +50,8 @@ std::vector<unsigned char> quantise(const image<float>& img, int bit_depth, Enco
     for (index_t c = 0; c < channels; ++c, p += sample_bytes) {
       const double v = double(img.planes()(t, c));
       const double code = std::clamp(c == alpha ? v : encode(v), 0.0, 1.0) * maxval + 0.5;
-      if (sample_bytes == 1)
-        *p = static_cast<unsigned char>(code);
-      else
-        store_be16(p, static_cast<unsigned>(code));
+      if (sample_bytes == 1) *p = static_cast<unsigned char>(code);
+      else store_be16(p, static_cast<unsigned>(code));
     }
   return out;
 }

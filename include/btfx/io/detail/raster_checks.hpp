@@ -29,8 +29,8 @@ inline void require_dimensions(const std::string& path, const char* format, std:
 /// `file_size − offset` bytes after the header; throws `errc::format` (truncated or corrupt) otherwise.
 /// \return the raster's size in bytes.
 inline std::size_t check_raster_size(const std::string& path, const char* format, std::uint64_t width,
-                                      std::uint64_t height, int channels, int sample_bytes, std::size_t offset,
-                                      std::size_t file_size) {
+                                     std::uint64_t height, int channels, int sample_bytes, std::size_t offset,
+                                     std::size_t file_size) {
   require_dimensions(path, format, width, height);
   const std::uint64_t row = width * std::uint64_t(channels) * std::uint64_t(sample_bytes);  // < 2^35
   const std::uint64_t available = file_size > offset ? file_size - offset : 0;
@@ -46,13 +46,14 @@ inline std::size_t check_raster_size(const std::string& path, const char* format
 inline void require_writable(const image<float>& img, const std::string& path, const char* format,
                              std::initializer_list<index_t> channel_counts) {
   if (img.empty())
-    fail(errc::invalid_argument, "cannot write '", path, "': the image is empty (", img.width(), "x", img.height(), ")");
+    fail(errc::invalid_argument, "cannot write '", path, "': the image is empty (", img.width(), "x", img.height(),
+         ")");
   for (index_t c : channel_counts)
     if (c == img.channels()) return;
   std::string allowed;
   for (index_t c : channel_counts) allowed += (allowed.empty() ? "" : ", ") + std::to_string(c);
-  fail(errc::invalid_argument, "cannot write '", path, "': ", format, " stores ", allowed, " channel(s), the image has ",
-       img.channels());
+  fail(errc::invalid_argument, "cannot write '", path, "': ", format, " stores ", allowed,
+       " channel(s), the image has ", img.channels());
 }
 
 }  // namespace detail
