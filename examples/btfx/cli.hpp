@@ -4,11 +4,11 @@
 #include <btfx/core/direction.hpp>
 #include <btfx/core/error.hpp>
 #include <btfx/core/image.hpp>
-#include <btfx/device/scan_device.hpp>
-#include <btfx/sim/ground_truth.hpp>
 #include <btfx/core/json_writer.hpp>
+#include <btfx/device/scan_device.hpp>
 #include <btfx/io/fmf.hpp>
 #include <btfx/io/image_io.hpp>
+#include <btfx/sim/ground_truth.hpp>
 
 #include <functional>
 #include <map>
