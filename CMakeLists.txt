@@ -42,34 +42,43 @@ target_include_directories(btfx INTERFACE
 target_compile_features(btfx INTERFACE cxx_std_17)
 target_link_libraries(btfx INTERFACE Eigen3::Eigen nanoflann::nanoflann Threads::Threads)
 
+# btfx_optional_target(NAME FOUND MESSAGE LINK...): when FOUND, the INTERFACE target btfx_NAME (btfx::NAME) on top
+# of btfx, linking LINK and defining BTFX_HAS_<NAME>=1, and BTFX_HAVE_<NAME> ON; otherwise MESSAGE and OFF.
+function(btfx_optional_target name found message)
+  string(TOUPPER ${name} _up)
+  if(NOT ${found})
+    message(STATUS "btfx: ${message}")
+    set(BTFX_HAVE_${_up} OFF PARENT_SCOPE)
+    return()
+  endif()
+  add_library(btfx_${name} INTERFACE)
+  add_library(btfx::${name} ALIAS btfx_${name})
+  set_target_properties(btfx_${name} PROPERTIES EXPORT_NAME ${name})
+  target_link_libraries(btfx_${name} INTERFACE btfx ${ARGN})
+  target_compile_definitions(btfx_${name} INTERFACE BTFX_HAS_${_up}=1)
+  set(BTFX_HAVE_${_up} ON PARENT_SCOPE)
+endfunction()
+
 # --- btfx::image_io: PNG (stb reads 8/16-bit, libpng writes 16-bit), PNM, PFM ---
 pkg_check_modules(STB IMPORTED_TARGET stb)
 find_package(PNG)
+set(_btfx_image_io_found OFF)
 if(STB_FOUND AND PNG_FOUND)
-  add_library(btfx_image_io INTERFACE)
-  add_library(btfx::image_io ALIAS btfx_image_io)
-  set_target_properties(btfx_image_io PROPERTIES EXPORT_NAME image_io)
-  target_link_libraries(btfx_image_io INTERFACE btfx PkgConfig::STB PNG::PNG)
-  target_compile_definitions(btfx_image_io INTERFACE BTFX_HAS_IMAGE_IO=1)
-  set(BTFX_HAVE_IMAGE_IO ON)
-else()
-  message(STATUS "btfx: stb or libpng not found, btfx::image_io (and the examples) disabled")
-  set(BTFX_HAVE_IMAGE_IO OFF)
+  set(_btfx_image_io_found ON)
 endif()
+btfx_optional_target(image_io _btfx_image_io_found "stb or libpng not found, btfx::image_io (and the examples) disabled"
+                     PkgConfig::STB PNG::PNG)
 
 # --- btfx::sane: sane_scanner, a ScanDevice over libsane (Debian libsane-dev, pkg-config sane-backends) ---
 pkg_check_modules(SANE IMPORTED_TARGET sane-backends)
-if(SANE_FOUND)
-  add_library(btfx_sane INTERFACE)
-  add_library(btfx::sane ALIAS btfx_sane)
-  set_target_properties(btfx_sane PROPERTIES EXPORT_NAME sane)
-  target_link_libraries(btfx_sane INTERFACE btfx PkgConfig::SANE)
-  target_compile_definitions(btfx_sane INTERFACE BTFX_HAS_SANE=1)
-  set(BTFX_HAVE_SANE ON)
-else()
-  message(STATUS "btfx: libsane (sane-backends) not found, btfx::sane and its tests disabled")
-  set(BTFX_HAVE_SANE OFF)
-endif()
+btfx_optional_target(sane SANE_FOUND "libsane (sane-backends) not found, btfx::sane and its tests disabled"
+                     PkgConfig::SANE)
+
+# --- btfx::mpi: distributed compression and extrapolation over MPI (Debian libopenmpi-dev; docs/scale-out.md) ---
+# The C API from C++ (the deprecated C++ bindings are not used).
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX QUIET)
+btfx_optional_target(mpi MPI_CXX_FOUND "no MPI found, btfx::mpi, btfx-mpi and their tests disabled" MPI::MPI_CXX)
 
 # Warnings for our own targets only; never put on the INTERFACE targets.
 add_library(btfx_warnings INTERFACE)
@@ -102,10 +111,14 @@ endif()
 if(BTFX_HAVE_SANE)
   list(APPEND _btfx_targets btfx_sane)
 endif()
+if(BTFX_HAVE_MPI)
+  list(APPEND _btfx_targets btfx_mpi)
+endif()
 install(TARGETS ${_btfx_targets} EXPORT btfxTargets)
 install(EXPORT btfxTargets NAMESPACE btfx:: DESTINATION ${CMAKE_INSTALL_DATADIR}/btfx/cmake)
 set(BTFX_CONFIG_HAS_IMAGE_IO ${BTFX_HAVE_IMAGE_IO})
 set(BTFX_CONFIG_HAS_SANE ${BTFX_HAVE_SANE})
+set(BTFX_CONFIG_HAS_MPI ${BTFX_HAVE_MPI})
 configure_package_config_file(cmake/btfxConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/btfxConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/btfx/cmake)

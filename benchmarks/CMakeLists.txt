@@ -10,3 +10,10 @@ target_link_libraries(btfx_benchmarks PRIVATE btfx::image_io Catch2::Catch2 btfx
 # Table 2 of the paper on the simulated materials: one program, Markdown + PNG into a directory (table2.cpp).
 add_executable(btfx_table2 table2.cpp)
 target_link_libraries(btfx_table2 PRIVATE btfx::image_io btfx_warnings btfx_native)
+
+# Distributed compression on the ranks of an MPI job (mpi.cpp; docs/scale-out.md): its own main, inside MPI.
+if(TARGET btfx::mpi)
+  add_executable(btfx_mpi_benchmarks mpi.cpp median_listener.cpp)
+  target_compile_definitions(btfx_mpi_benchmarks PRIVATE CATCH_CONFIG_ENABLE_BENCHMARKING)
+  target_link_libraries(btfx_mpi_benchmarks PRIVATE btfx::mpi Catch2::Catch2 btfx_warnings btfx_native)
+endif()

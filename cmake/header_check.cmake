@@ -4,7 +4,8 @@
 # code unless a template is instantiated, so this costs about a parse per header; CMake's dependency scan
 # re-checks only the headers whose includes changed). Headers of the optional targets are checked when the
 # target exists: io/png, io/jpeg, io/image_file, io/image_folder, io/image_io with btfx::image_io,
-# device/sane_scanner with btfx::sane (its detail/sane_* headers refuse to be included alone, by design).
+# device/sane_scanner with btfx::sane (its detail/sane_* headers refuse to be included alone, by design), mpi/*
+# with btfx::mpi.
 file(GLOB_RECURSE _btfx_public_headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include
      ${PROJECT_SOURCE_DIR}/include/btfx/*.hpp)
 set(_btfx_header_tus "")
@@ -16,6 +17,9 @@ foreach(_h IN LISTS _btfx_public_headers)
     continue()
   endif()
   if(_h MATCHES "^btfx/device/sane_" AND NOT BTFX_HAVE_SANE)
+    continue()
+  endif()
+  if(_h MATCHES "^btfx/mpi" AND NOT BTFX_HAVE_MPI)
     continue()
   endif()
   string(REGEX REPLACE "[/.]" "_" _tu "${_h}")
@@ -38,6 +42,9 @@ if(BTFX_HAVE_IMAGE_IO)
 endif()
 if(BTFX_HAVE_SANE)
   target_link_libraries(btfx_header_check PRIVATE btfx::sane)
+endif()
+if(BTFX_HAVE_MPI)
+  target_link_libraries(btfx_header_check PRIVATE btfx::mpi)
 endif()
 target_compile_options(btfx_header_check PRIVATE -O0)
 set_target_properties(btfx_header_check PROPERTIES UNITY_BUILD OFF EXCLUDE_FROM_ALL ON)

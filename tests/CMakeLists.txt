@@ -73,6 +73,41 @@ if(TARGET btfx_cli)
   set_tests_properties(cli.view PROPERTIES SKIP_REGULAR_EXPRESSION "BTFX_SKIPPED")
 endif()
 
+# MPI (btfx::mpi): the collectives, the distributed SVD and the collective writer on 1 … 4 ranks (tests/mpi, one
+# program that every rank runs), and btfx-mpi end to end against btfx (tests/cli_mpi/*.cmake, ctest cli_mpi.*).
+# Loopback only: OpenMPI's shared-memory and self transports.
+if(TARGET btfx::mpi)
+  set(BTFX_MPIRUN ${MPIEXEC_EXECUTABLE})
+  execute_process(COMMAND ${MPIEXEC_EXECUTABLE} --version OUTPUT_VARIABLE _btfx_mpi_version ERROR_QUIET)
+  if(_btfx_mpi_version MATCHES "Open MPI|OpenRTE")
+    list(APPEND BTFX_MPIRUN --oversubscribe --allow-run-as-root --mca btl self,vader --mca btl_vader_single_copy_mechanism none)
+  endif()
+  file(GLOB BTFX_MPI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.cpp)
+  add_executable(btfx_mpi_tests ${BTFX_MPI_TESTS})
+  target_link_libraries(btfx_mpi_tests PRIVATE btfx::mpi Catch2::Catch2 btfx_warnings)
+  target_compile_definitions(btfx_mpi_tests PRIVATE BTFX_TEST_DATA_DIR="${CMAKE_CURRENT_BINARY_DIR}/data")
+  foreach(_n 1 2 3 4)
+    add_test(NAME mpi.ranks_${_n} COMMAND ${BTFX_MPIRUN} ${MPIEXEC_NUMPROC_FLAG} ${_n} $<TARGET_FILE:btfx_mpi_tests>
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/data)
+    set_tests_properties(mpi.ranks_${_n} PROPERTIES TIMEOUT 300 PROCESSORS 2)
+  endforeach()
+  if(TARGET btfx_mpi_cli AND TARGET btfx_cli)
+    file(GLOB _btfx_cli_mpi_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_mpi/*.cmake)
+    foreach(_script IN LISTS _btfx_cli_mpi_scripts)
+      get_filename_component(_name ${_script} NAME_WE)
+      if(_name STREQUAL "common_mpi")
+        continue()
+      endif()
+      string(REPLACE ";" " " _mpirun "${BTFX_MPIRUN};${MPIEXEC_NUMPROC_FLAG}")
+      add_test(NAME cli_mpi.${_name}
+               COMMAND ${CMAKE_COMMAND} -DBTFX=$<TARGET_FILE:btfx_cli> -DBTFX_MPI=$<TARGET_FILE:btfx_mpi_cli>
+                       "-DMPIRUN=${_mpirun}" -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_mpi_${_name}
+                       -DCOMMON=${CMAKE_CURRENT_SOURCE_DIR}/cli/common.cmake -P ${_script})
+      set_tests_properties(cli_mpi.${_name} PROPERTIES TIMEOUT 600 PROCESSORS 2)
+    endforeach()
+  endif()
+endif()
+
 # A consumer project built against the *installed* tree with find_package(btfx).
 add_test(NAME consumer.find_package
          COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DBUILD=${PROJECT_BINARY_DIR}

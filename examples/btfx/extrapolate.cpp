@@ -1,140 +1,19 @@
 // btfx extrapolate: Sec. 3.2.2–3.3, from a sample .btf and four scans to the large sample's .btf
 // (btfx::prepare_scans, then btfx::extrapolate_to_file).
-#include "bonn_files.hpp"
-#include "calibration_file.hpp"
-#include "pictures.hpp"
-
-#include <btfx/pipeline/extrapolate_to_file.hpp>
-
-#include <chrono>
-#include <cmath>
-#include <cstdio>
+#include "extrapolate_job.hpp"
 
 namespace cli {
 
-namespace {
-/// `--tiles I/N`: tile range I (1 … N) of N.
-btfx::tile_part parse_tile_range(const std::string& s) {
-  const size_t slash = s.find('/');
-  if (slash == std::string::npos)
-    btfx::fail(btfx::errc::invalid_argument, "--tiles must be I/N (tile range I of N, 1 ≤ I ≤ N), got '", s, "'");
-  btfx::tile_part t;
-  t.parts = index_t(args::parse_integer(s.substr(slash + 1), "--tiles N", 1, 1 << 20));
-  t.part = index_t(args::parse_integer(s.substr(0, slash), "--tiles I", 1, t.parts));
-  return t;
-}
-/// "tile k of n" on stderr, at most twice a second.
-void show_progress(index_t done, index_t total) {
-  static std::chrono::steady_clock::time_point last{};
-  const auto now = std::chrono::steady_clock::now();
-  if (done < total && now - last < std::chrono::milliseconds(500)) return;
-  last = now;
-  std::fprintf(stderr, "\rextrapolate: tile %lld of %lld (%.0f%%)%s", (long long)done, (long long)total,
-               100.0 * double(done) / double(std::max<index_t>(1, total)), done == total ? "\n" : "");
-  std::fflush(stderr);
-}
-}  // namespace
-
 int extrapolate(const std::vector<std::string>& argv) {
-  const auto start = std::chrono::steady_clock::now();
-  const args a(argv, {"sample",         "radius",         "ws",          "wc",         "out",       "report",
-                      "threads",        "search",         "seed",        "format",     "precision", "eps",
-                      "pca-components", "pca-candidates", "calibration", "scan-dpi",   "texel-dpi", "debug-dir",
-                      "method",         "tile-size",      "tiles",       "neighbours", "bandwidth", "metric"},
-               {"register", "repair-defocus", "fine-descriptors", "quiet"}, {"scans"});
-  const std::string sample_path = a.required("sample");
-  btfx::extrapolation_output out;
-  out.path = a.required("out");
-  if (!a.has("scans")) btfx::fail(btfx::errc::invalid_argument, "missing --scans A B C D (0°, 90°, 180°, 270°)");
-  btfx::pipeline_params p;
-  btfx::extrapolation_params& e = p.extrapolation;
-  e.features.radius = a.integer("radius", 0, 0, 64);
-  e.features.w_s = a.real("ws", 0.0);
-  e.features.w_c = a.real("wc", 1.0);
-  e.search.threads = unsigned(a.integer("threads", 0, 0, 1024));
-  btfx::features<btfx::surface_descriptor, btfx::colour>::check(e.features);
-  e.search.eps = a.real("eps", 0.0);
-  if (e.search.eps < 0) btfx::fail(btfx::errc::invalid_argument, "--eps must be ≥ 0, got ", e.search.eps);
-  e.tile_width = e.tile_height = a.integer("tile-size", 256, 1, 1 << 20);
-  p.method = btfx::parse_extrapolation_method(a.get("method", "pixel"), "--method");
-  if ((a.has("neighbours") || a.has("bandwidth") || a.has("metric")) &&
-      p.method != btfx::extrapolation_method::knn_regression)
-    btfx::fail(btfx::errc::invalid_argument, "--neighbours, --bandwidth and --metric need --method knn");
-  const std::string metric = a.get("metric", "learned");
-  if (metric != "learned" && metric != "euclidean")
-    btfx::fail(btfx::errc::invalid_argument, "--metric must be learned or euclidean, got '", metric, "'");
-  p.knn_learned_metric = metric == "learned";
-  p.knn.neighbours = a.integer("neighbours", p.knn.neighbours, 1, 4096);
-  p.knn.bandwidth = a.real("bandwidth", p.knn.bandwidth);
-  if (!(p.knn.bandwidth >= 0) || !std::isfinite(p.knn.bandwidth))
-    btfx::fail(btfx::errc::invalid_argument, "--bandwidth must be a finite number ≥ 0, got ", p.knn.bandwidth);
-  p.search = btfx::parse_search_choice(a.get("search", "default"), "--search");
-  p.search_params.pca.components = a.integer("pca-components", 16, 1, 4096);
-  p.search_params.pca.candidates = a.integer("pca-candidates", 16, 1, 4096);
-  p.search_params.seed = std::uint64_t(a.integer("seed", 1, 0, 1ll << 62));
-  btfx::scan_preparation_params& s = p.preparation;
-  if (a.has("scan-dpi")) s.scan_dpi = a.real("scan-dpi", 0);
-  if (a.has("texel-dpi")) s.texel_dpi = a.real("texel-dpi", 0);
-  s.register_scans = a.has("register");
-  s.repair_defocus = a.has("repair-defocus");
-  s.fine_descriptors = a.has("fine-descriptors");
-  out.report = a.get("report", "");
-  out.format = parse_format(a);
-  out.scalar_size = parse_precision(a.get("precision", "f32"));
-  if (a.has("tiles")) out.tiles = parse_tile_range(a.get("tiles", ""));
-  if (!a.has("quiet")) out.progress = show_progress;
-  btfx::raw_scans raw;
-  raw.files = a.list("scans");
-  std::vector<std::string> inputs = raw.files;
-  inputs.push_back(sample_path);
-  if (a.has("calibration")) inputs.push_back(s.calibration_file = a.get("calibration", ""));
-  for (const std::string& o : btfx::output_files(out)) btfx::require_not_an_input(o, inputs);  // before any work
-
-  const btfx::btf_file sample = btfx::btf_file::read(sample_path);
-  for (size_t o = 0; o < 4; ++o) raw.images[o] = btfx::read_image(raw.files[o]);
-  out.read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (a.has("calibration")) s.calibration = read_calibration(s.calibration_file);
-  btfx::prepared_scans prepared = btfx::prepare_scans(std::move(raw), sample, p);
-  if (prepared.defocus)
-    for (size_t o = 0; o < 4; ++o)
-      std::printf("defocus repair, scan %zu deg: %lld texels\n", o * 90,
-                  static_cast<long long>(prepared.defocus->blurred[o]));
-  if (a.has("debug-dir")) {
-    const std::string debug = a.get("debug-dir", "");
-    make_folder(debug);
-    for (size_t o = 0; o < 4; ++o)
-      write_preview(prepared.images[o], debug + "/aligned_" + std::to_string(o * 90) + ".png");
-    write_feature_figures(debug, btfx::sample_topviews(sample, prepared), prepared.images);
-  }
-  const btfx::extrapolation_report r = btfx::extrapolate_to_file(sample, std::move(prepared), p, out);
-
-  if (r.registration)
-    for (size_t o = 1; o < 4; ++o)
-      std::printf("registered scan %zu deg: rotation %.3f deg, shift (%.2f, %.2f) px, feature correlation %.3f\n",
-                  o * 90, r.registration->transforms[o].rotation_deg, r.registration->transforms[o].dx,
-                  r.registration->transforms[o].dy, r.registration->correlation[o]);
-  std::printf(
-      "extrapolated %lldx%lld texels from a %lldx%lld sample (R = %lld, w_s = %g, w_c = %g, %lld dimensions) in %.3f s "
-      "-> %s\n",
-      (long long)r.width, (long long)r.height, (long long)r.sample_width, (long long)r.sample_height,
-      (long long)e.features.radius, e.features.w_s, e.features.w_c, (long long)r.dimensions, r.total_seconds,
-      out.path.c_str());
-  if (r.split)
-    std::printf("part %lld of %lld: %lld tiles of %lld; join the parts with btfx merge\n", (long long)r.part,
-                (long long)r.parts, (long long)r.tile_count, (long long)r.grid_tiles);
+  extrapolate_job job = parse_extrapolate_job(argv);
+  prepared_job in = read_and_prepare(job);
+  const btfx::extrapolation_report r = btfx::extrapolate_to_file(in.sample, std::move(in.prepared), job.p, job.out);
+  print_extrapolation_summary(job, r);
   return 0;
 }
 
 namespace {
-const command_registrar extrapolate_registrar{
-    {"extrapolate",
-     "--sample S.btf --scans A B C D [--radius R] [--ws W] [--wc W] [--method pixel|texture-optimisation|knn] "
-     "[--neighbours K] [--bandwidth H] [--metric learned|euclidean] [--search "
-     "default|kd|brute|pca|pca-exact|pca-reduced|naive|random] [--eps E] [--pca-components P] [--pca-candidates C] "
-     "--out OUT.btf [--format fmf|dfmf] [--precision f16|f32|f64] [--report R.json] [--calibration calib.json] "
-     "[--register] [--repair-defocus] [--scan-dpi N] [--fine-descriptors] [--texel-dpi N] [--debug-dir DIR] "
-     "[--tile-size T] [--tiles I/N] [--threads N] [--quiet]",
-     &extrapolate}};
+const command_registrar extrapolate_registrar{{"extrapolate", extrapolate_usage, &extrapolate}};
 }  // namespace
 
 }  // namespace cli

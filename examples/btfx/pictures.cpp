@@ -1,60 +1,18 @@
-// Pictures shared by btfx render, compare, error and demo.
+// Pictures shared by btfx render, compare, error, extrapolate --debug-dir and demo.
 #include "pictures.hpp"
 
-#include <btfx/btf/decoded_error.hpp>
-#include <btfx/btf/evaluator.hpp>
-#include <btfx/core/image_montage.hpp>
 #include <btfx/core/plot.hpp>
 #include <btfx/features/feature_figures.hpp>
 #include <btfx/features/histogram_alignment.hpp>
-#include <btfx/render/camera.hpp>
-#include <btfx/render/heat_map.hpp>
-#include <btfx/render/light.hpp>
-#include <btfx/render/perceptual_error.hpp>
-#include <btfx/render/renderer.hpp>
-#include <btfx/render/shape.hpp>
-#include <btfx/render/texel_error.hpp>
 #include <btfx/render/tone_mapping.hpp>
 
 #include <algorithm>
-#include <cmath>
-#include <cstdio>
-#include <sstream>
 
 namespace cli {
 
 void write_rendering(const btfx::image<float>& linear, const std::string& path, const btfx::tone_mapping_params& tone) {
   btfx::write_png_srgb8(btfx::tone_map(linear, tone), path);
 }
-
-namespace {
-std::string html_escape(const std::string& s) {
-  std::string r;
-  for (const char c : s)
-    r += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : c == '"' ? "&quot;" : std::string(1, c);
-  return r;
-}
-std::string degrees(const btfx::direction& d) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "(%.0f°, %.0f°)", btfx::rad_to_deg(d.theta), btfx::rad_to_deg(d.phi));
-  return buf;
-}
-/// reference | test, both exposed like the reference and enlarged by whole pixels to at least 256 across.
-void write_pair(const btfx::image<float>& a, const btfx::image<float>& b, const std::string& path) {
-  btfx::tone_mapping_params tone;
-  tone.exposure = btfx::auto_exposure(a);
-  const btfx::index_t f = std::max<btfx::index_t>(1, 256 / std::max<btfx::index_t>(1, a.width()));
-  btfx::write_png_srgb8(
-      btfx::side_by_side({btfx::enlarge(btfx::tone_map(a, tone), f), btfx::enlarge(btfx::tone_map(b, tone), f)}, 6),
-      path);
-}
-double quantile(const btfx::image<float>& v, double q) {
-  std::vector<float> x(v.planes().data(), v.planes().data() + v.texels());
-  const size_t at = std::min(x.size() - 1, size_t(q * double(x.size())));
-  std::nth_element(x.begin(), x.begin() + std::ptrdiff_t(at), x.end());
-  return double(x[at]);
-}
-}  // namespace
 
 std::vector<std::pair<std::string, std::string>> write_feature_figures(const std::string& dir,
                                                                        const btfx::image_set& topviews,
@@ -78,105 +36,6 @@ std::vector<std::pair<std::string, std::string>> write_feature_figures(const std
   btfx::write_png_srgb8(btfx::descriptor_figure(topviews), dir + "/descriptors_sample.png");
   written.emplace_back("descriptors_sample.png", "Fig. 3, sample topview images: I₀ | n₁ | n₂ (Eq. 3–4)");
   return written;
-}
-
-comparison_summary write_comparison(const std::string& dir, const comparison_input& in) {
-  const auto& ref = *in.reference;
-  const auto& test = *in.test;
-  make_folder(dir);
-  comparison_summary s;
-  s.relative_error_percent = btfx::relative_error_any(ref, test).percent;
-  btfx::perceptual_params pp;
-  pp.threads = in.threads;
-  s.perceptual = btfx::perceptual_error(ref, test, pp);
-
-  std::ostringstream html;
-  html
-      << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>btfx compare</title>\n<style>"
-         "body{font-family:sans-serif;margin:2em;background:#fafafa}figure{display:inline-block;margin:0 1.5em 1.5em 0;"
-         "vertical-align:top}img{image-rendering:pixelated;border:1px solid #ccc}td,th{padding:2px "
-         "12px;text-align:left}"
-         "</style></head><body>\n<h1>"
-      << html_escape(in.reference_name) << " (left) vs " << html_escape(in.test_name) << " (right)</h1>\n<table>\n";
-  auto row = [&](const std::string& k, const std::string& v) {
-    html << "<tr><th>" << k << "</th><td>" << html_escape(v) << "</td></tr>\n";
-  };
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "%.3f %%", s.relative_error_percent);
-  row("relative error e (Sec. 4.1)", buf);
-  std::snprintf(buf, sizeof buf, "%.4f (worst view %.4f)", s.perceptual.mean_ssim, s.perceptual.min_ssim);
-  row("SSIM of renderings", buf);
-  for (const auto& [k, v] : in.extra_numbers) row(html_escape(k), v);
-
-  // Renderings under the standard conditions (the ones SSIM is computed on).
-  const btfx::btf_evaluator<float, btfx::knn_directions<3>> er(ref), et(test);
-  const auto conditions = btfx::standard_conditions();
-  std::vector<std::pair<std::string, std::string>> figures = in.extra_images;
-  for (size_t i = 0; i < conditions.size(); ++i) {
-    const std::string name = "view_" + std::to_string(i) + ".png";
-    write_pair(btfx::render_condition(er, conditions[i], 256, in.threads),
-               btfx::render_condition(et, conditions[i], 256, in.threads), dir + "/" + name);
-    std::snprintf(buf, sizeof buf, "plane, light %s, view %s, SSIM %.4f", degrees(conditions[i].light).c_str(),
-                  degrees(conditions[i].view).c_str(), s.perceptual.per_condition[i]);
-    figures.emplace_back(name, buf);
-  }
-  // A sphere and a draped roll under a key and a fill light: curved shapes show every direction at once.
-  //! [render a sphere]
-  const std::vector<btfx::scene_light> lights{
-      btfx::directional_light{Eigen::Vector3d(-0.5, 0.6, 0.8).normalized(), Eigen::Array3d::Constant(1.0)},
-      btfx::directional_light{Eigen::Vector3d(0.8, -0.3, 0.5).normalized(), Eigen::Array3d::Constant(0.35)}};
-  btfx::render_params rp;
-  rp.width = rp.height = 256;
-  rp.supersampling = 2;
-  rp.threads = in.threads;
-  rp.tile_width = 2 * btfx::pi / 3;  // the tile repeats 3 times around
-  const auto front = btfx::orthographic_camera::toward_origin(btfx::direction{}, 1.05, 1.05);
-  write_pair(btfx::render(er, front, btfx::sphere{}, lights, rp), btfx::render(et, front, btfx::sphere{}, lights, rp),
-             dir + "/sphere.png");
-  //! [render a sphere]
-  figures.emplace_back("sphere.png", "sphere (orthographic), key light upper left, fill light lower right");
-  const auto above = btfx::perspective_camera::toward_origin(btfx::direction::from_degrees(25, 90), 5.2, 35);
-  const btfx::cylinder roll{{0, 0, 0}, 0.9, 2.2};
-  write_pair(btfx::render(er, above, roll, lights, rp), btfx::render(et, above, roll, lights, rp),
-             dir + "/cylinder.png");
-  figures.emplace_back("cylinder.png", "cloth draped over a roll (perspective, seen from 25° above)");
-
-  // Where the error is: per texel, from the factors.
-  //! [error map]
-  const auto texel = btfx::texel_relative_error(ref, test, in.threads);
-  s.texel_error_median_percent = 100 * quantile(texel, 0.5);
-  s.texel_error_p99_percent = 100 * quantile(texel, 0.99);
-  btfx::heat_map_params hp;
-  hp.label_scale = 100;
-  hp.unit = "%";
-  btfx::write_png_srgb8(btfx::heat_map(texel, hp), dir + "/error_map.png");
-  //! [error map]
-  std::snprintf(buf, sizeof buf,
-                "per-texel relative ABRDF error ‖ref − test‖ / ‖ref‖ (median %.2f %%, 99th percentile %.2f %%)",
-                s.texel_error_median_percent, s.texel_error_p99_percent);
-  figures.emplace_back("error_map.png", buf);
-  if (in.match_distance) {
-    btfx::heat_map_params mp;
-    btfx::write_png_srgb8(btfx::heat_map(*in.match_distance, mp), dir + "/match_distance.png");
-    figures.emplace_back("match_distance.png", "distance of each texel's constraint vector to its match (Eq. 6)");
-  } else if (!in.match_note.empty()) {
-    row("match distances", in.match_note);
-  }
-  html << "</table>\n";
-  viewer_input vin;
-  vin.a = &ref, vin.b = &test, vin.a_name = in.reference_name, vin.b_name = in.test_name, vin.error = &texel;
-  write_viewer(dir + "/viewer", vin);
-  html << "<p><a href=\"viewer/index.html\"><b>Open the interactive viewer</b></a>: drag the light over reference | "
-          "test, orbit the view, split or toggle them, overlay the per-texel error (WebGL2, works offline).</p>\n";
-  for (const auto& [file, caption] : figures)
-    html << "<figure><img src=\"" << html_escape(file) << "\" alt=\"" << html_escape(caption) << "\"><figcaption>"
-         << html_escape(caption) << "</figcaption></figure>\n";
-  html << "<p>Renderings: btf_evaluator with 3-nearest directions and bilinear texels, tone-mapped with the exposure "
-          "that "
-          "puts the reference's 99th percentile at 0.9 (same exposure for both sides). See docs/rendering.md.</p>\n"
-          "</body></html>\n";
-  write_text(dir + "/index.html", html.str());
-  return s;
 }
 
 }  // namespace cli

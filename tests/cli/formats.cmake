@@ -71,17 +71,7 @@ if(gap GREATER 50 OR gap LESS -50)
 endif()
 
 # A folder of rendered images with a sampling list imports to a BTF of their size.
-file(MAKE_DIRECTORY ${WORK}/images)
-set(list "")
-foreach(v "0,0" "45,90")
-  foreach(l "0,0" "45,90" "60,180")
-    string(REPLACE "," "_" name "l${l}_v${v}")
-    btfx(render ${sim}/reference.btf --light ${l} --view ${v} --out ${WORK}/images/${name}.png)
-    string(REPLACE "," " " la "${l}")
-    string(REPLACE "," " " va "${v}")
-    string(APPEND list "${la} ${va} ${name}.png\n")
-  endforeach()
-endforeach()
+render_image_folder(${sim}/reference.btf ${WORK}/images "0,0;45,90" "0,0;45,90;60,180")
 file(WRITE ${WORK}/images/sampling.txt "${list}")
 execute_process(COMMAND ${BTFX} import-images ${WORK}/images --sampling ${WORK}/images/sampling.txt --out ${WORK}/imported.btf
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)

@@ -6,6 +6,7 @@
 /// (the dome simulator renders blocks on demand; a file reader could stream them).
 
 #include <btfx/core/config.hpp>
+#include <btfx/core/error.hpp>
 
 #include <Eigen/Core>
 
@@ -103,5 +104,27 @@ template <class Source>
 streamed_source<Source> as_streamed(const Source& src) {
   return streamed_source<Source>(src);
 }
+
+/// \brief Columns [first, first + count) of a ColumnSource as a ColumnSource of `count` columns (one process's
+/// share of a matrix split by texels, btfx/mpi). Keeps `src` by reference.
+template <class Source>
+class column_range {
+ public:
+  column_range(const Source& src, index_t first, index_t count) : src_(src), first_(first), count_(count) {
+    BTFX_CHECK_COLUMN_SOURCE(Source);
+    if (first < 0 || count < 0 || first > src.cols() - count)
+      detail::fail(errc::invalid_argument, "column_range: columns [", first, ", ", first + count, ") of ", src.cols());
+  }
+  index_t rows() const { return src_.rows(); }
+  index_t cols() const noexcept { return count_; }
+  index_t first() const noexcept { return first_; }
+  void read_columns(index_t first, index_t count, Eigen::Ref<Eigen::MatrixXd> out) const {
+    src_.read_columns(first_ + first, count, out);
+  }
+
+ private:
+  const Source& src_;
+  index_t first_, count_;
+};
 
 BTFX_END_NAMESPACE

@@ -30,6 +30,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -176,12 +177,22 @@ inline image<float> read_display_image(const std::string& path) {
   return (ext == ".jpg" || ext == ".jpeg") ? read_jpeg(path) : read_image(path);
 }
 
+/// Share `part` (0 … parts − 1) of an image's texels: [texels·part/parts, texels·(part + 1)/parts), the columns
+/// one process of a distributed compression holds (btfx/mpi).
+struct texel_share {
+  int part = 0, parts = 1;
+};
+
 /// \brief A ColumnSource over the images of an `image_folder`, linearised by the sRGB decode: rows
-/// c + 3·(l + nL·v), columns texels x + width·y (y = 0 the top image row).
+/// c + 3·(l + nL·v), columns texels x + width·y (y = 0 the top image row); with a `texel_share`, only the
+/// columns of that share (`first_texel()` … + `cols()`).
 class image_folder_source {
  public:
-  /// Decodes every image once into a scratch file in `scratch_dir` (default: the system temporary folder).
-  explicit image_folder_source(const image_folder& f, const std::string& scratch_dir = {}) {
+  /// Decodes every image once into a scratch file in `scratch_dir` (default: the system temporary folder),
+  /// keeping the texels of `share`.
+  explicit image_folder_source(const image_folder& f, const std::string& scratch_dir = {}, texel_share share = {}) {
+    if (share.parts < 1 || share.part < 0 || share.part >= share.parts)
+      detail::fail(errc::invalid_argument, "image_folder_source: share ", share.part, " of ", share.parts);
     if (f.paths.empty()) detail::fail(errc::invalid_argument, "image_folder_source: no images");
     for (int i = 0; i < 65536; ++i) lut_[size_t(i)] = srgb_decode(double(i) / 65535.0);
     images_ = index_t(f.paths.size());
@@ -189,6 +200,8 @@ class image_folder_source {
       const image<float> img = read_display_image(f.paths[size_t(i)]);
       if (i == 0) {
         width_ = img.width(), height_ = img.height();
+        first_ = texels() * share.part / share.parts;
+        count_ = texels() * (share.part + 1) / share.parts - first_;
         open_scratch(scratch_dir);
       }
       if (img.width() != width_ || img.height() != height_)
@@ -197,10 +210,10 @@ class image_folder_source {
       if (img.channels() != 1 && img.channels() != 3)
         detail::fail(errc::invalid_input, "'", f.paths[size_t(i)], "' has ", img.channels(),
                      " channels; gray or RGB needed");
-      std::uint16_t* out = data_ + std::size_t(i) * std::size_t(texels()) * 3;
-      for (index_t t = 0; t < texels(); ++t)
+      std::uint16_t* out = data_ + std::size_t(i) * std::size_t(count_) * 3;
+      for (index_t t = 0; t < count_; ++t)
         for (index_t c = 0; c < 3; ++c) {
-          const double v = double(img.planes()(t, img.channels() == 3 ? c : 0));
+          const double v = double(img.planes()(first_ + t, img.channels() == 3 ? c : 0));
           out[std::size_t(t) * 3 + std::size_t(c)] = std::uint16_t(std::lround(std::clamp(v, 0.0, 1.0) * 65535.0));
         }
     }
@@ -215,10 +228,11 @@ class image_folder_source {
   index_t height() const noexcept { return height_; }
   index_t texels() const noexcept { return width_ * height_; }
   index_t rows() const noexcept { return 3 * images_; }
-  index_t cols() const noexcept { return texels(); }
+  index_t cols() const noexcept { return count_; }
+  index_t first_texel() const noexcept { return first_; }
   void read_columns(index_t first, index_t count, Eigen::Ref<Eigen::MatrixXd> out) const {
     for (index_t i = 0; i < images_; ++i) {
-      const std::uint16_t* img = data_ + std::size_t(i) * std::size_t(texels()) * 3;
+      const std::uint16_t* img = data_ + std::size_t(i) * std::size_t(count_) * 3;
       for (index_t t = 0; t < count; ++t)
         for (index_t c = 0; c < 3; ++c) out(c + 3 * i, t) = lut_[img[std::size_t(first + t) * 3 + std::size_t(c)]];
     }
@@ -231,7 +245,7 @@ class image_folder_source {
     const int fd = ::mkstemp(name.data());
     if (fd < 0) detail::fail(errc::io, "cannot create a scratch file in '", base, "': ", std::strerror(errno));
     ::unlink(name.c_str());  // gone when unmapped, whatever happens
-    bytes_ = std::size_t(images_) * std::size_t(texels()) * 3 * sizeof(std::uint16_t);
+    bytes_ = std::max<std::size_t>(1, std::size_t(images_) * std::size_t(count_) * 3 * sizeof(std::uint16_t));
     if (::ftruncate(fd, off_t(bytes_)) != 0) {
       const int e = errno;
       ::close(fd);
@@ -245,7 +259,7 @@ class image_folder_source {
   }
 
   std::vector<double> lut_ = std::vector<double>(65536);
-  index_t images_ = 0, width_ = 0, height_ = 0;
+  index_t images_ = 0, width_ = 0, height_ = 0, first_ = 0, count_ = 0;
   std::uint16_t* data_ = nullptr;
   std::size_t bytes_ = 0;
 };

@@ -167,6 +167,15 @@ void encode_tile_rows(const btf_file_layout& l, index_t block, index_t x, index_
   encode_rows(cursor, rows.derived(), l.scalar_size, "SxV", name);  // also names a value it cannot write
 }
 
+/// Rows `index[0 …]` of `source` one after another as file scalars into `out` (reused), checked finite.
+template <class Derived>
+void encode_gathered_rows(const Eigen::MatrixBase<Derived>& source, const std::vector<index_t>& index, int scalar_size,
+                          std::uint64_t row_bytes, const std::string& name, std::vector<std::uint8_t>& out) {
+  out.resize(index.size() * std::size_t(row_bytes));
+  byte_cursor cursor{out.data()};
+  for (index_t j : index) encode_rows(cursor, source.row(j), scalar_size, "SxV", name);
+}
+
 /// One bit per texel and block: refuses a texel written twice, and says which is missing.
 class coverage {
  public:
@@ -258,9 +267,7 @@ class progressive_btf_writer {
         return;
       }
     }
-    bytes_.resize(index.size() * std::size_t(row_bytes));
-    detail::byte_cursor cursor{bytes_.data()};
-    for (index_t j : index) detail::encode_rows(cursor, source.row(j), layout_.scalar_size, "SxV", file_.path());
+    detail::encode_gathered_rows(source, index, layout_.scalar_size, row_bytes, file_.path(), bytes_);
     done_.mark(block, x, y, w, h, file_.path());
     detail::place_rows(file_, layout_, layout_.blocks[size_t(block)], x, y, w, h, bytes_.data());
   }

@@ -121,10 +121,44 @@ inline index_t texel_of(const tile& t, index_t j, index_t width) noexcept {
   return t.x + j % t.width + width * (t.y + j / t.width);
 }
 
-/// Sec. 3.3 tile by tile with the `Search` policy: each tile's eigen-texture rows to the file as it arrives.
-template <class Search>
-void extrapolate_tiles(const btf_file& sample, prepared_scans& prepared, const pipeline_params& p,
-                       const extrapolation_output& out, Search search, extrapolation_report& r) {
+/// The report's fields that the job decides before any matching (inputs, settings, sizes, scan preparation).
+template <class = void>
+extrapolation_report begin_report(const btf_file& sample, const prepared_scans& prepared, const pipeline_params& p,
+                                  const extrapolation_output& out) {
+  extrapolation_report r;
+  r.sample = sample.path();
+  r.output = out.path;
+  r.calibration = p.preparation.calibration_file;
+  r.scans = prepared.inputs;
+  if (!r.calibration.empty() && !r.scans.empty()) r.scans.pop_back();
+  r.sample_format = sample.kind();
+  r.output_format = out.format.value_or(sample.kind());
+  r.params = p;
+  r.params.preparation.calibration.reset();  // the file names it
+  r.width = prepared.images[0].width(), r.height = prepared.images[0].height();
+  r.sample_width = sample.width(), r.sample_height = sample.height();
+  r.split = bool(out.tiles);
+  if (out.tiles) r.part = out.tiles->part, r.parts = out.tiles->parts;
+  r.topview = prepared.topview;
+  r.scan_dpi = prepared.scan_dpi;
+  r.texel_dpi = prepared.texel_dpi;
+  r.registration = prepared.registration;
+  r.defocus = prepared.defocus;
+  r.read_seconds = out.read_seconds;
+  r.prepare_seconds = prepared.seconds;
+  return r;
+}
+
+/// \brief Sec. 3.3 for tile range `part` of the output's tile grid with the `Search` policy (the part of
+/// `extrapolate_to_file` that a distributed job shares, btfx/mpi): prepares the extrapolator on the whole scans
+/// (global statistics, so the range does not change a texel's result), then matches the range `threads` tiles
+/// at a time and hands each finished tile to `write(tile, match)` on the calling thread, in tile order. The
+/// report gets the stages, the statistics, the tile counts, the distances (mean and max of the range; the map
+/// where `r.distance_map` is allocated) and the write time. \return the tile grid of the whole output
+template <class Search, class Write>
+tile_grid extrapolate_tile_range(const btf_file& sample, prepared_scans& prepared, const pipeline_params& p,
+                                 const extrapolation_output& out, Search search, tile_part part, Write&& write,
+                                 extrapolation_report& r) {
   pixel_extrapolator<pipeline_features, Search> x(std::move(search));
   const image_set& scans = prepared.images;
   x.prepare(sample_topviews(sample, prepared), scans, p.extrapolation);
@@ -134,9 +168,35 @@ void extrapolate_tiles(const btf_file& sample, prepared_scans& prepared, const p
   r.dimensions = x.statistics().dimensions;
 
   const tile_grid grid = x.grid(p.extrapolation);
-  const auto [first, last] = grid.range(out.tiles ? out.tiles->part : 1, out.tiles ? out.tiles->parts : 1);
+  const auto [first, last] = grid.range(part.part, part.parts);
   r.tile_count = last - first;
   r.grid_tiles = grid.size();
+  // The mean and max distance, summed as the tiles arrive (in texel order): all of them would cost 8 bytes per texel.
+  double sum = 0;
+  std::size_t count = 0;
+  index_t done = 0;
+  // Tiles are matched `threads` at a time while this thread writes the finished ones, in tile order.
+  const auto t0 = std::chrono::steady_clock::now();
+  x.match_tiles(scans, first, last, p.extrapolation, [&](const tile& t, const match_result& m) {
+    const auto t1 = std::chrono::steady_clock::now();
+    write(t, m);
+    for (index_t j = 0; j < t.texels() && !r.distance_map.empty(); ++j)
+      r.distance_map.planes()(texel_of(t, j, r.width), 0) = float(m.distance[size_t(j)]);
+    for (double v : m.distance) sum += v, r.distance_max = std::max(r.distance_max, v);
+    count += m.distance.size();
+    r.write_seconds += seconds_since(t1);
+    if (out.progress) out.progress(++done, r.tile_count);
+  });
+  // Writing overlaps the search; "search" is the wall time of the tile loop not spent in writing.
+  r.stage_seconds.emplace_back("search", seconds_since(t0) - r.write_seconds);
+  r.distance_mean = sum / double(std::max<std::size_t>(1, count));
+  return grid;
+}
+
+/// Sec. 3.3 tile by tile: each tile's eigen-texture rows to the file (or the part file) as it arrives.
+template <class Search>
+void extrapolate_tiles(const btf_file& sample, prepared_scans& prepared, const pipeline_params& p,
+                       const extrapolation_output& out, Search search, extrapolation_report& r) {
   const bool same_format = r.output_format == sample.kind();
   std::optional<progressive_btf_writer> whole;
   std::optional<btf_part_writer> piece;
@@ -151,34 +211,21 @@ void extrapolate_tiles(const btf_file& sample, prepared_scans& prepared, const p
   if (!same_format)
     for (index_t b = 0; b < sample.blocks(); ++b)
       in_memory.emplace_back(r.width * r.height, sample.eigen_textures(b).cols());
-  // The mean and max distance, summed as the tiles arrive (in texel order): all of them would cost 8 bytes per texel.
-  double sum = 0;
-  std::size_t count = 0;
-  index_t done = 0;
-  // Tiles are matched `threads` at a time while this thread writes the finished ones, in tile order.
-  const auto t0 = std::chrono::steady_clock::now();
-  x.match_tiles(scans, first, last, p.extrapolation, [&](const tile& t, const match_result& m) {
-    const auto t1 = std::chrono::steady_clock::now();
-    for (index_t b = 0; b < sample.blocks(); ++b) {
-      if (whole) {  // gathered from the sample's rows straight into the file: no copy of the tile
-        whole->write_tile_rows(b, t.x, t.y, t.width, t.height, sample.eigen_textures(b), m.index);
-        continue;
-      }
-      const auto rows = copy_eigen_texture_rows<float>(sample.eigen_textures(b), m);
-      if (piece) piece->write_tile(b, t.x, t.y, t.width, t.height, rows);
-      if (!same_format)
-        for (index_t j = 0; j < t.texels(); ++j) in_memory[size_t(b)].row(texel_of(t, j, r.width)) = rows.row(j);
-    }
-    for (index_t j = 0; j < t.texels() && !r.distance_map.empty(); ++j)
-      r.distance_map.planes()(texel_of(t, j, r.width), 0) = float(m.distance[size_t(j)]);
-    for (double v : m.distance) sum += v, r.distance_max = std::max(r.distance_max, v);
-    count += m.distance.size();
-    r.write_seconds += seconds_since(t1);
-    if (out.progress) out.progress(++done, r.tile_count);
-  });
-  // Writing overlaps the search; "search" is the wall time of the tile loop not spent in writing.
-  r.stage_seconds.emplace_back("search", seconds_since(t0) - r.write_seconds);
-  r.distance_mean = sum / double(std::max<std::size_t>(1, count));
+  extrapolate_tile_range(
+      sample, prepared, p, out, std::move(search), out.tiles.value_or(tile_part{}),
+      [&](const tile& t, const match_result& m) {
+        for (index_t b = 0; b < sample.blocks(); ++b) {
+          if (whole) {  // gathered from the sample's rows straight into the file: no copy of the tile
+            whole->write_tile_rows(b, t.x, t.y, t.width, t.height, sample.eigen_textures(b), m.index);
+            continue;
+          }
+          const auto rows = copy_eigen_texture_rows<float>(sample.eigen_textures(b), m);
+          if (piece) piece->write_tile(b, t.x, t.y, t.width, t.height, rows);
+          if (!same_format)
+            for (index_t j = 0; j < t.texels(); ++j) in_memory[size_t(b)].row(texel_of(t, j, r.width)) = rows.row(j);
+        }
+      },
+      r);
   const auto t2 = std::chrono::steady_clock::now();
   if (whole) whole->commit();
   if (piece) piece->commit();
@@ -231,27 +278,7 @@ extrapolation_report extrapolate_to_file(const btf_file& sample, prepared_scans 
                                          const extrapolation_output& out) {
   detail::check_extrapolation_job(sample, prepared, p, out);
   const auto start = std::chrono::steady_clock::now();
-  extrapolation_report r;
-  r.sample = sample.path();
-  r.output = out.path;
-  r.calibration = p.preparation.calibration_file;
-  r.scans = prepared.inputs;
-  if (!r.calibration.empty() && !r.scans.empty()) r.scans.pop_back();
-  r.sample_format = sample.kind();
-  r.output_format = out.format.value_or(sample.kind());
-  r.params = p;
-  r.params.preparation.calibration.reset();  // the file names it
-  r.width = prepared.images[0].width(), r.height = prepared.images[0].height();
-  r.sample_width = sample.width(), r.sample_height = sample.height();
-  r.split = bool(out.tiles);
-  if (out.tiles) r.part = out.tiles->part, r.parts = out.tiles->parts;
-  r.topview = prepared.topview;
-  r.scan_dpi = prepared.scan_dpi;
-  r.texel_dpi = prepared.texel_dpi;
-  r.registration = prepared.registration;
-  r.defocus = prepared.defocus;
-  r.read_seconds = out.read_seconds;
-  r.prepare_seconds = prepared.seconds;
+  extrapolation_report r = detail::begin_report(sample, prepared, p, out);
   if (!out.report.empty() && !out.tiles) r.distance_map = image<float>(r.width, r.height, 1);
   if (p.method == extrapolation_method::texture_optimisation)
     detail::extrapolate_whole(texture_optimisation_extrapolator<detail::pipeline_features>(), sample, prepared, p, out,

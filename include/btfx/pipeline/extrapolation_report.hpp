@@ -34,6 +34,7 @@ struct extrapolation_report : match_report {
   bool split = false;                               ///< a part file of a split job
   index_t part = 1, parts = 1;                      ///< tile range `part` of `parts`
   index_t tile_count = 0, grid_tiles = 1;           ///< tiles written, tiles of the whole output
+  index_t ranks = 1;                                ///< MPI ranks that wrote the file (btfx/mpi)
   topview_selection topview;                        ///< the sample directions paired with the scans
   std::optional<double> scan_dpi;                   ///< the raw scans' resolution, when given
   double texel_dpi = 0;                             ///< the texel pitch
@@ -83,6 +84,7 @@ std::string extrapolation_report_json(const extrapolation_report& r, const std::
       .value("part", (long long)r.part)
       .value("parts", (long long)r.parts)
       .value("count", (long long)r.tile_count)
+      .value("ranks", (long long)r.ranks)
       .end();
   j.begin_object("topview")
       .value("view", (long long)r.topview.view)

@@ -1,0 +1,140 @@
+// btfx-mpi: the jobs of btfx that outgrow one machine, on the ranks of an MPI job (`mpirun -np N btfx-mpi …`),
+// with exactly the arguments of their btfx counterparts (docs/scale-out.md):
+//   extrapolate    the tiles split by rank, one output file written by all (btfx::mpi::extrapolate_to_file)
+//   import-images  the texel columns split by rank (btfx::mpi::randomized_svd), one FMF written by all
+// A failure is one line on rank 0's stderr naming the failed rank; nothing appears under the output's name.
+#include "../btfx/extrapolate_job.hpp"
+#include "../btfx/import_job.hpp"
+
+#include <btfx/mpi/collective_btf_writer.hpp>
+#include <btfx/mpi/distributed_extrapolation.hpp>
+#include <btfx/mpi/distributed_svd.hpp>
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+using btfx::mpi::communicator;
+
+/// BTFX_MPI_INJECT=RANK:throw|kill: that rank fails after its first tile (the test suite's fault injection).
+void inject_failure(const communicator& comm) {
+  const char* spec = std::getenv("BTFX_MPI_INJECT");
+  if (!spec) return;
+  const std::string s = spec;
+  const auto colon = s.find(':');
+  if (colon == std::string::npos || std::atoi(s.substr(0, colon).c_str()) != comm.rank()) return;
+  if (s.substr(colon + 1) == "kill") std::raise(SIGKILL);
+  btfx::fail(btfx::errc::io, "injected failure (BTFX_MPI_INJECT=", s, ")");
+}
+
+/// Worker threads per rank when --threads is not given: the node's cores shared by its ranks.
+unsigned threads_per_rank(const communicator& comm) {
+  MPI_Comm node;
+  MPI_Comm_split_type(comm.get(), MPI_COMM_TYPE_SHARED, comm.rank(), MPI_INFO_NULL, &node);
+  int here = 1;
+  MPI_Comm_size(node, &here);
+  MPI_Comm_free(&node);
+  return std::max(1u, std::thread::hardware_concurrency() / unsigned(here));
+}
+
+int extrapolate(const communicator& comm, const std::vector<std::string>& argv) {
+  cli::extrapolate_job job;
+  comm.step("extrapolate", [&] { job = cli::parse_extrapolate_job(argv); });
+  if (!job.threads_given) job.p.extrapolation.search.threads = threads_per_rank(comm);
+  auto progress = std::move(job.out.progress);
+  job.out.progress = [&, progress](btfx::index_t done, btfx::index_t total) {
+    if (done == 1) inject_failure(comm);
+    if (progress && comm.rank() == 0) progress(done, total);  // rank 0's own tiles
+  };
+  std::optional<cli::prepared_job> in;
+  comm.step("extrapolate: reading and preparing the inputs",
+            [&] { in.emplace(cli::read_and_prepare(job, comm.rank() == 0)); });
+  const btfx::extrapolation_report r =
+      btfx::mpi::extrapolate_to_file(comm, in->sample, std::move(in->prepared), job.p, job.out);
+  if (comm.rank() == 0) {
+    cli::print_extrapolation_summary(job, r);
+    std::printf("%lld tiles on %d ranks, %u threads each\n", (long long)r.tile_count, comm.size(),
+                job.p.extrapolation.search.threads);
+  }
+  return 0;
+}
+
+int import_images(const communicator& comm, const std::vector<std::string>& argv) {
+  cli::import_job job;
+  comm.step("import-images", [&] {
+    job = cli::parse_import_job(argv);
+    if (job.o.format != btfx::btf_kind::fmf)
+      btfx::fail(btfx::errc::invalid_argument,
+                 "--format: btfx-mpi import-images writes FMF; convert the file with btfx convert --format dfmf");
+  });
+  std::optional<btfx::image_folder_source> src;
+  comm.step("import-images: decoding this rank's texels", [&] {
+    src.emplace(job.folder, job.scratch, btfx::texel_share{comm.rank(), comm.size()});
+  });
+  // Collective inside (sums and TSQR after every pass): a rank failing here ends the job through MPI_Abort.
+  const btfx::svd_factors f = btfx::randomized_svd::compress(
+      *src, job.p, btfx::mpi::column_split(comm, {src->first_texel(), src->cols()}, src->texels()));
+  job.meta.channel_names = {"R", "G", "B"};
+  job.meta.cosine_included = false;
+  // The frame (header, S, U) from U and Σ alone; each rank writes the VΣ rows of its texels.
+  const btfx::svd_factors frame{f.u, f.sigma, Eigen::MatrixXd(0, f.sigma.size())};
+  const auto head = btfx::make_tsvd_btf<float>(frame, job.folder.sampling, 0, 0, 3, job.meta);
+  btfx::fmf_write_options o;
+  o.scalar_size = job.o.scalar_size;
+  btfx::mpi::collective_btf_writer file(comm, btfx::fmf_layout(head, src->width(), src->height(), o, job.out), job.out);
+  std::exception_ptr failure;
+  try {
+    const Eigen::MatrixXf vs = (f.v * f.sigma.asDiagonal()).cast<float>();
+    file.write_rows(0, src->first_texel(), vs);
+  } catch (...) {
+    failure = std::current_exception();
+  }
+  file.commit(failure);
+  if (comm.rank() == 0) {
+    cli::print_import_summary(job, src->width(), src->height(), f.sigma.size());
+    std::printf("%lld texel columns on %d ranks\n", (long long)src->texels(), comm.size());
+  }
+  return 0;
+}
+
+int exit_code(const btfx::error& e) { return e.code() == btfx::errc::invalid_argument ? 2 : 1; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  btfx::mpi::environment env(argc, argv);
+  const communicator comm;
+  const std::string cmd = argc > 1 ? argv[1] : "";
+  const std::vector<std::string> rest(argv + std::min(argc, 2), argv + argc);
+  if (cmd != "extrapolate" && cmd != "import-images") {
+    if (comm.rank() == 0)
+      std::fprintf(cmd == "help" || cmd == "--help" ? stdout : stderr,
+                   "usage: mpirun -np N btfx-mpi COMMAND [options]   (docs/scale-out.md)\n"
+                   "  extrapolate %s\n  import-images %s\n",
+                   cli::extrapolate_usage, cli::import_usage);
+    return cmd == "help" || cmd == "--help" ? 0 : 2;
+  }
+  try {
+    return cmd == "extrapolate" ? extrapolate(comm, rest) : import_images(comm, rest);
+  } catch (const btfx::mpi::agreed_error& e) {  // the same on every rank: said once
+    if (comm.rank() == 0) std::fprintf(stderr, "btfx-mpi: error: %s\n", e.what());
+    return exit_code(e);
+  } catch (const btfx::error& e) {  // this rank alone, inside a collective phase: the others cannot go on
+    std::fprintf(stderr, "btfx-mpi %s: error: rank %d of %d failed: %s\n", cmd.c_str(), comm.rank(), comm.size(),
+                 e.what());
+    std::fflush(stderr);
+    MPI_Abort(comm.get(), exit_code(e));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "btfx-mpi %s: error: rank %d of %d failed: %s\n", cmd.c_str(), comm.rank(), comm.size(),
+                 e.what());
+    std::fflush(stderr);
+    MPI_Abort(comm.get(), 1);
+  }
+  return 1;
+}
