@@ -10,6 +10,7 @@
 #include <btfx/mpi/distributed_extrapolation.hpp>
 #include <btfx/mpi/distributed_svd.hpp>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -17,6 +18,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <sched.h>
 
 namespace {
 
@@ -33,14 +36,18 @@ void inject_failure(const communicator& comm) {
   btfx::fail(btfx::errc::io, "injected failure (BTFX_MPI_INJECT=", s, ")");
 }
 
-/// Worker threads per rank when --threads is not given: the node's cores shared by its ranks.
+/// Worker threads per rank when --threads is not given: the node's cores shared by its ranks, and no more than
+/// the cores this rank may run on (OpenMPI binds each rank to one core unless `--bind-to none`).
 unsigned threads_per_rank(const communicator& comm) {
   MPI_Comm node;
   MPI_Comm_split_type(comm.get(), MPI_COMM_TYPE_SHARED, comm.rank(), MPI_INFO_NULL, &node);
   int here = 1;
   MPI_Comm_size(node, &here);
   MPI_Comm_free(&node);
-  return std::max(1u, std::thread::hardware_concurrency() / unsigned(here));
+  unsigned share = std::max(1u, std::thread::hardware_concurrency() / unsigned(here));
+  cpu_set_t mine;
+  if (sched_getaffinity(0, sizeof mine, &mine) == 0) share = std::min(share, unsigned(std::max(1, CPU_COUNT(&mine))));
+  return share;
 }
 
 int extrapolate(const communicator& comm, const std::vector<std::string>& argv) {
