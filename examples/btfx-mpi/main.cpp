@@ -6,9 +6,11 @@
 #include "../btfx/extrapolate_job.hpp"
 #include "../btfx/import_job.hpp"
 
+#include <btfx/io/pfm.hpp>
 #include <btfx/mpi/collective_btf_writer.hpp>
 #include <btfx/mpi/distributed_extrapolation.hpp>
 #include <btfx/mpi/distributed_svd.hpp>
+#include <btfx/mpi/row_share.hpp>
 
 #include <algorithm>
 #include <csignal>
@@ -23,6 +25,7 @@
 
 namespace {
 
+using btfx::index_t;
 using btfx::mpi::communicator;
 
 /// BTFX_MPI_INJECT=RANK:throw|kill: that rank fails after its first tile (the test suite's fault injection).
@@ -59,6 +62,23 @@ int extrapolate(const communicator& comm, const std::vector<std::string>& argv) 
     if (done == 1) inject_failure(comm);
     if (progress && comm.rank() == 0) progress(done, total);  // rank 0's own tiles
   };
+  // Row shares: when the preparation is row-local and the scans are PFM, each rank reads only its rows.
+  const btfx::scan_preparation_params& s = job.p.preparation;
+  bool pfm = true;
+  for (const std::string& f : job.raw.files) pfm = pfm && f.size() > 4 && f.compare(f.size() - 4, 4, ".pfm") == 0;
+  if (pfm && !s.register_scans && !s.scan_dpi && !s.fine_descriptors && !s.repair_defocus) {
+    comm.step("extrapolate: the scans' size", [&] {
+      const auto [w, h] = btfx::pfm_size(job.raw.files[0]);
+      const index_t halo = job.p.extrapolation.features.radius +
+                           btfx::detail::tiled_features<btfx::detail::pipeline_features>::footprint;
+      const auto share = btfx::mpi::plan_row_share(w, h, job.p.extrapolation.tile_width,
+                                                   job.p.extrapolation.tile_height, halo, comm.rank(), comm.size());
+      job.first_row = share.first_row, job.whole_rows = h;
+      job.read_scan = [share](const std::string& f) {
+        return btfx::read_pfm_rows(f, share.first_row, share.first_row + share.rows);
+      };
+    });
+  }
   std::optional<cli::prepared_job> in;
   comm.step("extrapolate: reading and preparing the inputs",
             [&] { in.emplace(cli::read_and_prepare(job, comm.rank() == 0)); });
@@ -68,6 +88,9 @@ int extrapolate(const communicator& comm, const std::vector<std::string>& argv) 
     cli::print_extrapolation_summary(job, r);
     std::printf("%lld tiles on %d ranks, %u threads each\n", (long long)r.tile_count, comm.size(),
                 job.p.extrapolation.search.threads);
+    if (job.whole_rows > 0)
+      std::printf("row shares: rank 0 read scan rows %lld to %lld of %lld\n", (long long)job.first_row,
+                  (long long)(job.first_row + in->prepared.images[0].height()), (long long)job.whole_rows);
   }
   return 0;
 }

@@ -104,11 +104,13 @@ extrapolate_job parse_extrapolate_job(const std::vector<std::string>& argv) {
 
 prepared_job read_and_prepare(extrapolate_job& job, bool pictures) {
   btfx::btf_file sample = btfx::btf_file::read(job.sample_path);
-  for (size_t o = 0; o < 4; ++o) job.raw.images[o] = btfx::read_image(job.raw.files[o]);
+  for (size_t o = 0; o < 4; ++o)
+    job.raw.images[o] = job.read_scan ? job.read_scan(job.raw.files[o]) : btfx::read_image(job.raw.files[o]);
   job.out.read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - job.start).count();
   btfx::scan_preparation_params& s = job.p.preparation;
   if (!s.calibration_file.empty()) s.calibration = read_calibration(s.calibration_file);
   btfx::prepared_scans prepared = btfx::prepare_scans(std::move(job.raw), sample, job.p);
+  prepared.images.first_row = job.first_row, prepared.images.whole_rows = job.whole_rows;
   if (pictures && prepared.defocus)
     for (size_t o = 0; o < 4; ++o)
       std::printf("defocus repair, scan %zu deg: %lld texels\n", o * 90,

@@ -7,6 +7,7 @@
 #include <btfx/pipeline/extrapolate_to_file.hpp>
 
 #include <chrono>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,10 @@ struct extrapolate_job {
   btfx::extrapolation_output out;
   btfx::raw_scans raw;  ///< the scans' file names (images read by `read_and_prepare`)
   bool threads_given = false;
+  /// How `read_and_prepare` reads a scan (default `btfx::read_image`) and, for a row share of the scans
+  /// (btfx-mpi), which rows of how many they are.
+  std::function<btfx::image<float>(const std::string&)> read_scan;
+  btfx::index_t first_row = 0, whole_rows = 0;
 };
 /// Parses `btfx extrapolate`'s options; refuses an output that is one of the inputs, before any work.
 extrapolate_job parse_extrapolate_job(const std::vector<std::string>& argv);

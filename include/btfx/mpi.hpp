@@ -6,3 +6,4 @@
 #include <btfx/mpi/communicator.hpp>
 #include <btfx/mpi/distributed_extrapolation.hpp>
 #include <btfx/mpi/distributed_svd.hpp>
+#include <btfx/mpi/row_share.hpp>

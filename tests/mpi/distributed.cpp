@@ -1,14 +1,17 @@
 // btfx/mpi on the ranks of the job that runs this program (mpirun -np 1 … 4): the collectives, the distributed
-// randomized SVD against the one-process one, the collective file writer against write_fmf, and failures.
+// randomized SVD against the one-process one, the collective file writer against write_fmf, failures, and the
+// global statistics measured on row shares against one process's.
 #include "../test_support.hpp"
 
 #include <btfx/btf.hpp>
+#include <btfx/extrap/global_statistics.hpp>
 #include <btfx/extrap/tile.hpp>
 #include <btfx/io/fmf.hpp>
 #include <btfx/io/progressive_btf.hpp>
 #include <btfx/mpi/collective_btf_writer.hpp>
 #include <btfx/mpi/communicator.hpp>
 #include <btfx/mpi/distributed_svd.hpp>
+#include <btfx/mpi/row_share.hpp>
 #include <btfx/sim/dome_simulator.hpp>
 #include <btfx/sim/leather.hpp>
 #include <btfx/sim/surface_map.hpp>
@@ -197,4 +200,42 @@ TEST_CASE("collective_btf_writer: every rank's rows in one file, byte for byte w
       CHECK(std::string(e.what()).find("cannot create") != std::string::npos);
     }
   }
+}
+
+TEST_CASE("row shares: the ranks measure the global statistics of the whole scans bit for bit", "[mpi][tiles]") {
+  using F = btfx::features<btfx::surface_descriptor, btfx::colour>;
+  const index_t w = 9, h = 300;
+  std::srand(17);  // the same images on every rank
+  btfx::image_set scans, topviews;
+  for (size_t o = 0; o < 4; ++o) {
+    scans[o] = btfx::image<float>(w, h, 3);
+    scans[o].planes() = (Eigen::MatrixXf::Random(w * h, 3).array() * 0.4f + 0.5f).matrix();
+    topviews[o] = btfx::image<float>(6, 5, 3);
+    topviews[o].planes() = (Eigen::MatrixXf::Random(30, 3).array() * 0.3f + 0.4f).matrix();
+  }
+  btfx::feature_params p;
+  p.radius = 1, p.w_s = 1, p.w_c = 3;
+  const auto whole = btfx::measure_global_statistics<F>(topviews, scans, p, 1);
+  const auto share = btfx::mpi::plan_row_share(w, h, 4, 5, p.radius, world.rank(), world.size());
+  if (world.size() > 1) CHECK(share.rows < h);  // a share, not the whole
+  btfx::image_set band;
+  for (size_t o = 0; o < 4; ++o) {
+    band[o] = btfx::image<float>(w, share.rows, 3);
+    band[o].planes() = scans[o].planes().middleRows(share.first_row * w, share.rows * w);
+  }
+  band.first_row = share.first_row, band.whole_rows = h;
+  const auto g = btfx::mpi::measure_global_statistics<F>(world, topviews, band, p, 1);
+  CHECK(g.alignment == whole.alignment);
+  for (int i = 0; i < 2; ++i) {
+    CHECK(std::get<0>(g.features).mu[i] == std::get<0>(whole.features).mu[i]);
+    CHECK(std::get<0>(g.features).sigma[i] == std::get<0>(whole.features).sigma[i]);
+  }
+  // Every tile of this rank's range reads only its rows and gets the whole scans' constraint vectors.
+  const btfx::tile_grid grid(w, h, 4, 5);
+  const auto [first, last] = grid.range(world.rank() + 1, world.size());
+  for (index_t i = first; i < last; ++i)
+    REQUIRE(btfx::tile_constraint_vectors(band, g, p, grid[i]) ==
+            btfx::tile_constraint_vectors(scans, whole, p, grid[i]));
+  // A tile outside the share is refused, not read past the rows held.
+  if (share.first_row > 0) CHECK_THROWS_AS(btfx::tile_constraint_vectors(band, g, p, grid[0]), btfx::error);
 }

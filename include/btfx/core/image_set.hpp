@@ -22,7 +22,12 @@ struct image_set : std::array<image<float>, 4> {
   image_set(std::array<image<float>, 4> images)
       : std::array<image<float>, 4>(std::move(images)) {}  // NOLINT: implicit by design
   std::array<image<float>, 4> lightness;                   ///< L̃ per orientation, or four empty images
+  /// \brief A row share (one rank's part of an MPI job, btfx/mpi): the images hold rows `first_row` … of an output
+  /// of `whole_rows` rows (0: the images are the whole output).
+  index_t first_row = 0, whole_rows = 0;
   bool has_lightness() const noexcept { return !lightness[0].empty(); }
+  /// The rows of the whole output.
+  index_t output_rows() const noexcept { return whole_rows > 0 ? whole_rows : (*this)[0].height(); }
 };
 
 /// Throws a `btfx::error` unless the four images have one size, the same channel count and finite pixels, and

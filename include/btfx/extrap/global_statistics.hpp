@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <tuple>
 #include <type_traits>
 #include <utility>
@@ -23,12 +24,19 @@
 
 BTFX_BEGIN_NAMESPACE
 
-/// The four images, and their lightness if the set has one, cropped to `t` (a copy: a tile's working set).
+/// The four images, and their lightness if the set has one, cropped to `t` (a copy: a tile's working set). `t` is
+/// in the whole output's texels; a row share (`image_set::first_row`) must hold its rows.
+/// \throws btfx::error errc::invalid_argument for a rectangle outside the images.
 inline image_set crop(const image_set& s, const tile& t) {
+  const index_t y = t.y - s.first_row;
+  if (t.x < 0 || y < 0 || t.x + t.width > s[0].width() || y + t.height > s[0].height())
+    detail::fail(errc::invalid_argument, "crop: texels (", t.x, ", ", t.y, ") to (", t.x + t.width, ", ",
+                 t.y + t.height, ") are not in the images' columns 0 to ", s[0].width(), " and rows ", s.first_row,
+                 " to ", s.first_row + s[0].height());
   auto cut = [&](const image<float>& im) {
     image<float> out(t.width, t.height, im.channels());
     for (index_t r = 0; r < t.height; ++r)
-      out.planes().middleRows(r * t.width, t.width) = im.planes().middleRows(t.x + im.width() * (t.y + r), t.width);
+      out.planes().middleRows(r * t.width, t.width) = im.planes().middleRows(t.x + im.width() * (y + r), t.width);
     return out;
   };
   image_set out;
@@ -199,14 +207,47 @@ struct global_statistics {
   typename detail::tiled_features<Features>::statistics features;  ///< per extractor, in the order of Features
 };
 
+/// \brief Which bands of rows the process measures and how every band's partial sums reach it, in band order
+/// (`measure_global_statistics`): here all bands, in one process. `mpi::band_split` (btfx/mpi) is one rank's
+/// share; since every process merges all bands' sums in band order, the statistics are the same bits either way.
+struct all_bands {
+  std::pair<index_t, index_t> range(index_t bands) const noexcept { return {0, bands}; }
+  std::vector<unsigned char> exchange(std::vector<unsigned char> mine) const { return mine; }
+};
+
+namespace detail {
+template <class T>
+void append_bytes(std::vector<unsigned char>& out, const T& v) {
+  static_assert(std::is_trivially_copyable_v<T>, "band sums travel as bytes");
+  const auto* p = reinterpret_cast<const unsigned char*>(&v);
+  out.insert(out.end(), p, p + sizeof(T));
+}
+template <class T>
+const unsigned char* take_bytes(const unsigned char* p, T& v) {
+  static_assert(std::is_trivially_copyable_v<T>, "band sums travel as bytes");
+  std::memcpy(&v, p, sizeof(T));
+  return p + sizeof(T);
+}
+template <class Tuple, size_t... I>
+void append_tuple(std::vector<unsigned char>& out, const Tuple& t, std::index_sequence<I...>) {
+  (append_bytes(out, std::get<I>(t)), ...);
+}
+template <class Tuple, size_t... I>
+const unsigned char* take_tuple(const unsigned char* p, Tuple& t, std::index_sequence<I...>) {
+  ((p = take_bytes(p, std::get<I>(t))), ...);
+  return p;
+}
+}  // namespace detail
+
 /// \brief Measures `global_statistics` of the scans against the sample's topview images (Eq. 2, then every
-/// extractor's passes over bands of `band_rows` rows of the aligned scans, `threads` at a time). The sums are
-/// combined in band order: the result does not depend on the thread count.
+/// extractor's passes over bands of `band_rows` rows of the aligned scans, `threads` at a time). Every band's
+/// sums are combined in band order: the result does not depend on the thread count, nor on how `bands` splits
+/// the bands between processes (each measuring its bands on its row share of the scans).
 /// \throws btfx::error as `validate_image_set` and `histogram_alignment_factors`, and for mismatched channels.
-template <class Features>
+template <class Features, class Bands = all_bands>
 global_statistics<Features> measure_global_statistics(const image_set& sample_topviews, const image_set& scans,
                                                       const feature_params& p, unsigned threads = 0,
-                                                      index_t band_rows = 64) {
+                                                      index_t band_rows = 64, const Bands& bands = {}) {
   using tf = detail::tiled_features<Features>;
   validate_image_set(scans, "scan");
   validate_image_set(sample_topviews, "sample topview");
@@ -216,20 +257,56 @@ global_statistics<Features> measure_global_statistics(const image_set& sample_to
   Features::check(p);
   global_statistics<Features> g;
   g.width = scans[0].width();
-  g.height = scans[0].height();
+  g.height = scans.output_rows();
   g.dimensions = Features::dimensions(scans, p);
-  g.alignment = histogram_alignment_factors(sample_topviews, scans);
-  const tile_grid bands(g.width, g.height, g.width, std::max<index_t>(1, band_rows));
+  // Eq. 2: the scans' channel sums band by band (`alignment_band_rows`, as `channel_means`), added in band order.
+  const tile_grid sum_grid(g.width, g.height, g.width, alignment_band_rows);
+  const auto [s0, s1] = bands.range(sum_grid.size());
+  const index_t channels = scans[0].channels();
+  std::vector<unsigned char> bytes;
+  for (index_t b = s0; b < s1; ++b)
+    for (double v : band_channel_sums(scans, sum_grid[b].y - scans.first_row, sum_grid[b].height))
+      detail::append_bytes(bytes, v);
+  bytes = bands.exchange(std::move(bytes));
+  if (bytes.size() != size_t(sum_grid.size() * channels) * sizeof(double))
+    detail::fail(errc::invalid_argument, "measure_global_statistics: the bands' sums do not cover the ",
+                 sum_grid.size(), " bands");
+  std::vector<double> mean(size_t(channels), 0.0);
+  const unsigned char* at = bytes.data();
+  for (index_t b = 0; b < sum_grid.size(); ++b)
+    for (index_t c = 0; c < channels; ++c) {
+      double v = 0;
+      at = detail::take_bytes(at, v);
+      mean[size_t(c)] += v;
+    }
+  for (double& m : mean) m /= 4.0 * double(g.width) * double(g.height);
+  g.alignment = histogram_alignment_factors(channel_means(sample_topviews), mean);
+  // Every extractor's passes over bands of `band_rows` rows of the aligned scans.
+  const tile_grid grid(g.width, g.height, g.width, std::max<index_t>(1, band_rows));
+  const auto [b0, b1] = bands.range(grid.size());
   for (int pass = 0; pass < tf::passes_for(p); ++pass) {
-    std::vector<typename tf::statistics> part(size_t(bands.size()), g.features);
-    parallel_for(bands.size(), threads, [&](index_t b0, index_t b1) {
-      for (index_t b = b0; b < b1; ++b) {
-        image_set band = crop(scans, bands[b]);
+    std::vector<typename tf::statistics> part(size_t(b1 - b0), g.features);
+    parallel_for(b1 - b0, threads, [&](index_t i0, index_t i1) {
+      for (index_t i = i0; i < i1; ++i) {
+        image_set band = crop(scans, grid[b0 + i]);
         apply_histogram_alignment(band, g.alignment);
-        tf::accumulate(part[size_t(b)], band, pass);
+        tf::accumulate(part[size_t(i)], band, pass);
       }
     });
-    for (const auto& pb : part) tf::merge(g.features, pb, pass);
+    bytes.clear();
+    for (const auto& pb : part) detail::append_tuple(bytes, pb, typename tf::indices{});
+    bytes = bands.exchange(std::move(bytes));
+    typename tf::statistics band_sums = g.features;
+    std::vector<unsigned char> one;
+    detail::append_tuple(one, band_sums, typename tf::indices{});
+    if (bytes.size() != one.size() * size_t(grid.size()))
+      detail::fail(errc::invalid_argument, "measure_global_statistics: the bands' statistics do not cover the ",
+                   grid.size(), " bands");
+    at = bytes.data();
+    for (index_t b = 0; b < grid.size(); ++b) {
+      at = detail::take_tuple(at, band_sums, typename tf::indices{});
+      tf::merge(g.features, band_sums, pass);
+    }
     tf::finish(g.features, pass, double(g.width) * double(g.height));
   }
   return g;
@@ -245,8 +322,8 @@ constraint_matrix tile_constraint_vectors(const image_set& scans, const global_s
   if (t.empty() || t.x < 0 || t.y < 0 || t.x + t.width > g.width || t.y + t.height > g.height)
     detail::fail(errc::invalid_argument, "tile at (", t.x, ", ", t.y, ") of ", t.width, "x", t.height,
                  " is not a non-empty part of the ", g.width, "x", g.height, " output");
-  if (scans[0].width() != g.width || scans[0].height() != g.height)
-    detail::fail(errc::invalid_argument, "the scans are ", scans[0].width(), "x", scans[0].height(),
+  if (scans[0].width() != g.width || scans.output_rows() != g.height)
+    detail::fail(errc::invalid_argument, "the scans are ", scans[0].width(), "x", scans.output_rows(),
                  " but the global statistics were measured on ", g.width, "x", g.height);
   const index_t r = p.radius, f = detail::tiled_features<Features>::footprint;
   const tile h = f < 0 ? tile{0, 0, g.width, g.height} : t.halo(r + f, g.width, g.height);

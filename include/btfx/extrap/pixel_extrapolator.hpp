@@ -114,9 +114,18 @@ class pixel_extrapolator {
   /// topview images, and the search index over C^B. Stage times go to `stage_seconds()`.
   const global_statistics<Features>& prepare(const image_set& sample_topviews, const image_set& scans,
                                              const extrapolation_params& p = {}) {
-    auto t0 = std::chrono::steady_clock::now();
+    const auto t0 = std::chrono::steady_clock::now();
+    global_statistics<Features> g =
+        measure_global_statistics<Features>(sample_topviews, scans, p.features, p.search.threads);
+    return prepare(sample_topviews, std::move(g), p, t0);
+  }
+  /// \brief `prepare` with the statistics of the whole output measured elsewhere (each rank of an MPI job
+  /// holds only a row share of the scans and the ranks measure them together: btfx/mpi).
+  const global_statistics<Features>& prepare(
+      const image_set& sample_topviews, global_statistics<Features> g, const extrapolation_params& p,
+      std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now()) {
     stages_.clear();
-    stats_ = measure_global_statistics<Features>(sample_topviews, scans, p.features, p.search.threads);
+    stats_ = std::move(g);
     auto sample = std::make_shared<constraint_matrix>(Features::compute(sample_topviews, p.features));
     stage("features", t0);
     search_.build(*sample);

@@ -7,6 +7,7 @@
 
 #include <btfx/mpi/collective_btf_writer.hpp>
 #include <btfx/mpi/communicator.hpp>
+#include <btfx/mpi/row_share.hpp>
 #include <btfx/pipeline/extrapolate_to_file.hpp>
 
 #include <chrono>
@@ -37,8 +38,10 @@ void check_distributed_job(const btf_file& sample, const pipeline_params& p, con
 /// with the same sample, prepared scans and settings). Each rank matches its tile range with
 /// `p.extrapolation.search.threads` threads and writes it into `out.path` through MPI-IO; rank 0 writes the frame
 /// and, when `out.report` is set, the report (distances reduced over all ranks, the distance map gathered).
-/// The global statistics (f_c of Eq. 2, μ and σ of Eq. 4, the PCA basis) are those of the whole scans on every
-/// rank, so the file does not depend on the number of ranks: it equals the one-process output byte for byte.
+/// The global statistics (f_c of Eq. 2, μ and σ of Eq. 4) are those of the whole scans: measured by every rank on
+/// whole scans, or, when `prepared.images` is a row share (`image_set::first_row`, `whole_rows`; `plan_row_share`),
+/// by all ranks together, band by band in band order; the PCA basis comes from the sample. So the file does not
+/// depend on the number of ranks: it equals the one-process output byte for byte.
 /// \return the report (on every rank; stage times are this rank's)
 /// \throws btfx::error on every rank when any rank fails, naming that rank and its cause; nothing then
 /// appears under `out.path`
@@ -50,6 +53,17 @@ extrapolation_report extrapolate_to_file(const communicator& comm, const btf_fil
     btfx::detail::check_extrapolation_job(sample, prepared, p, out);
   });
   const auto start = std::chrono::steady_clock::now();
+  // A row share (`prepared.images.whole_rows`): the statistics of the whole output, measured by all ranks.
+  std::optional<global_statistics<btfx::detail::pipeline_features>> measured;
+  if (prepared.images.whole_rows > 0) {
+    comm.step("statistics of " + out.path, [&] {
+      validate_image_set(prepared.images, "scan");
+      sample_topviews(sample, prepared);
+    });
+    measured = measure_global_statistics<btfx::detail::pipeline_features>(comm, sample_topviews(sample, prepared),
+                                                                          prepared.images, p.extrapolation.features,
+                                                                          p.extrapolation.search.threads);
+  }
   extrapolation_report r = btfx::detail::begin_report(sample, prepared, p, out);
   r.ranks = comm.size();
   collective_btf_writer file(comm, sample.layout(r.width, r.height, out.scalar_size, out.path), out.path);
@@ -68,7 +82,7 @@ extrapolation_report extrapolate_to_file(const communicator& comm, const btf_fil
             texels_here += double(t.texels());
             if (!out.report.empty()) distances.insert(distances.end(), m.distance.begin(), m.distance.end());
           },
-          r);
+          r, measured ? &*measured : nullptr);
     });
   } catch (...) {
     failure = std::current_exception();

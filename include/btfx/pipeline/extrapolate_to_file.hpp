@@ -135,7 +135,7 @@ extrapolation_report begin_report(const btf_file& sample, const prepared_scans& 
   r.output_format = out.format.value_or(sample.kind());
   r.params = p;
   r.params.preparation.calibration.reset();  // the file names it
-  r.width = prepared.images[0].width(), r.height = prepared.images[0].height();
+  r.width = prepared.images[0].width(), r.height = prepared.images.output_rows();
   r.sample_width = sample.width(), r.sample_height = sample.height();
   r.split = bool(out.tiles);
   if (out.tiles) r.part = out.tiles->part, r.parts = out.tiles->parts;
@@ -154,14 +154,17 @@ extrapolation_report begin_report(const btf_file& sample, const prepared_scans& 
 /// (global statistics, so the range does not change a texel's result), then matches the range `threads` tiles
 /// at a time and hands each finished tile to `write(tile, match)` on the calling thread, in tile order. The
 /// report gets the stages, the statistics, the tile counts, the distances (mean and max of the range; the map
-/// where `r.distance_map` is allocated) and the write time. \return the tile grid of the whole output
+/// where `r.distance_map` is allocated) and the write time. With `measured`, the statistics of the whole output
+/// are those (a row share of the scans, btfx/mpi), not measured here. \return the tile grid of the whole output
 template <class Search, class Write>
 tile_grid extrapolate_tile_range(const btf_file& sample, prepared_scans& prepared, const pipeline_params& p,
                                  const extrapolation_output& out, Search search, tile_part part, Write&& write,
-                                 extrapolation_report& r) {
+                                 extrapolation_report& r,
+                                 const global_statistics<pipeline_features>* measured = nullptr) {
   pixel_extrapolator<pipeline_features, Search> x(std::move(search));
   const image_set& scans = prepared.images;
-  x.prepare(sample_topviews(sample, prepared), scans, p.extrapolation);
+  if (measured) x.prepare(sample_topviews(sample, prepared), *measured, p.extrapolation);
+  else x.prepare(sample_topviews(sample, prepared), scans, p.extrapolation);
   r.stage_seconds.emplace_back("topview", prepared.topview_seconds);
   for (const auto& st : x.stage_seconds()) r.stage_seconds.push_back(st);
   r.alignment = x.statistics().alignment;
