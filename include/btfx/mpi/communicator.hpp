@@ -87,11 +87,11 @@ class communicator {
     std::vector<double> other(n);
     for (int step = 1; step < size_; step *= 2) {
       if (r % (2 * step) == step) {
-        send(data, n, r - step);
+        send(data, n * sizeof(double), r - step);
         break;
       }
       if (r % (2 * step) == 0 && r + step < size_) {
-        receive(other.data(), n, r + step);
+        receive(other.data(), n * sizeof(double), r + step);
         for (std::size_t i = 0; i < n; ++i) data[i] += other[i];
       }
     }
@@ -130,28 +130,43 @@ class communicator {
     broadcast(s.data(), s.size(), root);
     return s;
   }
-  /// Every rank's `local` (any length), concatenated in rank order, on every rank.
+  /// Every rank's `local` (any length), concatenated in rank order, on every rank: small things (sums, triangles,
+  /// messages), below 2 GiB in all. \throws btfx::error errc::invalid_argument (on every rank) for more.
   template <class T>
   std::vector<T> all_gather(const std::vector<T>& local) const {
     const std::vector<int> counts = all_counts(local.size() * sizeof(T));
     std::vector<int> at(counts.size());
     std::size_t total = 0;
-    for (std::size_t i = 0; i < counts.size(); ++i) at[i] = int(total), total += std::size_t(counts[i]);
+    for (std::size_t i = 0; i < counts.size(); ++i) {
+      if (total > std::size_t(INT_MAX)) break;
+      at[i] = int(total), total += std::size_t(counts[i]);
+    }
+    if (total > std::size_t(INT_MAX))
+      btfx::fail(errc::invalid_argument, "mpi: an all_gather of more than 2 GiB (MPI counts are int)");
     std::vector<T> out(total / sizeof(T));
     MPI_Allgatherv(local.data(), counts[std::size_t(rank())], MPI_BYTE, out.data(), counts.data(), at.data(), MPI_BYTE,
                    comm_);
     return out;
   }
-  /// Every rank's `local` on rank `root` (concatenated in rank order; empty elsewhere).
+  /// Every rank's `local` on rank `root` (concatenated in rank order; empty elsewhere), of any total size: the
+  /// pieces go point to point, in chunks below MPI's int counts.
   template <class T>
   std::vector<T> gather(const std::vector<T>& local, int root) const {
-    const std::vector<int> counts = all_counts(local.size() * sizeof(T));
-    std::vector<int> at(counts.size());
+    static_assert(std::is_trivially_copyable_v<T>, "mpi::communicator::gather: trivially copyable values");
+    const std::vector<unsigned long long> sizes = all_gather(std::vector<unsigned long long>{local.size()});
+    if (rank() != root) {
+      send(local.data(), local.size() * sizeof(T), root);
+      return {};
+    }
     std::size_t total = 0;
-    for (std::size_t i = 0; i < counts.size(); ++i) at[i] = int(total), total += std::size_t(counts[i]);
-    std::vector<T> out(rank() == root ? total / sizeof(T) : 0);
-    MPI_Gatherv(local.data(), counts[std::size_t(rank())], MPI_BYTE, out.data(), counts.data(), at.data(), MPI_BYTE,
-                root, comm_);
+    for (unsigned long long n : sizes) total += std::size_t(n);
+    std::vector<T> out(total);
+    std::size_t at = 0;
+    for (std::size_t r = 0; r < sizes.size(); ++r) {
+      if (int(r) == root) std::copy(local.begin(), local.end(), out.begin() + std::ptrdiff_t(at));
+      else receive(out.data() + at, std::size_t(sizes[r]) * sizeof(T), int(r));
+      at += std::size_t(sizes[r]);
+    }
     return out;
   }
 
@@ -204,17 +219,20 @@ class communicator {
   }
 
  private:
-  void send(const double* p, std::size_t n, int to) const {
-    for (std::size_t done = 0; done < n;) {
-      const int chunk = int(std::min<std::size_t>(n - done, INT_MAX / 16));
-      MPI_Send(p + done, chunk, MPI_DOUBLE, to, 0, comm_);
+  /// `bytes` bytes from `p` to rank `to` (or into `p` from rank `from`), in chunks below MPI's int counts.
+  void send(const void* p, std::size_t bytes, int to) const {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t done = 0; done < bytes;) {
+      const int chunk = int(std::min<std::size_t>(bytes - done, INT_MAX / 2));
+      MPI_Send(b + done, chunk, MPI_BYTE, to, 0, comm_);
       done += std::size_t(chunk);
     }
   }
-  void receive(double* p, std::size_t n, int from) const {
-    for (std::size_t done = 0; done < n;) {
-      const int chunk = int(std::min<std::size_t>(n - done, INT_MAX / 16));
-      MPI_Recv(p + done, chunk, MPI_DOUBLE, from, 0, comm_, MPI_STATUS_IGNORE);
+  void receive(void* p, std::size_t bytes, int from) const {
+    auto* b = static_cast<unsigned char*>(p);
+    for (std::size_t done = 0; done < bytes;) {
+      const int chunk = int(std::min<std::size_t>(bytes - done, INT_MAX / 2));
+      MPI_Recv(b + done, chunk, MPI_BYTE, from, 0, comm_, MPI_STATUS_IGNORE);
       done += std::size_t(chunk);
     }
   }
