@@ -26,13 +26,14 @@ class collective_btf_writer {
   /// Opens `path` + ".tmp-mpi-<pid of rank 0>" on every rank. \throws btfx::error (on every rank) when it cannot.
   collective_btf_writer(communicator comm, btf_file_layout layout, std::string path)
       : comm_(comm), layout_(std::move(layout)), path_(std::move(path)) {
-    if (comm_.rank() == 0) std::remove((path_ + ".tmp-mpi-" + std::to_string(::getpid())).c_str());  // a stale one
-    temp_ = comm_.broadcast(path_ + ".tmp-mpi-" + std::to_string(::getpid()), 0);  // after the removal
+    const std::string mine = path_ + ".tmp-mpi-" + std::to_string(::getpid());
+    if (comm_.rank() == 0) std::remove(mine.c_str());  // a stale one
+    temp_ = comm_.broadcast(mine, 0);                  // rank 0's name, after the removal
     const int rc = MPI_File_open(comm_.get(), temp_.c_str(), MPI_MODE_CREATE | MPI_MODE_WRONLY, MPI_INFO_NULL, &file_);
     std::exception_ptr failure;
     try {
       if (rc != MPI_SUCCESS)
-        btfx::fail(errc::io, "cannot create '", temp_, "' (for '", path_, "'): ", message(rc),
+        btfx::fail(errc::io, "cannot create '", temp_, "' (for '", path_, "'): ", detail::error_string(rc),
                    "; check the folder exists and is writable on every node");
       open_ = true;
       if (comm_.rank() == 0)
@@ -94,7 +95,8 @@ class collective_btf_writer {
     if (open_) {
       const int rc = MPI_File_close(&file_);
       open_ = false;
-      if (rc != MPI_SUCCESS && !failure) failure = error_of("closing '" + temp_ + "' failed: " + message(rc));
+      if (rc != MPI_SUCCESS && !failure)
+        failure = error_of("closing '" + temp_ + "' failed: " + detail::error_string(rc));
     }
     std::exception_ptr last;
     try {
@@ -117,12 +119,6 @@ class collective_btf_writer {
   }
 
  private:
-  static std::string message(int rc) {
-    char text[MPI_MAX_ERROR_STRING];
-    int len = 0;
-    MPI_Error_string(rc, text, &len);
-    return std::string(text, std::size_t(len));
-  }
   static std::exception_ptr error_of(const std::string& what) {
     return std::make_exception_ptr(btfx::error(errc::io, what));
   }
@@ -131,7 +127,8 @@ class collective_btf_writer {
       const int chunk = int(std::min<std::size_t>(n, std::size_t(1) << 30));
       MPI_Status st;
       const int rc = MPI_File_write_at(file_, MPI_Offset(at), p, chunk, MPI_BYTE, &st);
-      if (rc != MPI_SUCCESS) btfx::fail(errc::io, "writing '", temp_, "' failed: ", message(rc), " (disk full?)");
+      if (rc != MPI_SUCCESS)
+        btfx::fail(errc::io, "writing '", temp_, "' failed: ", detail::error_string(rc), " (disk full?)");
       p += chunk, n -= std::size_t(chunk), at += std::uint64_t(chunk);
     }
   }

@@ -30,13 +30,12 @@ BTFX_BEGIN_NAMESPACE
 namespace mpi {
 
 namespace detail {
-/// Throws for an MPI call that did not return MPI_SUCCESS (only where the error handler returns, e.g. MPI-IO).
-inline void check(int rc, const char* call) {
-  if (rc == MPI_SUCCESS) return;
+/// MPI's text for the error code `rc` of a call whose error handler returns (MPI-IO).
+inline std::string error_string(int rc) {
   char text[MPI_MAX_ERROR_STRING];
   int len = 0;
   MPI_Error_string(rc, text, &len);
-  btfx::fail(errc::io, call, " failed: ", std::string(text, std::size_t(len)));
+  return std::string(text, std::size_t(len));
 }
 }  // namespace detail
 
