@@ -16,4 +16,7 @@ if(TARGET btfx::mpi)
   add_executable(btfx_mpi_benchmarks mpi.cpp median_listener.cpp)
   target_compile_definitions(btfx_mpi_benchmarks PRIVATE CATCH_CONFIG_ENABLE_BENCHMARKING)
   target_link_libraries(btfx_mpi_benchmarks PRIVATE btfx::mpi Catch2::Catch2 btfx_warnings btfx_native)
+  # The bytes each rank hands to MPI, counted by a PMPI layer loaded with LD_PRELOAD (mpi_traffic.cpp).
+  add_library(btfx_mpi_traffic MODULE mpi_traffic.cpp)
+  target_link_libraries(btfx_mpi_traffic PRIVATE MPI::MPI_CXX btfx_warnings)
 endif()

@@ -16,11 +16,11 @@ if(TARGET btfx::sane)
   target_link_libraries(btfx_cli PRIVATE btfx::sane)
 endif()
 
-# btfx-mpi: btfx's extrapolate and import-images on the ranks of an MPI job, with the same arguments (the option
+# btfx-mpi: btfx's extrapolate, import-images and convert on the ranks of an MPI job, with the same arguments (the option
 # parsing and the job's steps are the btfx program's own files).
 if(TARGET btfx::mpi)
-  add_executable(btfx_mpi_cli btfx-mpi/main.cpp btfx/extrapolate_job.cpp btfx/import_job.cpp btfx/common.cpp
-                              btfx/pictures.cpp)
+  add_executable(btfx_mpi_cli btfx-mpi/main.cpp btfx/extrapolate_job.cpp btfx/import_job.cpp btfx/convert_job.cpp
+                              btfx/common.cpp btfx/pictures.cpp)
   set_target_properties(btfx_mpi_cli PROPERTIES OUTPUT_NAME btfx-mpi)
   btfx_unity(btfx_mpi_cli)
   target_link_libraries(btfx_mpi_cli PRIVATE btfx::mpi btfx::image_io btfx_warnings btfx_native)

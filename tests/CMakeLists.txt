@@ -93,6 +93,10 @@ if(TARGET btfx::mpi)
   endforeach()
   if(TARGET btfx_mpi_cli AND TARGET btfx_cli)
     file(GLOB _btfx_cli_mpi_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_mpi/*.cmake)
+    set(_btfx_traffic "")  # the PMPI byte counter of benchmarks/mpi_traffic.cpp, when the benchmarks are built
+    if(BTFX_BUILD_BENCHMARKS AND BTFX_HAVE_IMAGE_IO)
+      set(_btfx_traffic -DTRAFFIC=$<TARGET_FILE:btfx_mpi_traffic>)
+    endif()
     foreach(_script IN LISTS _btfx_cli_mpi_scripts)
       get_filename_component(_name ${_script} NAME_WE)
       if(_name STREQUAL "common_mpi")
@@ -101,6 +105,7 @@ if(TARGET btfx::mpi)
       string(REPLACE ";" " " _mpirun "${BTFX_MPIRUN};${MPIEXEC_NUMPROC_FLAG}")
       add_test(NAME cli_mpi.${_name}
                COMMAND ${CMAKE_COMMAND} -DBTFX=$<TARGET_FILE:btfx_cli> -DBTFX_MPI=$<TARGET_FILE:btfx_mpi_cli>
+                       ${_btfx_traffic}
                        "-DMPIRUN=${_mpirun}" -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_mpi_${_name}
                        -DCOMMON=${CMAKE_CURRENT_SOURCE_DIR}/cli/common.cmake -P ${_script})
       set_tests_properties(cli_mpi.${_name} PROPERTIES TIMEOUT 600 PROCESSORS 2)

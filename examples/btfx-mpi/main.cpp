@@ -2,12 +2,15 @@
 // with exactly the arguments of their btfx counterparts (docs/scale-out.md):
 //   extrapolate    the tiles split by rank, one output file written by all (btfx::mpi::extrapolate_to_file)
 //   import-images  the texel columns split by rank (btfx::mpi::randomized_svd), one FMF written by all
+//   convert        the texel rows of the input split by rank (btfx::mpi::convert_btf_file), one file written by all
 // A failure is one line on rank 0's stderr naming the failed rank; nothing appears under the output's name.
+#include "../btfx/convert_job.hpp"
 #include "../btfx/extrapolate_job.hpp"
 #include "../btfx/import_job.hpp"
 
 #include <btfx/io/pfm.hpp>
 #include <btfx/mpi/collective_btf_writer.hpp>
+#include <btfx/mpi/distributed_conversion.hpp>
 #include <btfx/mpi/distributed_extrapolation.hpp>
 #include <btfx/mpi/distributed_svd.hpp>
 #include <btfx/mpi/row_share.hpp>
@@ -133,6 +136,17 @@ int import_images(const communicator& comm, const std::vector<std::string>& argv
   return 0;
 }
 
+int convert(const communicator& comm, const std::vector<std::string>& argv) {
+  cli::convert_job job;
+  comm.step("convert", [&] { job = cli::parse_convert_job(argv); });
+  const btfx::mpi::btf_file_extent in = btfx::mpi::convert_btf_file(comm, job.in, job.out, job.o);
+  if (comm.rank() == 0) {
+    cli::print_convert_summary(job, in.kind, in.colour);
+    std::printf("%lld texels on %d ranks\n", (long long)(in.width * in.height), comm.size());
+  }
+  return 0;
+}
+
 int exit_code(const btfx::error& e) { return e.code() == btfx::errc::invalid_argument ? 2 : 1; }
 
 }  // namespace
@@ -142,15 +156,16 @@ int main(int argc, char** argv) {
   const communicator comm;
   const std::string cmd = argc > 1 ? argv[1] : "";
   const std::vector<std::string> rest(argv + std::min(argc, 2), argv + argc);
-  if (cmd != "extrapolate" && cmd != "import-images") {
+  if (cmd != "extrapolate" && cmd != "import-images" && cmd != "convert") {
     if (comm.rank() == 0)
       std::fprintf(cmd == "help" || cmd == "--help" ? stdout : stderr,
                    "usage: mpirun -np N btfx-mpi COMMAND [options]   (docs/scale-out.md)\n"
-                   "  extrapolate %s\n  import-images %s\n",
-                   cli::extrapolate_usage, cli::import_usage);
+                   "  extrapolate %s\n  import-images %s\n  convert %s\n",
+                   cli::extrapolate_usage, cli::import_usage, cli::convert_usage);
     return cmd == "help" || cmd == "--help" ? 0 : 2;
   }
   try {
+    if (cmd == "convert") return convert(comm, rest);
     return cmd == "extrapolate" ? extrapolate(comm, rest) : import_images(comm, rest);
   } catch (const btfx::mpi::agreed_error& e) {  // the same on every rank: said once
     if (comm.rank() == 0) std::fprintf(stderr, "btfx-mpi: error: %s\n", e.what());

@@ -2,6 +2,7 @@
 // randomized SVD against the one-process one, the collective file writer against write_fmf, failures, and the
 // global statistics measured on row shares against one process's.
 #include "../test_support.hpp"
+#include "mpi_support.hpp"
 
 #include <btfx/btf.hpp>
 #include <btfx/extrap/global_statistics.hpp>
@@ -28,7 +29,9 @@
 
 using btfx::index_t;
 namespace {
-const btfx::mpi::communicator world;
+const btfx::mpi::communicator& world = btfx_mpi_test::world();
+using btfx_mpi_test::file_bytes;
+using btfx_mpi_test::shared_folder;
 
 /// A matrix with a decaying spectrum and a noise floor (same on every rank: the seed fixes it).
 Eigen::MatrixXd mpi_test_matrix(index_t rows, index_t cols, unsigned seed) {
@@ -56,17 +59,6 @@ void require_same_factors(const Source& src, const btfx::compression_params& p) 
   CHECK((many.v - one.v.middleRows(mine.first, mine.count)).norm() <= 1e-8);
 }
 
-std::vector<char> file_bytes(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
-}
-/// A folder every rank sees: rank 0 makes it, the others wait.
-std::string shared_folder(const std::string& name) {
-  const std::string dir = "mpi_" + name + "_" + std::to_string(world.size());
-  if (world.rank() == 0) std::filesystem::remove_all(dir), std::filesystem::create_directories(dir);
-  world.barrier();
-  return dir;
-}
 }  // namespace
 
 TEST_CASE("communicator: sums are the same bits on every rank and do not depend on the MPI library", "[mpi]") {
@@ -136,12 +128,7 @@ TEST_CASE("distributed randomized SVD equals the one-process result for any numb
 }
 
 TEST_CASE("collective_btf_writer: every rank's rows in one file, byte for byte write_fmf's", "[mpi][io]") {
-  const auto smp = btfx::angular_sampling::coarse();
-  const auto map = btfx::sim::surface_map::of(btfx::sim::leather{}, 0, 0, 9, 7);
-  btfx::compression_params p;
-  p.components = 5;
-  const auto btf =
-      btfx::make_tsvd_btf<float>(btfx::exact_svd::compress(btfx::sim::dome_simulator<>(map, smp, 1), p), smp, 9, 7);
+  const auto btf = btfx_mpi_test::leather_btf(9, 7, 5);
   const std::string dir = shared_folder("writer");
   if (world.rank() == 0) btfx::write_fmf(btf, dir + "/one.btf");
   btfx::fmf_write_options o;

@@ -35,6 +35,20 @@ template <class S>
 concept column_source = is_column_source_v<S>;
 #endif
 
+/// \brief Share `part` (0 … parts − 1) of n texel columns: [n·part/parts, n·(part + 1)/parts), consecutive and as
+/// equal as possible; the columns one process of a distributed job holds (btfx/mpi). The default is all of them.
+struct texel_share {
+  int part = 0, parts = 1;
+  index_t first(index_t n) const noexcept { return n * part / parts; }
+  index_t count(index_t n) const noexcept { return n * (part + 1) / parts - first(n); }
+  bool whole() const noexcept { return parts == 1; }
+  /// \throws btfx::error errc::invalid_argument naming `what` unless 0 ≤ part < parts.
+  void check(const char* what) const {
+    if (parts < 1 || part < 0 || part >= parts)
+      detail::fail(errc::invalid_argument, what, ": texel share ", part, " of ", parts);
+  }
+};
+
 /// \brief Optional ColumnSource member of a source held in memory as double:
 /// `Eigen::Ref<const Eigen::MatrixXd> S::columns(index_t first, index_t count) const` — the columns where they
 /// lie, without a copy. Compression then multiplies the whole matrix in one GEMM per pass (as a plain

@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -211,20 +212,30 @@ namespace detail {
 
 /// The SVD of the rank-K product A Bᵀ (A: m × K, B: n × K) from thin QRs of A and B and the SVD of the
 /// K × K core, truncated to k and to numerically non-zero σ (σ_i > 1e-12 σ_0, at least one kept): exact up
-/// to rounding, no m × n matrix formed.
-template <class = void>
-svd_factors svd_of_product(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, index_t k) {
-  const index_t ka = std::min(a.rows(), a.cols()), kb = std::min(b.rows(), b.cols());
-  Eigen::HouseholderQR<Eigen::MatrixXd> qa(a), qb(b);
+/// to rounding, no m × n matrix formed. B's rows may be split across processes (`split`, a SplitPolicy of
+/// `randomized_svd`: its QR is then a TSQR), and V has this process's rows.
+template <class Split = whole_matrix>
+svd_factors svd_of_product(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, index_t k, const Split& split = {}) {
+  const index_t ka = std::min(a.rows(), a.cols());
+  Eigen::HouseholderQR<Eigen::MatrixXd> qa(a);
   const Eigen::MatrixXd ra = qa.matrixQR().topRows(ka).template triangularView<Eigen::Upper>();
-  const Eigen::MatrixXd rb = qb.matrixQR().topRows(kb).template triangularView<Eigen::Upper>();
+  Eigen::MatrixXd qb, rb;  // qb: B's rows of Q (n × kb), or empty for the Householder form below
+  std::optional<Eigen::HouseholderQR<Eigen::MatrixXd>> whole;
+  if constexpr (std::is_same_v<Split, whole_matrix>) {
+    whole.emplace(b);  // kept in Householder form: exactly the one-process arithmetic
+    rb = whole->matrixQR().topRows(std::min(b.rows(), b.cols())).template triangularView<Eigen::Upper>();
+  } else {
+    split.tall_qr(b, qb, &rb);
+  }
+  const index_t kb = rb.rows();
   Eigen::JacobiSVD<Eigen::MatrixXd> core(ra * rb.transpose(), Eigen::ComputeFullU | Eigen::ComputeFullV);
   index_t keep = std::min({k, ka, kb});
   const auto& s = core.singularValues();
   while (keep > 1 && !(s(keep - 1) > 1e-12 * s(0))) --keep;
   svd_factors f;
   f.u = qa.householderQ() * (Eigen::MatrixXd::Identity(a.rows(), ka) * core.matrixU().leftCols(keep));
-  f.v = qb.householderQ() * (Eigen::MatrixXd::Identity(b.rows(), kb) * core.matrixV().leftCols(keep));
+  if (whole) f.v = whole->householderQ() * (Eigen::MatrixXd::Identity(b.rows(), kb) * core.matrixV().leftCols(keep));
+  else f.v = qb * core.matrixV().leftCols(keep);
   f.sigma = s.head(keep);
   normalise_signs(f);
   return f;
@@ -263,8 +274,11 @@ class encoded_channel_source {
 ///   unless `components` says otherwise), 2 + 2q passes per channel.
 /// \throws btfx::error errc::invalid_argument for a colour model btfx does not write or nC ≠ 3 with a
 ///         non-RGB model.
-template <class Real>
-dfmf_btf<Real> to_dfmf(const tsvd_btf<Real>& btf, const dfmf_conversion_params& p = {}) {
+///
+/// `split` (a SplitPolicy of `randomized_svd`) says which texels `btf` holds of the whole BTF: with
+/// `mpi::column_split` each rank converts its share of the texels, U and Σ the same on every rank.
+template <class Real, class Split = whole_matrix>
+dfmf_btf<Real> to_dfmf(const tsvd_btf<Real>& btf, const dfmf_conversion_params& p = {}, const Split& split = {}) {
   if (!is_writable(p.colour.model))
     detail::fail(errc::invalid_argument, "to_dfmf: colour model ", to_string(p.colour.model),
                  " is not written by btfx (rgb or ylog_u_over_y)");
@@ -281,8 +295,8 @@ dfmf_btf<Real> to_dfmf(const tsvd_btf<Real>& btf, const dfmf_conversion_params& 
     for (index_t c = 0; c < nc; ++c) {
       Eigen::MatrixXd uc(nr, btf.components());
       for (index_t r = 0; r < nr; ++r) uc.row(r) = btf.eigen_abrdfs().row(c + nc * r).template cast<double>();
-      planes.push_back(make_tsvd_btf<Real>(detail::svd_of_product(uc, w, k), btf.sampling(), btf.width(), btf.height(),
-                                           1, plane_meta));
+      planes.push_back(make_tsvd_btf<Real>(detail::svd_of_product(uc, w, k, split), btf.sampling(), btf.width(),
+                                           btf.height(), 1, plane_meta));
     }
   } else {
     const tsvd_linear_source<Real> lin(btf);
@@ -290,8 +304,8 @@ dfmf_btf<Real> to_dfmf(const tsvd_btf<Real>& btf, const dfmf_conversion_params& 
     cp.components = k;
     for (index_t c = 0; c < nc; ++c) {
       const detail::encoded_channel_source<tsvd_linear_source<Real>> src(lin, p.colour, c);
-      planes.push_back(make_tsvd_btf<Real>(randomized_svd::compress(src, cp), btf.sampling(), btf.width(), btf.height(),
-                                           1, plane_meta));
+      planes.push_back(make_tsvd_btf<Real>(randomized_svd::compress(src, cp, split), btf.sampling(), btf.width(),
+                                           btf.height(), 1, plane_meta));
     }
   }
   btf_metadata meta = btf.metadata();
@@ -308,8 +322,9 @@ dfmf_btf<Real> to_dfmf(const tsvd_btf<Real>& btf, const dfmf_conversion_params& 
 ///   ordered by channel, not by σ, so `truncate` on the result is not a best approximation.
 /// - otherwise: a **re-compression**: the decoded linear values are streamed and compressed with
 ///   `randomized_svd` to `components` (default max_c K_c).
-template <class Real>
-tsvd_btf<Real> to_tsvd(const dfmf_btf<Real>& btf, const dfmf_conversion_params& p = {}) {
+/// `split` as for `to_dfmf`.
+template <class Real, class Split = whole_matrix>
+tsvd_btf<Real> to_tsvd(const dfmf_btf<Real>& btf, const dfmf_conversion_params& p = {}, const Split& split = {}) {
   const index_t nc = btf.channels(), nr = btf.rows();
   btf_metadata meta = btf.metadata();
   if (meta.channel_names.size() != size_t(nc)) meta.channel_names = {};
@@ -333,7 +348,7 @@ tsvd_btf<Real> to_tsvd(const dfmf_btf<Real>& btf, const dfmf_conversion_params& 
   compression_params cp = p.compression;
   cp.components = p.components > 0 ? p.components : btf.max_components();
   const dfmf_column_source<Real> src(btf);
-  return make_tsvd_btf<Real>(randomized_svd::compress(src, cp), btf.sampling(), btf.width(), btf.height(), nc,
+  return make_tsvd_btf<Real>(randomized_svd::compress(src, cp, split), btf.sampling(), btf.width(), btf.height(), nc,
                              std::move(meta));
 }
 

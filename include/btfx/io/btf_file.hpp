@@ -61,16 +61,17 @@ class btf_file {
     return parse_btf_kind(s);
   }
   /// Reads FMF or DFMF by the file's signature, at most `max_components` per channel (0 = all); anything else
-  /// fails with the FMF reader's message naming what it found.
+  /// fails with the FMF reader's message naming what it found. With a `share`, only the eigen-texture rows of
+  /// those texels, as a count × 1 BTF (one rank's share of a distributed job, btfx/mpi).
   template <class = void>
-  static btf_file read(const std::string& path, index_t max_components = 0) {
+  static btf_file read(const std::string& path, index_t max_components = 0, texel_share share = {}) {
     if (kind_of(path) == btf_kind::dfmf) {
       dfmf_read_options o;
-      o.max_components = max_components;
+      o.max_components = max_components, o.share = share;
       return btf_file(read_dfmf<float>(path, o), path);
     }
     fmf_read_options o;
-    o.max_components = max_components;
+    o.max_components = max_components, o.share = share;
     return btf_file(read_fmf<float>(path, o), path);
   }
 
@@ -136,37 +137,59 @@ class btf_file {
     return dfmf_layout(dfmf_, width, height, o, output);
   }
 
-  /// \brief Writes the file at `path` (atomically) in `o.format`, converting when it is held in the other layout
-  /// or another colour model (`to_dfmf` / `to_tsvd`: exact for RGB, a re-compression otherwise; docs/formats.md).
-  template <class = void>
-  void write(const std::string& path, const btf_write_options& o = {}) const {
+  /// Whether `write` with `o` writes this BTF as it is (same layout and colour model, all components).
+  bool written_as_is(const btf_write_options& o) const noexcept {
+    return o.format.value_or(kind_) == kind_ && o.components <= 0 &&
+           (kind_ == btf_kind::fmf || o.colour.value_or(colour()) == colour());
+  }
+
+  /// \brief This BTF in the layout, colour model and components of `o` (its scalar size is the writer's):
+  /// truncated where only components go, converted otherwise (`to_dfmf` / `to_tsvd`: exact for RGB, a
+  /// re-compression otherwise; docs/formats.md). `split` (a SplitPolicy of `randomized_svd`) says which texels
+  /// this BTF holds of the whole: with `mpi::column_split` each rank converts its share, with the same U and Σ.
+  template <class Split = whole_matrix>
+  btf_file converted(const btf_write_options& o, const Split& split = {}) const {
     const index_t k = o.components;
     if (o.format.value_or(kind_) == btf_kind::fmf) {
-      fmf_write_options w;
-      w.scalar_size = o.scalar_size;
       if (kind_ == btf_kind::fmf) {
-        if (k <= 0) return write_fmf(fmf_, path, w);
         tsvd_btf<float> t = fmf_;
-        t.truncate(k);
-        return write_fmf(t, path, w);
+        if (k > 0) t.truncate(k);
+        return btf_file(std::move(t));
       }
       dfmf_conversion_params p;
       p.components = k;
-      return write_fmf(btfx::to_tsvd(dfmf_, p), path, w);
+      return btf_file(btfx::to_tsvd(dfmf_, p, split));
     }
-    dfmf_write_options w;
-    w.scalar_size = o.scalar_size;
     const colour_model colour = o.colour.value_or(this->colour());
     if (kind_ == btf_kind::dfmf && colour == dfmf_.colour().model) {
-      if (k <= 0) return write_dfmf(dfmf_, path, w);
       dfmf_btf<float> d = dfmf_;
-      d.truncate(k);
-      return write_dfmf(d, path, w);
+      if (k > 0) d.truncate(k);
+      return btf_file(std::move(d));
     }
     dfmf_conversion_params p;
     p.colour.model = colour;
     p.components = k;
-    return write_dfmf(btfx::to_dfmf(to_tsvd(), p), path, w);
+    if (kind_ == btf_kind::fmf) return btf_file(btfx::to_dfmf(fmf_, p, split));
+    return btf_file(btfx::to_dfmf(btfx::to_tsvd(dfmf_, {}, split), p, split));
+  }
+
+  /// \brief Writes the file at `path` (atomically) in `o.format`, converting when it is held in the other layout
+  /// or another colour model, or truncating to `o.components` (`converted`).
+  template <class = void>
+  void write(const std::string& path, const btf_write_options& o = {}) const {
+    if (!written_as_is(o)) {
+      btf_write_options as_is;
+      as_is.scalar_size = o.scalar_size;
+      return converted(o).write(path, as_is);
+    }
+    if (kind_ == btf_kind::fmf) {
+      fmf_write_options w;
+      w.scalar_size = o.scalar_size;
+      return write_fmf(fmf_, path, w);
+    }
+    dfmf_write_options w;
+    w.scalar_size = o.scalar_size;
+    write_dfmf(dfmf_, path, w);
   }
 
  private:

@@ -38,6 +38,7 @@ struct dfmf_write_options {
 /// \brief Knobs for `read_dfmf` / `decode_dfmf`.
 struct dfmf_read_options {
   index_t max_components = 0;  ///< 0 = all; otherwise at most this many components per channel
+  texel_share share;           ///< only the SxV rows of these texels, as a count × 1 BTF (as `fmf_read_options`)
 };
 
 /// \brief The header of one channel block.
@@ -152,11 +153,12 @@ inline dfmf_info parse_dfmf_header(const std::uint8_t* data, std::size_t size, c
 
 template <class Real, int Size>
 tsvd_btf<Real> decode_dfmf_channel(const std::uint8_t* data, const dfmf_info& h, const dfmf_channel_info& ch, index_t k,
-                                   const std::string& name) {
+                                   const std::string& name, texel_share share) {
   btf_metadata plane_meta;
   plane_meta.channel_names = {"C"};
-  return decode_factor_block<Real, Size>(data, ch.data_offset, ch.components, k, ch.rows, ch.cols, name)
-      .to_btf(h.sampling, h.width, h.height, 1, plane_meta);
+  const auto [w, ht] = share_size(share, h.width, h.height, name);
+  return decode_factor_block<Real, Size>(data, ch.data_offset, ch.components, k, ch.rows, ch.cols, name, share)
+      .to_btf(h.sampling, w, ht, 1, plane_meta);
 }
 
 template <class Real>
@@ -170,9 +172,9 @@ dfmf_btf<Real> decode_dfmf_view(const std::uint8_t* data, std::size_t size, cons
   for (const dfmf_channel_info& ch : h.channel_blocks) {
     const index_t k = (o.max_components == 0 || o.max_components > ch.components) ? ch.components : o.max_components;
     switch (ch.scalar_size) {
-      case 2: planes.push_back(decode_dfmf_channel<Real, 2>(data, h, ch, k, name)); break;
-      case 4: planes.push_back(decode_dfmf_channel<Real, 4>(data, h, ch, k, name)); break;
-      default: planes.push_back(decode_dfmf_channel<Real, 8>(data, h, ch, k, name)); break;  // 2, 4, 8 only
+      case 2: planes.push_back(decode_dfmf_channel<Real, 2>(data, h, ch, k, name, o.share)); break;
+      case 4: planes.push_back(decode_dfmf_channel<Real, 4>(data, h, ch, k, name, o.share)); break;
+      default: planes.push_back(decode_dfmf_channel<Real, 8>(data, h, ch, k, name, o.share)); break;  // 2, 4, 8 only
     }
   }
   if (h.colour.model != colour_model::rgb && h.channels != 3)

@@ -66,6 +66,9 @@ struct fmf_write_options {
 /// \brief Knobs for `read_fmf` / `decode_fmf`.
 struct fmf_read_options {
   index_t max_components = 0;  ///< 0 = all; otherwise load only the first K components (a quality knob)
+  /// Only the SxV rows of these texels (raster order), as a count × 1 BTF: the share one rank of a
+  /// distributed job reads (btfx/mpi). U is decoded whole; the other rows are never touched.
+  texel_share share;
 };
 
 /// \brief Every header field of an FMF file, plus the sizes derived from them (what `btfx info` shows).
@@ -197,16 +200,17 @@ tsvd_btf<Real> decode_fmf_view(const std::uint8_t* data, std::size_t size, const
          " must be ≥ 0 (0 loads all components)");
   const fmf_info h = parse_fmf_header(data, size, name);
   const index_t k = (o.max_components == 0 || o.max_components > h.components) ? h.components : o.max_components;
+  const auto [w, ht] = share_size(o.share, h.width, h.height, name);
   switch (h.scalar_size) {
     case 2:
-      return decode_factor_block<Real, 2>(data, h.data_offset, h.components, k, h.rows, h.cols, name)
-          .to_btf(h.sampling, h.width, h.height, h.channels, h.meta);
+      return decode_factor_block<Real, 2>(data, h.data_offset, h.components, k, h.rows, h.cols, name, o.share)
+          .to_btf(h.sampling, w, ht, h.channels, h.meta);
     case 4:
-      return decode_factor_block<Real, 4>(data, h.data_offset, h.components, k, h.rows, h.cols, name)
-          .to_btf(h.sampling, h.width, h.height, h.channels, h.meta);
-    default:
-      return decode_factor_block<Real, 8>(data, h.data_offset, h.components, k, h.rows, h.cols, name)
-          .to_btf(h.sampling, h.width, h.height, h.channels, h.meta);  // the header check allows only 2, 4, 8
+      return decode_factor_block<Real, 4>(data, h.data_offset, h.components, k, h.rows, h.cols, name, o.share)
+          .to_btf(h.sampling, w, ht, h.channels, h.meta);
+    default:  // the header check allows only 2, 4, 8
+      return decode_factor_block<Real, 8>(data, h.data_offset, h.components, k, h.rows, h.cols, name, o.share)
+          .to_btf(h.sampling, w, ht, h.channels, h.meta);
   }
 }
 

@@ -177,12 +177,6 @@ inline image<float> read_display_image(const std::string& path) {
   return (ext == ".jpg" || ext == ".jpeg") ? read_jpeg(path) : read_image(path);
 }
 
-/// Share `part` (0 … parts − 1) of an image's texels: [texels·part/parts, texels·(part + 1)/parts), the columns
-/// one process of a distributed compression holds (btfx/mpi).
-struct texel_share {
-  int part = 0, parts = 1;
-};
-
 /// \brief A ColumnSource over the images of an `image_folder`, linearised by the sRGB decode: rows
 /// c + 3·(l + nL·v), columns texels x + width·y (y = 0 the top image row); with a `texel_share`, only the
 /// columns of that share (`first_texel()` … + `cols()`).
@@ -191,8 +185,7 @@ class image_folder_source {
   /// Decodes every image once into a scratch file in `scratch_dir` (default: the system temporary folder),
   /// keeping the texels of `share`.
   explicit image_folder_source(const image_folder& f, const std::string& scratch_dir = {}, texel_share share = {}) {
-    if (share.parts < 1 || share.part < 0 || share.part >= share.parts)
-      detail::fail(errc::invalid_argument, "image_folder_source: share ", share.part, " of ", share.parts);
+    share.check("image_folder_source");
     if (f.paths.empty()) detail::fail(errc::invalid_argument, "image_folder_source: no images");
     for (int i = 0; i < 65536; ++i) lut_[size_t(i)] = srgb_decode(double(i) / 65535.0);
     images_ = index_t(f.paths.size());
@@ -200,8 +193,7 @@ class image_folder_source {
       const image<float> img = read_display_image(f.paths[size_t(i)]);
       if (i == 0) {
         width_ = img.width(), height_ = img.height();
-        first_ = texels() * share.part / share.parts;
-        count_ = texels() * (share.part + 1) / share.parts - first_;
+        first_ = share.first(texels()), count_ = share.count(texels());
         open_scratch(scratch_dir);
       }
       if (img.width() != width_ || img.height() != height_)

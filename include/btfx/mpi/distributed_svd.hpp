@@ -25,8 +25,8 @@ struct column_share {
   index_t first = 0, count = 0;
 };
 inline column_share share_of(index_t cols, int rank, int ranks) noexcept {
-  const index_t a = cols * rank / ranks, b = cols * (rank + 1) / ranks;
-  return {a, b - a};
+  const texel_share s{rank, ranks};
+  return {s.first(cols), s.count(cols)};
 }
 
 /// \brief SplitPolicy of `randomized_svd` (btf/randomized_svd.hpp): this rank holds columns

@@ -8,6 +8,7 @@
 /// repeats the whole light list), width, height, rotations (signatures ending in R). The meta size counts
 /// the bytes from its own field through the channel names, as both reference readers check.
 
+#include <btfx/btf/column_source.hpp>
 #include <btfx/btf/metadata.hpp>
 #include <btfx/btf/tsvd_btf.hpp>
 #include <btfx/core/angular_sampling.hpp>
@@ -25,6 +26,7 @@
 #include <limits>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 BTFX_BEGIN_NAMESPACE
@@ -450,21 +452,22 @@ stored_scalar<Size> load_scalar(const std::uint8_t* p) noexcept {
 }
 
 /// Decodes the first `out.cols()` of `stride` values in each of `out.rows()` rows starting at byte `begin`.
+/// `row0` is the first row's number in the field, for messages.
 template <int Size, class Matrix>
 void decode_rows(const std::uint8_t* data, std::uint64_t begin, index_t stride, Matrix& out, const char* field,
-                 const std::string& name) {
+                 const std::string& name, index_t row0 = 0) {
   using real = typename Matrix::Scalar;
   for (index_t r = 0; r < out.rows(); ++r) {
     const std::uint64_t row_at = begin + std::uint64_t(r) * std::uint64_t(stride) * Size;
     for (index_t c = 0; c < out.cols(); ++c) {
       const auto x = load_scalar<Size>(data + row_at + std::uint64_t(c) * Size);
       if (!std::isfinite(x))
-        fail(errc::invalid_input, name, ": field '", field, "' at byte ", row_at + std::uint64_t(c) * Size, ": row ", r,
-             ", component ", c, " is not finite (NaN or ±inf)");
+        fail(errc::invalid_input, name, ": field '", field, "' at byte ", row_at + std::uint64_t(c) * Size, ": row ",
+             row0 + r, ", component ", c, " is not finite (NaN or ±inf)");
       if constexpr (sizeof(real) < sizeof(x)) {
         if (std::fabs(x) > double(std::numeric_limits<real>::max()))
           fail(errc::invalid_input, name, ": field '", field, "' at byte ", row_at + std::uint64_t(c) * Size, ": row ",
-               r, ", component ", c, " = ", x, " does not fit a float; read with Real = double");
+               row0 + r, ", component ", c, " = ", x, " does not fit a float; read with Real = double");
       }
       out(r, c) = real(x);
     }
@@ -482,29 +485,59 @@ struct factor_block {
   }
 };
 
-/// Decodes the first k of `stride` components of S[stride], U[rows × stride], SxV[cols × stride] from `s_at`.
+/// The size of the BTF a read of `share` returns: the whole `width` × `height`, or the share's texels as count × 1.
+inline std::pair<index_t, index_t> share_size(texel_share share, index_t width, index_t height,
+                                              const std::string& name) {
+  share.check(name.c_str());
+  if (share.whole()) return {width, height};
+  const index_t n = share.count(width * height);
+  if (n < 1)
+    fail(errc::invalid_argument, name, ": texel share ", share.part, " of ", share.parts, " of ", width * height,
+         " texels is empty (more parts than texels)");
+  return {n, 1};
+}
+
+/// Whether the k values of S at `s_at` are finite and fit `Real` (btflib writes f16 overflow as inf).
+template <class Real, int Size>
+bool stored_sigma_usable(const std::uint8_t* data, std::uint64_t s_at, index_t k) noexcept {
+  for (index_t i = 0; i < k; ++i) {
+    const double s = double(load_scalar<Size>(data + s_at + std::uint64_t(i) * Size));
+    if (!std::isfinite(s) || std::fabs(s) > double(std::numeric_limits<Real>::max())) return false;
+  }
+  return true;
+}
+
+/// `stored_sigma_usable` for a file's scalar size (2, 4 or 8).
+template <class Real>
+bool sigma_block_usable(const std::uint8_t* data, std::uint64_t s_at, index_t k, int size) noexcept {
+  if (size == 2) return stored_sigma_usable<Real, 2>(data, s_at, k);
+  if (size == 4) return stored_sigma_usable<Real, 4>(data, s_at, k);
+  return stored_sigma_usable<Real, 8>(data, s_at, k);
+}
+
+/// Decodes the first k of `stride` components of S[stride], U[rows × stride], SxV[cols × stride] from `s_at`;
+/// of SxV only the rows of `share`.
 template <class Real, int Size>
 factor_block<Real> decode_factor_block(const std::uint8_t* data, std::uint64_t s_at, index_t stride, index_t k,
-                                       index_t rows, index_t cols, const std::string& name) {
+                                       index_t rows, index_t cols, const std::string& name, texel_share share = {}) {
   const std::uint64_t u_at = s_at + std::uint64_t(stride) * Size;
   const std::uint64_t v_at = u_at + std::uint64_t(rows) * std::uint64_t(stride) * Size;
+  const index_t first = share.first(cols);
   factor_block<Real> f;
   f.u.resize(rows, k);
-  f.vs.resize(cols, k);
+  f.vs.resize(share.count(cols), k);
   decode_rows<Size>(data, u_at, stride, f.u, "U", name);
-  decode_rows<Size>(data, v_at, stride, f.vs, "SxV", name);
+  decode_rows<Size>(data, v_at + std::uint64_t(first) * std::uint64_t(stride) * Size, stride, f.vs, "SxV", name, first);
   // S is informational (readers ignore it, Σ is folded into SxV). When it is not usable — btflib writes
-  // f16 overflow as inf — take σ_i = ‖SxV column i‖, which equals σ_i for orthonormal V.
+  // f16 overflow as inf — take σ_i = ‖SxV column i‖, which equals σ_i for orthonormal V (of a share: the
+  // share's part, which a distributed reader sums).
   f.sigma.resize(k);
-  bool usable = true;
-  for (index_t i = 0; i < k && usable; ++i) {
-    const double s = double(load_scalar<Size>(data + s_at + std::uint64_t(i) * Size));
-    usable = std::isfinite(s) && std::fabs(s) <= double(std::numeric_limits<Real>::max());
-    if (usable) f.sigma(i) = Real(s);
-  }
-  if (!usable)
+  if (stored_sigma_usable<Real, Size>(data, s_at, k)) {
+    for (index_t i = 0; i < k; ++i) f.sigma(i) = Real(load_scalar<Size>(data + s_at + std::uint64_t(i) * Size));
+  } else {
     for (index_t i = 0; i < k; ++i)
       f.sigma(i) = Real(std::min(f.vs.col(i).template cast<double>().norm(), double(std::numeric_limits<Real>::max())));
+  }
   return f;
 }
 
