@@ -330,7 +330,11 @@ TEST_CASE("gathered tiles (write_tile_rows) write what write_fmf writes, at ever
       btfx::fmf_write_options o16;
       o16.scalar_size = 2;
       btfx::progressive_btf_writer w16(btfx::fmf_layout(g.sample, 2, 1, o16, out), out);
-      CHECK_THROWS_WITH(w16.write_tile_rows(0, 0, 0, 2, 1, vs, {3, 0}), Catch::Contains("not finite"));
+      CHECK_THROWS_WITH(w16.write_tile_rows(0, 0, 0, 2, 1, vs, {3, 0}),
+                        Catch::Contains("row 3, component 1 is not finite"));
+      vs(2, 0) = 1e5f;  // beyond f16: named by its source row, encoded or not
+      CHECK_THROWS_WITH(w16.write_tile_rows(0, 0, 0, 2, 1, vs, {0, 2}),
+                        Catch::Contains("row 2, component 0 = 100000 exceeds the range of f16"));
     }
     CHECK_FALSE(std::filesystem::exists(out));
     CHECK(btfx_test::temporaries("gather_bad").empty());

@@ -167,6 +167,53 @@ void encode_tile_rows(const btf_file_layout& l, index_t block, index_t x, index_
   encode_rows(cursor, rows.derived(), l.scalar_size, "SxV", name);  // also names a value it cannot write
 }
 
+/// \brief The rows of a gather's source as file bytes, each checked (finite, in the scalar's range) and encoded
+/// once per block and source matrix: the source's own memory where its rows are the file's scalars (f32 from
+/// float, f64 from double), otherwise a copy encoded row by row on first use (f16, or another scalar), so a
+/// row copied to a million texels is encoded once. A source is known by its data pointer and size: it must
+/// not change while the writer that holds this is in use.
+class source_row_bytes {
+ public:
+  explicit source_row_bytes(std::size_t blocks) : blocks_(blocks) {}
+  /// Where row j of `source` lies as file bytes (at `result + j · row_bytes`), for every j of `index`.
+  /// \throws btfx::error errc::invalid_input naming the source row that is not finite or does not fit.
+  template <class Derived>
+  const std::uint8_t* rows(index_t block, const Eigen::MatrixBase<Derived>& source, const std::vector<index_t>& index,
+                           int scalar_size, std::uint64_t row_bytes, const std::string& name) {
+    static_assert(bool(Derived::Flags & Eigen::DirectAccessBit), "source_row_bytes: a source held in memory");
+    bool direct = false;
+    if constexpr (rows_are_file_bytes<Derived>(4) || rows_are_file_bytes<Derived>(8))
+      direct = rows_are_file_bytes<Derived>(scalar_size) && source.derived().outerStride() == source.cols();
+    entry& e = blocks_.at(size_t(block));
+    const void* id = source.derived().data();
+    if (e.source != id || e.rows != source.rows() || e.cols != source.cols() || e.scalar_size != scalar_size) {
+      e = entry{id, source.rows(), source.cols(), scalar_size, std::vector<bool>(size_t(source.rows())), {}};
+      if (!direct) e.bytes.resize(std::size_t(source.rows()) * std::size_t(row_bytes));
+    }
+    for (index_t j : index) {
+      if (e.done[size_t(j)]) continue;
+      if (direct && !all_finite(source.row(j)))
+        fail(errc::invalid_input, name, ": cannot write field 'SxV': source row ", j, " is not finite (NaN or ±inf)");
+      if (!direct) {
+        byte_cursor cursor{e.bytes.data() + std::size_t(j) * std::size_t(row_bytes)};
+        encode_rows(cursor, source.row(j), scalar_size, "SxV", name, j);
+      }
+      e.done[size_t(j)] = true;
+    }
+    return direct ? static_cast<const std::uint8_t*>(id) : e.bytes.data();
+  }
+
+ private:
+  struct entry {
+    const void* source = nullptr;
+    index_t rows = 0, cols = 0;
+    int scalar_size = 0;
+    std::vector<bool> done;
+    std::vector<std::uint8_t> bytes;  ///< the encoded rows, when the source's are not the file's
+  };
+  std::vector<entry> blocks_;
+};
+
 /// Rows `index[0 …]` of `source` one after another as file scalars into `out` (reused), checked finite.
 template <class Derived>
 void encode_gathered_rows(const Eigen::MatrixBase<Derived>& source, const std::vector<index_t>& index, int scalar_size,
@@ -237,9 +284,10 @@ class progressive_btf_writer {
   }
   /// \brief Tile (x, y, w, h) of block `block` whose texel j (raster order in the tile) is row `index[j]` of
   /// `source` — the extrapolation's copy of eigen-texture rows (Eq. 6), written without a copy of the tile:
-  /// where `source`'s rows are the file's scalars (f32 from float, f64 from double) the kernel gathers them
-  /// straight from `source` (each source row is checked finite once); otherwise they are encoded through
-  /// one reused buffer. The bytes are those of `write_tile` with the gathered rows.
+  /// the kernel gathers each image row of the tile from the source rows' file bytes (`source_row_bytes`: the
+  /// source itself for f32 from float or f64 from double, else each source row encoded once), so f16 output
+  /// costs what f32 does. A source expression without memory of its own is encoded through one reused buffer.
+  /// The bytes are those of `write_tile` with the gathered rows. `source` must not change between calls.
   template <class Derived>
   void write_tile_rows(index_t block, index_t x, index_t y, index_t w, index_t h,
                        const Eigen::MatrixBase<Derived>& source, const std::vector<index_t>& index) {
@@ -248,24 +296,20 @@ class progressive_btf_writer {
     for (index_t j : index)
       if (j < 0 || j >= source.rows())
         detail::fail(errc::invalid_argument, file_.path(), ": source row ", j, " of ", source.rows());
-    if constexpr (detail::rows_are_file_bytes<Derived>(4) || detail::rows_are_file_bytes<Derived>(8)) {
-      if (detail::rows_are_file_bytes<Derived>(layout_.scalar_size) &&
-          source.derived().outerStride() == source.cols()) {
-        check_source_rows(block, source, index);
-        done_.mark(block, x, y, w, h, file_.path());
-        gather_.resize(std::size_t(w));
-        const auto* base = reinterpret_cast<const std::uint8_t*>(source.derived().data());
-        const auto& b = layout_.blocks[size_t(block)];
-        for (index_t r = 0; r < h; ++r) {
-          for (index_t c = 0; c < w; ++c)
-            gather_[size_t(c)] = {const_cast<std::uint8_t*>(base + std::size_t(index[size_t(c + w * r)]) * row_bytes),
-                                  std::size_t(row_bytes)};
-          file_.write_gather_at(
-              b.offset + (std::uint64_t(x) + std::uint64_t(layout_.width) * std::uint64_t(y + r)) * row_bytes,
-              gather_.data(), gather_.size());
-        }
-        return;
+    if constexpr (bool(Derived::Flags & Eigen::DirectAccessBit)) {
+      const std::uint8_t* base = rows_.rows(block, source, index, layout_.scalar_size, row_bytes, file_.path());
+      done_.mark(block, x, y, w, h, file_.path());
+      gather_.resize(std::size_t(w));
+      const auto& b = layout_.blocks[size_t(block)];
+      for (index_t r = 0; r < h; ++r) {
+        for (index_t c = 0; c < w; ++c)
+          gather_[size_t(c)] = {const_cast<std::uint8_t*>(base + std::size_t(index[size_t(c + w * r)]) * row_bytes),
+                                std::size_t(row_bytes)};
+        file_.write_gather_at(
+            b.offset + (std::uint64_t(x) + std::uint64_t(layout_.width) * std::uint64_t(y + r)) * row_bytes,
+            gather_.data(), gather_.size());
       }
+      return;
     }
     detail::encode_gathered_rows(source, index, layout_.scalar_size, row_bytes, file_.path(), bytes_);
     done_.mark(block, x, y, w, h, file_.path());
@@ -278,33 +322,12 @@ class progressive_btf_writer {
   }
 
  private:
-  /// Screens the rows of `source` that a gather uses, each once per block and source matrix.
-  template <class Derived>
-  void check_source_rows(index_t block, const Eigen::MatrixBase<Derived>& source, const std::vector<index_t>& index) {
-    checked& k = checked_.at(size_t(block));
-    const void* id = source.derived().data();
-    if (k.source != id || k.rows != source.rows() || k.cols != source.cols())
-      k = checked{id, source.rows(), source.cols(), std::vector<bool>(size_t(source.rows()))};
-    for (index_t j : index) {
-      if (k.done[size_t(j)]) continue;
-      if (!detail::all_finite(source.row(j)))
-        detail::fail(errc::invalid_input, file_.path(), ": cannot write field 'SxV': source row ", j,
-                     " is not finite (NaN or ±inf)");
-      k.done[size_t(j)] = true;
-    }
-  }
-  struct checked {
-    const void* source = nullptr;
-    index_t rows = 0, cols = 0;
-    std::vector<bool> done;
-  };
-
   btf_file_layout layout_;
   atomic_file file_;
   detail::coverage done_;
   std::vector<std::uint8_t> bytes_;  ///< one tile's encoded rows, reused
   std::vector<::iovec> gather_;      ///< one image row of a tile, as pieces of the source
-  std::vector<checked> checked_ = std::vector<checked>(layout_.blocks.size());
+  detail::source_row_bytes rows_{layout_.blocks.size()};
 };
 
 namespace detail {

@@ -8,6 +8,7 @@
 #include <btfx/mpi/communicator.hpp>
 
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <string>
 #include <utility>
@@ -62,7 +63,15 @@ class collective_btf_writer {
     for (index_t j : index)
       if (j < 0 || j >= source.rows())
         btfx::fail(errc::invalid_argument, path_, ": source row ", j, " of ", source.rows());
-    btfx::detail::encode_gathered_rows(source, index, layout_.scalar_size, row_bytes, path_, bytes_);
+    if constexpr (bool(Derived::Flags & Eigen::DirectAccessBit)) {  // each source row encoded once
+      const std::uint8_t* base = rows_.rows(block, source, index, layout_.scalar_size, row_bytes, path_);
+      bytes_.resize(index.size() * std::size_t(row_bytes));
+      for (std::size_t t = 0; t < index.size(); ++t)
+        std::memcpy(bytes_.data() + t * std::size_t(row_bytes), base + std::size_t(index[t]) * std::size_t(row_bytes),
+                    std::size_t(row_bytes));
+    } else {
+      btfx::detail::encode_gathered_rows(source, index, layout_.scalar_size, row_bytes, path_, bytes_);
+    }
     const auto& b = layout_.blocks[size_t(block)];
     const std::size_t line = std::size_t(w) * std::size_t(row_bytes);
     for (index_t r = 0; r < h; ++r)
@@ -140,6 +149,7 @@ class collective_btf_writer {
   bool open_ = false;
   std::uint64_t written_ = 0;  ///< texel rows written by this rank, all blocks
   std::vector<std::uint8_t> bytes_;
+  btfx::detail::source_row_bytes rows_{layout_.blocks.size()};
 };
 
 }  // namespace mpi

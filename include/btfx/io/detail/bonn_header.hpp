@@ -584,17 +584,17 @@ class chunked_output {
 };
 
 template <class Matrix, class Out>
-void encode_rows(Out& out, const Matrix& m, int size, const char* field, const std::string& name) {
+void encode_rows(Out& out, const Matrix& m, int size, const char* field, const std::string& name, index_t row0 = 0) {
   std::uint8_t b[8];
   for (index_t r = 0; r < m.rows(); ++r)
     for (index_t c = 0; c < m.cols(); ++c) {
       const double v = double(m(r, c));
       if (!std::isfinite(v))
-        fail(errc::invalid_input, name, ": cannot write field '", field, "': row ", r, ", component ", c,
+        fail(errc::invalid_input, name, ": cannot write field '", field, "': row ", row0 + r, ", component ", c,
              " is not finite (NaN or ±inf)");
       if (!store_scalar(v, size, b))
-        fail(errc::invalid_input, name, ": cannot write field '", field, "': row ", r, ", component ", c, " = ", v,
-             " exceeds the range of ", size == 2 ? "f16 (±65504)" : "f32", "; write with a larger scalar_size");
+        fail(errc::invalid_input, name, ": cannot write field '", field, "': row ", row0 + r, ", component ", c, " = ",
+             v, " exceeds the range of ", size == 2 ? "f16 (±65504)" : "f32", "; write with a larger scalar_size");
       out.put(b, std::size_t(size));
     }
 }
