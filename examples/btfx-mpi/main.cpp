@@ -113,11 +113,9 @@ int import_images(const communicator& comm, const std::vector<std::string>& argv
   // Collective inside (sums and TSQR after every pass): a rank failing here ends the job through MPI_Abort.
   const btfx::svd_factors f = btfx::randomized_svd::compress(
       *src, job.p, btfx::mpi::column_split(comm, {src->first_texel(), src->cols()}, src->texels()));
-  job.meta.channel_names = {"R", "G", "B"};
-  job.meta.cosine_included = false;
   // The frame (header, S, U) from U and Σ alone; each rank writes the VΣ rows of its texels.
   const btfx::svd_factors frame{f.u, f.sigma, Eigen::MatrixXd(0, f.sigma.size())};
-  const auto head = btfx::make_tsvd_btf<float>(frame, job.folder.sampling, 0, 0, 3, job.meta);
+  const auto head = btfx::make_tsvd_btf<float>(frame, job.folder.sampling, 0, 0, 3, btfx::imported_metadata(job.meta));
   btfx::fmf_write_options o;
   o.scalar_size = job.o.scalar_size;
   btfx::mpi::collective_btf_writer file(comm, btfx::fmf_layout(head, src->width(), src->height(), o, job.out), job.out);

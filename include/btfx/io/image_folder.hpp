@@ -256,16 +256,22 @@ class image_folder_source {
   std::size_t bytes_ = 0;
 };
 
+/// The metadata of a BTF imported from images: `meta` with the channels R, G, B and no cosine factor (a
+/// photograph is radiance, not reflectance times cos θ_i).
+inline btf_metadata imported_metadata(btf_metadata meta) {
+  meta.channel_names = {"R", "G", "B"};
+  meta.cosine_included = false;
+  return meta;
+}
+
 /// \brief Imports an image folder as a `tsvd_btf`: linearised, compressed by `randomized_svd` (2 + 2q
 /// streamed passes) to `p.components`.
 template <class Real = float>
 tsvd_btf<Real> import_image_folder(const image_folder& f, const compression_params& p = {}, btf_metadata meta = {},
                                    const std::string& scratch_dir = {}) {
   const image_folder_source src(f, scratch_dir);
-  meta.channel_names = {"R", "G", "B"};
-  meta.cosine_included = false;
   return make_tsvd_btf<Real>(randomized_svd::compress(src, p), f.sampling, src.width(), src.height(), 3,
-                             std::move(meta));
+                             imported_metadata(std::move(meta)));
 }
 
 BTFX_END_NAMESPACE
