@@ -38,16 +38,18 @@ const char* const extrapolate_usage =
     "[--neighbours K] [--bandwidth H] [--metric learned|euclidean] [--search "
     "default|kd|brute|pca|pca-exact|pca-reduced|naive|random] [--eps E] [--pca-components P] [--pca-candidates C] "
     "--out OUT.btf [--format fmf|dfmf] [--precision f16|f32|f64] [--report R.json] [--calibration calib.json] "
-    "[--register] [--repair-defocus] [--scan-dpi N] [--fine-descriptors] [--texel-dpi N] [--debug-dir DIR] "
+    "[--register] [--max-shift MM] [--repair-defocus] [--scan-dpi N] [--fine-descriptors] [--texel-dpi N] [--debug-dir "
+    "DIR] "
     "[--tile-size T] [--tiles I/N] [--threads N] [--quiet]";
 
 extrapolate_job parse_extrapolate_job(const std::vector<std::string>& argv) {
   extrapolate_job job;
   job.start = std::chrono::steady_clock::now();
-  const args a(argv, {"sample",         "radius",         "ws",          "wc",         "out",       "report",
-                      "threads",        "search",         "seed",        "format",     "precision", "eps",
-                      "pca-components", "pca-candidates", "calibration", "scan-dpi",   "texel-dpi", "debug-dir",
-                      "method",         "tile-size",      "tiles",       "neighbours", "bandwidth", "metric"},
+  const args a(argv,
+               {"sample",      "radius",     "ws",        "wc",        "out",       "report",         "threads",
+                "search",      "seed",       "format",    "precision", "eps",       "pca-components", "pca-candidates",
+                "calibration", "scan-dpi",   "texel-dpi", "debug-dir", "max-shift", "method",         "tile-size",
+                "tiles",       "neighbours", "bandwidth", "metric"},
                {"register", "repair-defocus", "fine-descriptors", "quiet"}, {"scans"});
   job.sample_path = a.required("sample");
   btfx::extrapolation_output& out = job.out;
@@ -84,6 +86,7 @@ extrapolate_job parse_extrapolate_job(const std::vector<std::string>& argv) {
   if (a.has("scan-dpi")) s.scan_dpi = a.real("scan-dpi", 0);
   if (a.has("texel-dpi")) s.texel_dpi = a.real("texel-dpi", 0);
   s.register_scans = a.has("register");
+  if (a.has("max-shift")) s.max_shift_mm = a.real("max-shift", 0);
   s.repair_defocus = a.has("repair-defocus");
   s.fine_descriptors = a.has("fine-descriptors");
   out.report = a.get("report", "");

@@ -61,6 +61,42 @@ if(width LESS 110 OR width GREATER 128)
 endif()
 message(STATUS "registration feature correlation of scan 180: ${corr}, output width ${width}")
 
+# --max-shift MM bounds the exhaustive search over shifts: twice the largest shift found above registers the scans
+# the same way
+# (every shift within 0.25 px); zero, half the scan or more, and --max-shift without --register are refused.
+set(shifts "")
+foreach(o 1 2 3)
+  foreach(axis dx_px dy_px)
+    string(JSON d GET "${report}" registration scans ${o} ${axis})
+    list(APPEND shifts ${d})
+  endforeach()
+endforeach()
+string(REPLACE ";" " " shifts_text "${shifts}")
+execute_process(COMMAND awk "BEGIN { n = split(\"${shifts_text}\", d, \" \"); m = 0; for (i = 1; i <= n; ++i) { a = d[i] < 0 ? -d[i] : d[i]; if (a > m) m = a }; mm = 2 * m * 25.4 / 600; printf \"%.3f\", mm < 0.5 ? 0.5 : mm }"
+                OUTPUT_VARIABLE max_shift)
+btfx(extrapolate --sample ${WORK}/sim/sample.btf --scans ${raw} --calibration ${WORK}/calib.json --register --scan-dpi 600
+     --max-shift ${max_shift} --out ${WORK}/bounded.btf --report ${WORK}/bounded.json)
+file(READ ${WORK}/bounded.json bounded)
+set(i 0)
+foreach(o 1 2 3)
+  foreach(axis dx_px dy_px)
+    string(JSON d GET "${bounded}" registration scans ${o} ${axis})
+    list(GET shifts ${i} d0)
+    math(EXPR i "${i} + 1")
+    execute_process(COMMAND awk "BEGIN { e = (${d}) - (${d0}); exit (e < 0.25 && e > -0.25) ? 0 : 1 }" RESULT_VARIABLE moved)
+    if(moved)
+      message(FATAL_ERROR "--max-shift ${max_shift} moved scan ${o}'s ${axis} from ${d0} to ${d} px")
+    endif()
+  endforeach()
+endforeach()
+message(STATUS "--max-shift ${max_shift} mm: the same registration (shifts ${shifts})")
+expect_failure("--max-shift must be a positive number of mm" extrapolate --sample ${WORK}/sim/sample.btf --scans ${raw}
+               --register --scan-dpi 600 --max-shift 0 --out ${WORK}/x.btf)
+expect_failure("--max-shift 1000 mm is at least half the scans' shorter side" extrapolate --sample ${WORK}/sim/sample.btf
+               --scans ${raw} --register --scan-dpi 600 --max-shift 1000 --out ${WORK}/x.btf)
+expect_failure("--max-shift needs --register" extrapolate --sample ${WORK}/sim/sample.btf --scans ${raw} --scan-dpi 600
+               --max-shift 2 --out ${WORK}/x.btf)
+
 # The same raw scans with --repair-defocus: the simulated flatbed's defocused corner (sim:leather has one) is
 # found in some scan, counted in the report, and the run still writes its output.
 btfx(extrapolate --sample ${WORK}/sim/sample.btf --scans ${raw} --calibration ${WORK}/calib.json --register --scan-dpi 600

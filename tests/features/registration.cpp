@@ -51,12 +51,15 @@ struct flat_sheet {
 /// Four misplaced (unless `misplaced` is false), noisy 1200 dpi scans of `scene` and where the scanner placed them.
 template <class Scene>
 btfx::image_set placed_scans(const Scene& scene, std::uint64_t seed, index_t texels,
-                             std::array<btfx::sample_placement, 4>& placed, bool misplaced = true) {
+                             std::array<btfx::sample_placement, 4>& placed, bool misplaced = true,
+                             double misplacement_scale = 1) {
   btfx::simulated_scanner_params sp;
   sp.size = texels;
   sp.seed = seed;
   btfx::simulated_scanner<Scene, btfx::misplacement, btfx::illumination_falloff, btfx::sensor_noise> scanner(scene, sp);
-  if (!misplaced) scanner.template effect_params<btfx::misplacement>() = {0, 0};
+  auto& m = scanner.template effect_params<btfx::misplacement>();
+  if (!misplaced) m = {0, 0};
+  m.rotation_sigma_deg *= misplacement_scale, m.shift_sigma_mm *= misplacement_scale;
   btfx::scan_request req;
   req.dpi = 1200;
   btfx::image_set raw;
@@ -155,6 +158,27 @@ TEST_CASE("a periodic weave registers at the smallest of its equally good shifts
     worst_locked = std::max(worst_locked, worst_error(locked, placed, raw[0], o));
   }
   CHECK(worst_locked > 20);  // one period is 32 px
+}
+
+// A user who placed the sample carefully (a third of the default misplacement) bounds the search to what the
+// placement allows (`btfx extrapolate --max-shift MM`): within half a period of the truth even the search that
+// takes the best peak (peak_tolerance = 0) cannot lock a period off.
+TEST_CASE("a carefully placed weave registers with a bounded search", "[features][registration]") {
+  std::array<btfx::sample_placement, 4> placed;
+  const btfx::image_set raw = placed_scans(btfx::sim::woven_cloth{}, 1, 64, placed, true, 1.0 / 3);
+  btfx::registration_params greedy;
+  greedy.peak_tolerance = 0;
+  const auto free = btfx::register_scans(raw, 1200, 300, greedy);
+  btfx::registration_params careful = greedy;
+  careful.max_shift = 8.0 / double(std::min(raw[0].width(), raw[0].height()));  // 8 px: a quarter period
+  const auto bounded = btfx::register_scans(raw, 1200, 300, careful);
+  double worst_free = 0;
+  for (size_t o = 1; o < 4; ++o) {
+    CAPTURE(o, worst_error(free, placed, raw[0], o), bounded.transforms[o].dx, bounded.transforms[o].dy);
+    CHECK(worst_error(bounded, placed, raw[0], o) <= 0.5 * bounded.factor);
+    worst_free = std::max(worst_free, worst_error(free, placed, raw[0], o));
+  }
+  CHECK(worst_free > 20);  // measured 46 px: unbounded, the best peak is a period or more off
 }
 
 // Relief under one grey albedo has no hue: the hue pass finds nothing (NCC ~0.05), and the same-light pass

@@ -23,8 +23,11 @@ struct scan_preparation_params {
   std::optional<double> scan_dpi;   ///< --scan-dpi: the scans' resolution; unset = already on the texel grid
   std::optional<double> texel_dpi;  ///< --texel-dpi; unset = the sample's ppmm · 25.4, else 300
   bool register_scans = false;      ///< --register: align the four scans (needs scan_dpi)
-  bool repair_defocus = false;      ///< --repair-defocus: needs register_scans
-  bool fine_descriptors = false;    ///< --fine-descriptors: L̃ before downsampling (needs scan_dpi, w_s > 0)
+  /// --max-shift: the largest misplacement registration searches, in mm on the scanner glass (needs
+  /// register_scans); unset = 15 % of the scans' shorter side (`registration_params::max_shift`).
+  std::optional<double> max_shift_mm;
+  bool repair_defocus = false;    ///< --repair-defocus: needs register_scans
+  bool fine_descriptors = false;  ///< --fine-descriptors: L̃ before downsampling (needs scan_dpi, w_s > 0)
 };
 
 /// Sec. 3.3 pixel by pixel (tiled, streamed to the file), Sec. 4.1's texture optimisation or K-nearest

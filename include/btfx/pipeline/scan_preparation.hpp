@@ -68,6 +68,12 @@ void check_scan_preparation(const scan_preparation_params& s, const feature_para
   if (s.register_scans && !s.scan_dpi)
     fail(errc::invalid_argument,
          "--register needs --scan-dpi N, the scans' resolution (register_scans needs scan_dpi)");
+  if (s.max_shift_mm && !s.register_scans)
+    fail(errc::invalid_argument, "--max-shift needs --register: it bounds the registration's search (max_shift_mm ",
+         "needs register_scans)");
+  if (s.max_shift_mm && !(*s.max_shift_mm > 0 && std::isfinite(*s.max_shift_mm)))
+    fail(errc::invalid_argument, "--max-shift must be a positive number of mm, got ", *s.max_shift_mm,
+         " (scan_preparation_params::max_shift_mm)");
   if (s.repair_defocus && !s.register_scans)
     fail(errc::invalid_argument,
          "--repair-defocus needs --register: it compares the aligned scans (repair_defocus needs register_scans)");
@@ -78,6 +84,17 @@ void check_scan_preparation(const scan_preparation_params& s, const feature_para
     fail(errc::invalid_argument,
          "--fine-descriptors needs --ws > 0: with w_s = 0 the surface descriptor is left out "
          "(fine_descriptors needs features.w_s > 0)");
+}
+/// `mm` on the glass as `registration_params::max_shift`, a fraction of the scans' shorter side.
+/// \throws btfx::error errc::invalid_argument when it is half that side or more (the search cannot tell a
+/// shift of more than half the image from its complement).
+inline double max_shift_fraction(double mm, double scan_dpi, const image_set& scans) {
+  const index_t side = std::min(scans[0].width(), scans[0].height());
+  const double fraction = mm * scan_dpi / 25.4 / double(std::max<index_t>(1, side));
+  if (!(fraction < 0.5))
+    fail(errc::invalid_argument, "--max-shift ", mm, " mm is at least half the scans' shorter side (",
+         double(side) * 25.4 / scan_dpi, " mm at ", scan_dpi, " dpi); give less");
+  return fraction;
 }
 /// Wall time since `t0` as stage `name`; restarts `t0`.
 inline void record_stage(std::vector<std::pair<std::string, double>>& stages, const char* name,
@@ -125,6 +142,7 @@ prepared_scans prepare_scans(raw_scans raw, const btf_file& sample, const pipeli
   if (s.register_scans) {
     registration_params rp;
     rp.threads = p.extrapolation.search.threads;
+    if (s.max_shift_mm) rp.max_shift = detail::max_shift_fraction(*s.max_shift_mm, scan_dpi, scans);
     r.registration = register_scans(scans, scan_dpi, r.texel_dpi, rp);
     scans = std::move(r.registration->images);
     r.registration->images = image_set{};
