@@ -1,46 +1,17 @@
 // render_environment: a BTF-covered sphere under a sky and a sun, estimated by BTF sampling, light sampling and
 // MIS. All three are unbiased, so they must converge to the same image ("[mis]": the test renderer engineers
 // run on a material plugin).
-#include <btfx/btf/evaluator.hpp>
-#include <btfx/btf/exact_svd.hpp>
-#include <btfx/btf/sampling.hpp>
+#include "fixtures.hpp"
+
 #include <btfx/render/environment_lighting.hpp>
-#include <btfx/sim/dome_simulator.hpp>
-#include <btfx/sim/shading.hpp>
-#include <btfx/sim/surface_map.hpp>
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <string>
 
 using btfx::index_t;
 
 namespace {
-/// A glossy leather-like material: brown diffuse, F0 = 0.3, GGX α 0.2 … 0.35, grain relief.
-struct mis_glossy_scene {
-  btfx::sim::surface_point at(double x, double y) const {
-    btfx::sim::surface_point p;
-    p.height = 0.4 * std::sin(1.1 * x + 0.3 * y) * std::cos(0.8 * y - 0.2 * x);
-    p.albedo = Eigen::Array3d(0.30, 0.18, 0.10) * (0.8 + 0.2 * std::sin(0.7 * x * y));
-    p.specular = 0.3;
-    p.roughness = 0.2 + 0.15 * (0.5 + 0.5 * std::cos(0.9 * x - 1.7 * y));
-    return p;
-  }
-  static std::string name() { return "mis glossy"; }
-};
-
-btfx::tsvd_btf<float> mis_glossy_btf() {
-  const auto smp = btfx::angular_sampling::coarse();
-  const auto map = btfx::sim::surface_map::of(mis_glossy_scene{}, 0, 0, 8, 8);
-  const btfx::sim::dome_simulator<btfx::sim::shading<btfx::sim::lambert, btfx::sim::ggx_specular>> dome(map, smp);
-  btfx::compression_params p;
-  p.components = 8;
-  btfx::btf_metadata meta;
-  meta.cosine_included = true;
-  return btfx::make_tsvd_btf<float>(btfx::exact_svd::compress(dome, p), smp, 8, 8, 3, meta);
-}
-
 double image_mean(const btfx::image<float>& img) {
   double s = 0;
   for (index_t i = 0; i < img.planes().size(); ++i) s += double(img.planes().data()[i]);
@@ -49,7 +20,7 @@ double image_mean(const btfx::image<float>& img) {
 }  // namespace
 
 TEST_CASE("BTF sampling, light sampling and MIS converge to the same image", "[render][mis]") {
-  const auto btf = mis_glossy_btf();
+  const auto btf = render_test::leather(8, 8);  // diffuse and GGX specular, coarse sampling
   const btfx::btf_evaluator<float, btfx::barycentric_directions, btfx::bilinear_texels> ev(btf);
   const btfx::btf_sampler<decltype(ev)> sampler(ev);
   const auto cam = btfx::orthographic_camera::toward_origin(btfx::direction::from_degrees(30, 60), 1.1, 1.1);
