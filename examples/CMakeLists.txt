@@ -27,7 +27,7 @@ if(TARGET btfx::mpi)
 endif()
 
 # The teaching examples (docs/examples.md): one program each, our warnings, smoke-run by tests/CMakeLists.txt.
-set(BTFX_EXAMPLES extrapolate_minimal extrapolate_pipeline custom_scan_device custom_feature custom_search renderer_integration simulate_scene)
+set(BTFX_EXAMPLES extrapolate_minimal extrapolate_pipeline custom_scan_device custom_feature custom_search renderer_integration renderer_plugins simulate_scene)
 foreach(_example ${BTFX_EXAMPLES})
   add_executable(example_${_example} ${_example}/main.cpp)
   target_link_libraries(example_${_example} PRIVATE btfx::btfx btfx_warnings btfx_native)

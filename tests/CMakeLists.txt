@@ -140,7 +140,7 @@ add_test(NAME compile_fail.concept_messages
 # Examples, smoke-run: each teaching example (examples/, docs/examples.md) runs on small data and checks its output.
 if(TARGET btfx_cli AND TARGET example_extrapolate_minimal)
   # these run on `btfx simulate` output (extrapolate_pipeline: the same bytes as `btfx extrapolate`)
-  foreach(_example extrapolate_minimal extrapolate_pipeline renderer_integration)
+  foreach(_example extrapolate_minimal extrapolate_pipeline renderer_integration renderer_plugins)
     add_test(NAME example.${_example}
              COMMAND ${CMAKE_COMMAND} -DBTFX=$<TARGET_FILE:btfx_cli> -DEXAMPLE=$<TARGET_FILE:example_${_example}>
                      -DWORK=${CMAKE_CURRENT_BINARY_DIR}/example_${_example}
