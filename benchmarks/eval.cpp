@@ -111,3 +111,54 @@ TEST_CASE("eval throughput, k = 100, Dome I sampling, 256² texels, one thread",
     return out[0](0);
   };
 }
+
+// What a path tracer calls besides eval (issue targets: sample + pdf ≥ 5 M/s, trilinear filtered ≥ 3 M/s): a
+// plane rendered row by row under a perspective camera, one sample and its pdf (MIS needs both) or one
+// filtered lookup per pixel, whose footprint grows towards the horizon.
+TEST_CASE("sample + pdf and filtered eval throughput, k = 100, Dome I sampling, 256² texels, one thread",
+          "[eval][sampling]") {
+  const auto btf = random_btf(256, 100);
+  const btfx::btf_evaluator<float, btfx::nearest_direction, btfx::nearest_texel> nn(btf);
+  const btfx::btf_evaluator<float, btfx::barycentric_directions, btfx::bilinear_texels> bb(btf);
+  const btfx::btf_sampler<decltype(nn)> sample_nn(nn);
+  const btfx::btf_sampler<decltype(bb)> sample_bb(bb);
+  const btfx::mip_pyramid<decltype(nn)> mip_nn(nn);
+  const btfx::mip_pyramid<decltype(bb)> mip_bb(bb);
+  btfx::filter_params iso;
+  iso.max_anisotropy = 1;
+  const btfx::mip_pyramid<decltype(bb)> mip_bb_iso(bb, iso);
+  const btfx::mip_pyramid<decltype(nn)> mip_nn_iso(nn, iso);
+  const Eigen::Vector3d eye(-0.2, -0.1, 1.2), light(0.6, 0.35, 0.9);
+  const auto sample_plane = [&](const auto& s) {
+    double sum = 0;
+    for (index_t y = 0; y < 256; ++y)
+      for (index_t x = 0; x < 256; ++x) {
+        const double u = (double(x) + 0.3) / 256, v = (double(y) + 0.6) / 256;
+        const Eigen::Vector3d wo = (eye - Eigen::Vector3d(u - 0.5, 0.5 - v, 0)).normalized();
+        const btfx::bsdf_sample r = s.sample(u, v, wo, u, 1 - v);
+        sum += r.weight.sum() + s.pdf(u, v, r.wi, wo);
+      }
+    return sum;
+  };
+  const auto filtered_plane = [&](const auto& m) {
+    float sum = 0;
+    for (index_t y = 0; y < 256; ++y)
+      for (index_t x = 0; x < 256; ++x) {
+        btfx::footprint f;
+        f.u = (double(x) + 0.3) / 256, f.v = (double(y) + 0.6) / 256;
+        const double stretch = 1 + 8 * double(y) / 256;  // a plane seen towards its horizon
+        f.dudx = 1.0 / 256, f.dvdy = stretch / 256;
+        const Eigen::Vector3d p(f.u - 0.5, 0.5 - f.v, 0);
+        sum += m.eval(f, (light - p).normalized(), (eye - p).normalized()).sum();
+      }
+    return sum;
+  };
+  WARN("mip pyramid: " << double(mip_bb.extra_bytes()) / double(btf.eigen_textures().size() * sizeof(float))
+                       << " of VΣ on top of it");
+  BENCHMARK("65536 sample + pdf: nearest direction") { return sample_plane(sample_nn); };
+  BENCHMARK("65536 sample + pdf: barycentric") { return sample_plane(sample_bb); };
+  BENCHMARK("65536 filtered: trilinear (isotropic), nearest direction") { return filtered_plane(mip_nn_iso); };
+  BENCHMARK("65536 filtered: trilinear (isotropic), barycentric") { return filtered_plane(mip_bb_iso); };
+  BENCHMARK("65536 filtered: anisotropic (up to 8 probes), nearest direction") { return filtered_plane(mip_nn); };
+  BENCHMARK("65536 filtered: anisotropic (up to 8 probes), barycentric") { return filtered_plane(mip_bb); };
+}
