@@ -12,11 +12,7 @@
 using btfx::index_t;
 
 namespace {
-double image_mean(const btfx::image<float>& img) {
-  double s = 0;
-  for (index_t i = 0; i < img.planes().size(); ++i) s += double(img.planes().data()[i]);
-  return s / double(img.planes().size());
-}
+double image_mean(const btfx::image<float>& img) { return img.planes().cast<double>().mean(); }
 }  // namespace
 
 TEST_CASE("BTF sampling, light sampling and MIS converge to the same image", "[render][mis]") {
