@@ -93,7 +93,7 @@ struct nearest_direction {
     }
 
    private:
-    detail::direction_table t_;
+    detail::direction_table<> t_;
   };
 };
 
@@ -134,7 +134,7 @@ struct knn_directions {
     }
 
    private:
-    detail::direction_table t_;
+    detail::direction_table<> t_;
   };
 };
 
@@ -169,7 +169,7 @@ struct barycentric_directions {
       return r;
     }
     /// The triangulation (for tests and pictures).
-    const detail::planar_delaunay& mesh() const noexcept { return mesh_; }
+    const detail::planar_delaunay<>& mesh() const noexcept { return mesh_; }
 
    private:
     template <class = void>
@@ -178,8 +178,8 @@ struct barycentric_directions {
       for (const auto& d : dirs) p.push_back(detail::to_parabolic(detail::upper_unit(d.vector())));
       return p;
     }
-    detail::direction_table nearest_;
-    detail::planar_delaunay mesh_;
+    detail::direction_table<> nearest_;
+    detail::planar_delaunay<> mesh_;
   };
 };
 

@@ -20,7 +20,9 @@ BTFX_BEGIN_NAMESPACE
 namespace detail {
 
 /// Twice the signed area of (a, b, p): > 0 when p is left of a → b.
-inline double orient2d(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& p) noexcept {
+template <class Real>
+Real orient2d(const Eigen::Matrix<Real, 2, 1>& a, const Eigen::Matrix<Real, 2, 1>& b,
+              const Eigen::Matrix<Real, 2, 1>& p) noexcept {
   return (b.x() - a.x()) * (p.y() - a.y()) - (b.y() - a.y()) * (p.x() - a.x());
 }
 
@@ -38,11 +40,15 @@ struct simplex_weights {
 /// one valid triangulation; every test after that uses the exact coordinates. Duplicate points are kept
 /// out (the first of equal points stands for all). Collinear sets (or fewer than three points) have no
 /// triangles: location then clamps to the polyline through them.
+///
+/// Real is a template parameter so that none of the class's Eigen arithmetic is compiled before first use.
+template <class Real = double>
 class planar_delaunay {
  public:
+  using point_type = Eigen::Matrix<Real, 2, 1>;
+
   planar_delaunay() = default;
-  template <class = void>
-  explicit planar_delaunay(std::vector<Eigen::Vector2d> pts) : pts_(std::move(pts)) {
+  explicit planar_delaunay(std::vector<point_type> pts) : pts_(std::move(pts)) {
     const int n = int(pts_.size());
     if (n == 0) return;
     build_triangles();
@@ -52,12 +58,11 @@ class planar_delaunay {
 
   const std::vector<std::array<int, 3>>& triangles() const noexcept { return tris_; }
   const std::vector<std::array<int, 2>>& hull_edges() const noexcept { return hull_; }
-  const Eigen::Vector2d& point(int i) const noexcept { return pts_[size_t(i)]; }
+  const point_type& point(int i) const noexcept { return pts_[size_t(i)]; }
 
   /// Barycentric weights of p in the triangle containing it, found by a walk from a triangle of `seed`
   /// (any vertex near p); outside the hull, the nearest point of the hull boundary (two vertices).
-  template <class = void>
-  simplex_weights locate(const Eigen::Vector2d& p, int seed) const noexcept {
+  simplex_weights locate(const point_type& p, int seed) const noexcept {
     simplex_weights r;
     if (pts_.empty()) return r;
     if (!tris_.empty()) {
@@ -78,20 +83,18 @@ class planar_delaunay {
  private:
   /// The edge (opposite vertex i) through which p leaves triangle t, −1 when p is inside (with a
   /// tolerance, so rounding on an edge does not bounce the walk).
-  template <class = void>
-  int exit_edge(int t, const Eigen::Vector2d& p) const noexcept {
+  int exit_edge(int t, const point_type& p) const noexcept {
     const auto& v = tris_[size_t(t)];
-    const double tol = -1e-12 * area_[size_t(t)];
+    const Real tol = -1e-12 * area_[size_t(t)];
     int worst = -1;
-    double most = tol;
+    Real most = tol;
     for (int i = 0; i < 3; ++i) {
-      const double o = orient2d(pts_[size_t(v[size_t((i + 1) % 3)])], pts_[size_t(v[size_t((i + 2) % 3)])], p);
+      const Real o = orient2d(pts_[size_t(v[size_t((i + 1) % 3)])], pts_[size_t(v[size_t((i + 2) % 3)])], p);
       if (o < most) most = o, worst = i;
     }
     return worst;
   }
-  template <class = void>
-  simplex_weights inside(int t, const Eigen::Vector2d& p) const noexcept {
+  simplex_weights inside(int t, const point_type& p) const noexcept {
     simplex_weights r;
     const auto& v = tris_[size_t(t)];
     double sum = 0;
@@ -108,13 +111,12 @@ class planar_delaunay {
   }
   /// The nearest point of the boundary (hull edges, or the polyline of a degenerate set): weights on
   /// its two end points, ties to the lower edge.
-  template <class = void>
-  simplex_weights clamp(const Eigen::Vector2d& p) const noexcept {
+  simplex_weights clamp(const point_type& p) const noexcept {
     simplex_weights r;
     r.v[0] = 0, r.w[0] = 1, r.used = 1;
     double best = 1e300;
     for (const auto& e : hull_) {
-      const Eigen::Vector2d a = pts_[size_t(e[0])], d = pts_[size_t(e[1])] - a;
+      const point_type a = pts_[size_t(e[0])], d = pts_[size_t(e[1])] - a;
       const double len2 = d.squaredNorm();
       const double s = len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
       const double dist = (a + s * d - p).squaredNorm();
@@ -128,31 +130,30 @@ class planar_delaunay {
     return r;
   }
 
-  template <class = void>
   void build_triangles() {
     const int n = int(pts_.size());
     // Jittered copies (deterministic hash) and a super-triangle far outside.
-    std::vector<Eigen::Vector2d> q(size_t(n) + 3);
-    Eigen::Vector2d lo = pts_[0], hi = pts_[0];
+    std::vector<point_type> q(size_t(n) + 3);
+    point_type lo = pts_[0], hi = pts_[0];
     for (const auto& p : pts_) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-    const Eigen::Vector2d mid = 0.5 * (lo + hi);
+    const point_type mid = 0.5 * (lo + hi);
     const double extent = std::max(1e-3, (hi - lo).norm());
     for (int i = 0; i < n; ++i) {
       std::uint64_t h = std::uint64_t(i) * 0x9e3779b97f4a7c15ull + 0x632be59bd9b4e019ull;
       h ^= h >> 31, h *= 0xbf58476d1ce4e5b9ull, h ^= h >> 29;
       const double jx = double(h & 0xffff) / 65535.0 - 0.5, jy = double((h >> 16) & 0xffff) / 65535.0 - 0.5;
-      q[size_t(i)] = pts_[size_t(i)] + 2e-9 * extent * Eigen::Vector2d(jx, jy);
+      q[size_t(i)] = pts_[size_t(i)] + 2e-9 * extent * point_type(jx, jy);
     }
-    q[size_t(n)] = mid + 10 * extent * Eigen::Vector2d(-10, -10);
-    q[size_t(n) + 1] = mid + 10 * extent * Eigen::Vector2d(10, -10);
-    q[size_t(n) + 2] = mid + 10 * extent * Eigen::Vector2d(0, 10);
+    q[size_t(n)] = mid + 10 * extent * point_type(-10, -10);
+    q[size_t(n) + 1] = mid + 10 * extent * point_type(10, -10);
+    q[size_t(n) + 2] = mid + 10 * extent * point_type(0, 10);
     std::vector<std::array<int, 3>> tris{{n, n + 1, n + 2}};
     std::vector<char> is_dup(size_t(n), 0);
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < i && !is_dup[size_t(i)]; ++j)
         if (!is_dup[size_t(j)] && pts_[size_t(j)] == pts_[size_t(i)]) is_dup[size_t(i)] = 1;
       if (is_dup[size_t(i)]) continue;
-      const Eigen::Vector2d& p = q[size_t(i)];
+      const point_type& p = q[size_t(i)];
       std::map<std::pair<int, int>, int> edges;  // cavity boundary: directed edges seen once
       std::vector<std::array<int, 3>> keep;
       for (const auto& t : tris) {
@@ -176,15 +177,13 @@ class planar_delaunay {
         if (a > 1e-14 * extent * extent) tris_.push_back(t), area_.push_back(a);  // drops slivers of collinear points
       }
   }
-  static bool in_circle(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
-                        const Eigen::Vector2d& p) noexcept {
-    const Eigen::Vector2d ad = a - p, bd = b - p, cd = c - p;
+  static bool in_circle(const point_type& a, const point_type& b, const point_type& c, const point_type& p) noexcept {
+    const point_type ad = a - p, bd = b - p, cd = c - p;
     const double det = ad.squaredNorm() * (bd.x() * cd.y() - cd.x() * bd.y()) -
                        bd.squaredNorm() * (ad.x() * cd.y() - cd.x() * ad.y()) +
                        cd.squaredNorm() * (ad.x() * bd.y() - bd.x() * ad.y());
     return det > 0;  // (a, b, c) counter-clockwise
   }
-  template <class = void>
   void build_adjacency() {
     std::map<std::pair<int, int>, std::pair<int, int>> owner;  // directed edge → (triangle, opposite vertex slot)
     neighbours_.assign(tris_.size(), {-1, -1, -1});
@@ -210,11 +209,10 @@ class planar_delaunay {
           }
   }
   /// No triangles: the points are (nearly) collinear, so order them along their spread and link neighbours.
-  template <class = void>
   void build_polyline() {
     const int n = int(pts_.size());
     if (n < 2) return;
-    Eigen::Vector2d axis(0, 0);  // from point 0 to the point furthest from it: along the line
+    point_type axis(0, 0);  // from point 0 to the point furthest from it: along the line
     for (const auto& p : pts_)
       if ((p - pts_[0]).squaredNorm() > axis.squaredNorm()) axis = p - pts_[0];
     if (!(axis.squaredNorm() > 0)) return;  // all points equal: clamp gives vertex 0
@@ -225,7 +223,7 @@ class planar_delaunay {
     for (int i = 0; i + 1 < n; ++i) hull_.push_back({order[size_t(i)], order[size_t(i + 1)]});
   }
 
-  std::vector<Eigen::Vector2d> pts_;
+  std::vector<point_type> pts_;
   std::vector<std::array<int, 3>> tris_;
   std::vector<double> area_;
   std::vector<std::array<int, 3>> neighbours_;  // across the edge opposite vertex slot i, −1 on the hull

@@ -17,17 +17,17 @@ BTFX_BEGIN_NAMESPACE
 namespace detail {
 
 /// Parabolic coordinates (x/(1+z), y/(1+z)) of a unit vector with z ≥ 0: the unit disk, conformal.
-template <class = void>
-Eigen::Vector2d to_parabolic(const Eigen::Vector3d& w) noexcept {
+template <class Real>
+Eigen::Matrix<Real, 2, 1> to_parabolic(const Eigen::Matrix<Real, 3, 1>& w) noexcept {
   return {w.x() / (1 + w.z()), w.y() / (1 + w.z())};
 }
 /// The inverse of `to_parabolic`; points outside the unit disk are pulled onto its rim (the horizon).
-template <class = void>
-Eigen::Vector3d from_parabolic(Eigen::Vector2d p) noexcept {
-  const double r2 = p.squaredNorm();
+template <class Real>
+Eigen::Matrix<Real, 3, 1> from_parabolic(Eigen::Matrix<Real, 2, 1> p) noexcept {
+  const Real r2 = p.squaredNorm();
   if (r2 > 1) p /= std::sqrt(r2);
-  const double s = std::min(1.0, r2);
-  return Eigen::Vector3d(2 * p.x(), 2 * p.y(), 1 - s) / (1 + s);
+  const Real s = std::min(Real(1), r2);
+  return Eigen::Matrix<Real, 3, 1>(2 * p.x(), 2 * p.y(), 1 - s) / (1 + s);
 }
 
 /// Whether w is a usable direction strictly above the horizon: finite (tested first, so no comparison
@@ -39,11 +39,11 @@ inline bool above_horizon(const Eigen::Vector3d& w) noexcept {
 /// Any direction as a unit vector on or above the horizon: z < 0 is clamped to 0, non-finite or zero
 /// vectors become the normal, any finite length works (no overflow). Deterministic, so a measured direction maps to the
 /// same bits every time.
-template <class = void>
-Eigen::Vector3d upper_unit(const Eigen::Vector3d& w_in) noexcept {
+template <class Real>
+Eigen::Matrix<Real, 3, 1> upper_unit(const Eigen::Matrix<Real, 3, 1>& w_in) noexcept {
   if (!std::isfinite(w_in.x()) || !std::isfinite(w_in.y()) || !std::isfinite(w_in.z())) return {0, 0, 1};
-  Eigen::Vector3d w(w_in.x(), w_in.y(), std::max(w_in.z(), 0.0));
-  const double m = w.cwiseAbs().maxCoeff();  // scaled first: |w|² of 1e±200 would over- or underflow
+  Eigen::Matrix<Real, 3, 1> w(w_in.x(), w_in.y(), std::max(w_in.z(), Real(0)));
+  const Real m = w.cwiseAbs().maxCoeff();  // scaled first: |w|² of 1e±200 would over- or underflow
   if (!(m > 0)) return {0, 0, 1};
   w /= m;
   return w / w.norm();
@@ -55,52 +55,59 @@ Eigen::Vector3d upper_unit(const Eigen::Vector3d& w_in) noexcept {
 /// A cell keeps direction i when |c − d_i| ≤ d_N(c) + 2r, with c the cell centre, d_N(c) its N-th nearest
 /// distance and r the cell's radius on the sphere: by the triangle inequality no other direction can be
 /// among the N nearest of a point within r of c. So the search is exact and touches a handful of directions.
+///
+/// Real is the scalar of the stored directions and of a lookup, Geometry that of the grid's construction.
+/// Both are template parameters, so that none of the class's Eigen arithmetic is compiled before first use.
+template <class Real = float, class Geometry = double>
 class direction_table {
+  using vector3 = Eigen::Matrix<Real, 3, 1>;
+  using point = Eigen::Matrix<Geometry, 2, 1>;
+  using geometry_vector3 = Eigen::Matrix<Geometry, 3, 1>;
+
  public:
   static constexpr int grid = 64;
 
   direction_table() = default;
-  template <class = void>
   direction_table(const std::vector<direction>& dirs, int n_nearest) {
-    for (const auto& d : dirs) vec_.push_back(upper_unit(d.vector()).cast<float>());
+    for (const auto& d : dirs) vec_.push_back(upper_unit(d.vector().template cast<Geometry>()).template cast<Real>());
     const int n = int(vec_.size()), need = std::max(1, std::min(n_nearest, n));
     offsets_.assign(size_t(grid * grid + 1), 0);
-    std::vector<float> dist(static_cast<size_t>(n)), sorted(dist.size());
-    const double h = 2.0 / grid;
+    std::vector<Real> dist(static_cast<size_t>(n)), sorted(dist.size());
+    const Geometry h = Geometry(2) / grid;
     for (int cy = 0; cy < grid; ++cy)
       for (int cx = 0; cx < grid; ++cx) {
-        const Eigen::Vector2d pc(-1 + (cx + 0.5) * h, -1 + (cy + 0.5) * h);
-        const Eigen::Vector3d c = from_parabolic(pc);
-        double r = 0;  // the cell's radius: corners and edge midpoints, with a margin for the curvature
+        const point pc(-1 + (cx + Geometry(0.5)) * h, -1 + (cy + Geometry(0.5)) * h);
+        const geometry_vector3 c = from_parabolic(pc);
+        Geometry r = 0;  // the cell's radius: corners and edge midpoints, with a margin for the curvature
         for (int i = -1; i <= 1; ++i)
           for (int j = -1; j <= 1; ++j)
-            r = std::max(r, (from_parabolic(pc + 0.5 * h * Eigen::Vector2d(i, j)) - c).norm());
-        r = 1.25 * r + 1e-6;
-        for (int i = 0; i < n; ++i) dist[size_t(i)] = float((c - vec_[size_t(i)].cast<double>()).norm());
+            r = std::max(r, (from_parabolic<Geometry>(pc + Geometry(0.5) * h * point(i, j)) - c).norm());
+        r = Geometry(1.25) * r + Geometry(1e-6);
+        for (int i = 0; i < n; ++i) dist[size_t(i)] = Real((c - vec_[size_t(i)].template cast<Geometry>()).norm());
         sorted = dist;
         std::nth_element(sorted.begin(), sorted.begin() + (need - 1), sorted.end());
-        const double limit = double(sorted[size_t(need - 1)]) + 2 * r + 1e-6;
+        const Geometry limit = Geometry(sorted[size_t(need - 1)]) + 2 * r + Geometry(1e-6);
         for (int i = 0; i < n; ++i)
-          if (double(dist[size_t(i)]) <= limit) cells_.push_back(i);
+          if (Geometry(dist[size_t(i)]) <= limit) cells_.push_back(i);
         offsets_[size_t(cy * grid + cx + 1)] = int(cells_.size());
       }
   }
 
   int size() const noexcept { return int(vec_.size()); }
-  const Eigen::Vector3f& at(int i) const noexcept { return vec_[size_t(i)]; }
+  const vector3& at(int i) const noexcept { return vec_[size_t(i)]; }
 
   /// The up to N nearest measured directions to the unit vector w (z ≥ 0) by chord distance, nearest
   /// first, ties to the lower index; returns how many were found (min(N, size())).
   template <int N>
-  int nearest(const Eigen::Vector3f& w, std::array<int, N>& idx, std::array<float, N>& dist) const noexcept {
-    const float s = 1 / (1 + w.z()), px = w.x() * s, py = w.y() * s;
-    const int cx = std::clamp(int((px + 1) * 0.5f * grid), 0, grid - 1),
-              cy = std::clamp(int((py + 1) * 0.5f * grid), 0, grid - 1);
+  int nearest(const vector3& w, std::array<int, N>& idx, std::array<Real, N>& dist) const noexcept {
+    const Real s = 1 / (1 + w.z()), px = w.x() * s, py = w.y() * s;
+    const int cx = std::clamp(int((px + 1) * Real(0.5) * grid), 0, grid - 1),
+              cy = std::clamp(int((py + 1) * Real(0.5) * grid), 0, grid - 1);
     const int cell = cy * grid + cx;
     int found = 0;
     for (int k = offsets_[size_t(cell)]; k < offsets_[size_t(cell + 1)]; ++k) {
       const int i = cells_[size_t(k)];
-      const float d = (w - vec_[size_t(i)]).squaredNorm();
+      const Real d = (w - vec_[size_t(i)]).squaredNorm();
       if (found == N && !(d < dist[size_t(N - 1)])) continue;  // candidates come in index order: ties keep the lower
       int pos = std::min(found, N - 1);
       while (pos > 0 && dist[size_t(pos - 1)] > d) {
@@ -115,7 +122,7 @@ class direction_table {
   }
 
  private:
-  std::vector<Eigen::Vector3f> vec_;
+  std::vector<vector3> vec_;
   std::vector<int> offsets_, cells_;  // cell c lists cells_[offsets_[c] … offsets_[c + 1])
 };
 
