@@ -175,19 +175,9 @@ method bound(std::string name, bool oracle, unsigned threads) {
           [oracle, threads](const btfx::sim::ground_truth<float>& g) {
             btfx::search_params sp;
             sp.threads = threads;
-            const auto space = btfx::detail::map_to_oracle_space(g.reference, g.sample);
-            btfx::match_result m;
-            if (oracle) {
-              btfx::default_search s;
-              s.build(space.sample);
-              s.query(space.reference, sp, m);
-            } else {
-              btfx::random_search s;
-              s.build(space.sample);
-              s.query(space.reference, sp, m);
-            }
-            return g.sample.with_eigen_textures(btfx::copy_eigen_texture_rows<float>(g.sample.eigen_textures(), m),
-                                                g.reference.width(), g.reference.height());
+            const btfx::match_result m = oracle ? btfx::copy_oracle_match(g.reference, g.sample, sp)
+                                                : btfx::random_copy_match(g.reference, g.sample, sp);
+            return btfx::texel_copy(g.sample, m, g.reference.width(), g.reference.height());
           },
           true};
 }

@@ -10,6 +10,10 @@
 #include <utility>
 #include <vector>
 
+#if defined(__unix__)
+#include <sys/stat.h>
+#endif
+
 namespace {
 std::string mapped_file_fixture(const std::string& name, const std::vector<std::uint8_t>& bytes) {
   const std::string path = btfx_test::data_path(name);
@@ -56,4 +60,13 @@ TEST_CASE("mapped_file: an empty file is an empty view; missing files and direct
   const std::string missing = btfx_test::data_path("mapped_file_missing.bin");
   CHECK_THROWS_WITH(btfx::mapped_file(missing), Catch::Contains("cannot open '" + missing + "' for reading"));
   CHECK_THROWS_WITH(btfx::mapped_file("."), Catch::Contains("'.' is not a regular file"));
+#if defined(__unix__)
+  // A FIFO is refused at once, without waiting for a writer to open it.
+  const std::string fifo = btfx_test::data_path("mapped_file_fifo");
+  std::remove(fifo.c_str());
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  for (auto access : {btfx::file_access::map, btfx::file_access::read})
+    CHECK_THROWS_WITH(btfx::mapped_file(fifo, access), Catch::Contains("is not a regular file"));
+  std::remove(fifo.c_str());
+#endif
 }

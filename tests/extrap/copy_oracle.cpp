@@ -43,6 +43,16 @@ TEST_CASE("copy oracle lies below Eq. 6, and Eq. 6 below the random copy", "[ext
   CHECK(b.oracle_percent > 0);
   CHECK(b.oracle_percent < eq6);
   CHECK(eq6 < b.random_percent);
+  // The matches alone, and the copies they make, are the bounds' own.
+  const btfx::match_result oracle = btfx::copy_oracle_match(g.reference, g.sample);
+  CHECK(oracle.index == b.oracle.index);
+  const auto copy_error = [&](const btfx::match_result& m) {
+    return btfx::relative_error(g.reference, btfx::texel_copy(g.sample, m, g.reference.width(), g.reference.height()))
+        .percent;
+  };
+  CHECK(copy_error(oracle) == b.oracle_percent);
+  CHECK(copy_error(btfx::random_copy_match(g.reference, g.sample)) == b.random_percent);
+  CHECK(copy_error(btfx::random_copy_match(g.reference, g.sample, {}, 2)) != b.random_percent);
   // The sample against itself: the oracle copies every texel onto itself.
   const auto self = btfx::copy_bounds(g.sample, g.sample);
   CHECK(self.oracle_percent < 1e-3);

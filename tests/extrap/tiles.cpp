@@ -58,8 +58,8 @@ TEST_CASE("tile_grid covers the output once, ranges split it in order", "[extrap
     CHECK(t.width >= 1);
     CHECK(t.width <= 8);
     CHECK(t.height <= 5);
-    for (index_t y = t.y; y < t.y + t.height; ++y)
-      for (index_t x = t.x; x < t.x + t.width; ++x) ++hits[size_t(x + 37 * y)];
+    for (index_t j = 0; j < t.texels(); ++j) ++hits[size_t(t.texel_of(j, 37))];
+    CHECK(t.texel_of(t.texels() - 1, 37) == t.x + t.width - 1 + 37 * (t.y + t.height - 1));
   }
   for (int h : hits) REQUIRE(h == 1);
   CHECK(g[24] == btfx::tile{32, 20, 5, 3});

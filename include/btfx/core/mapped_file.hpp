@@ -43,16 +43,26 @@ class mapped_file {
  public:
   template <class = void>
   explicit mapped_file(const std::string& path, file_access access = file_access::map) {
-    struct ::stat st {};
-    if (::stat(path.c_str(), &st) != 0) {
-      const int e = errno;
-      fail(errc::io, "cannot open '", path, "' for reading: ", std::strerror(e));
-    }
-    if (!S_ISREG(st.st_mode)) fail(errc::io, "'", path, "' is not a regular file");
 #ifdef BTFX_HAS_MMAP
-    if (access == file_access::map && map(path)) return;
-#endif
+    // One descriptor for the check, the mapping and the read, so what is checked is what is viewed. O_NONBLOCK:
+    // opening a FIFO does not wait for a writer (it is refused below); regular files ignore the flag.
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+    if (fd < 0) fail_to_open(path, errno);
+    const struct closer {
+      int fd;
+      ~closer() { ::close(fd); }
+    } close_fd{fd};
+    struct ::stat st {};
+    if (::fstat(fd, &st) != 0) fail_to_open(path, errno);
+    if (!S_ISREG(st.st_mode)) fail(errc::io, "'", path, "' is not a regular file");
+    if (access == file_access::map && map(fd, std::size_t(st.st_size))) return;
+    read(fd, path);
+#else
+    struct ::stat st {};
+    if (::stat(path.c_str(), &st) != 0) fail_to_open(path, errno);
+    if (!S_ISREG(st.st_mode)) fail(errc::io, "'", path, "' is not a regular file");
     read(path);
+#endif
   }
   mapped_file(mapped_file&& o) noexcept { swap(o); }
   mapped_file& operator=(mapped_file&& o) noexcept {
@@ -81,40 +91,49 @@ class mapped_file {
     buffer_.swap(o.buffer_);  // a vector's swap keeps its elements where they are, so data_ stays valid
   }
 
-#ifdef BTFX_HAS_MMAP
-  /// Maps the file; false (nothing held) when it cannot be opened as a descriptor or mapped, so the
-  /// caller reads it instead, which reports the error if there is one.
   template <class = void>
-  bool map(const std::string& path) {
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) return false;
-    struct ::stat st {};
-    if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-      ::close(fd);
-      return false;
-    }
-    const std::size_t n = std::size_t(st.st_size);
-    if (n == 0) {  // mmap of 0 bytes fails; an empty file is an empty view
-      ::close(fd);
-      return true;
-    }
+  [[noreturn]] static void fail_to_open(const std::string& path, int e) {
+    fail(errc::io, "cannot open '", path, "' for reading: ", std::strerror(e));
+  }
+  void keep(std::vector<std::uint8_t> bytes) noexcept {
+    buffer_ = std::move(bytes);
+    data_ = buffer_.empty() ? nullptr : buffer_.data();
+    size_ = buffer_.size();
+  }
+
+#ifdef BTFX_HAS_MMAP
+  /// Maps the `n` bytes of the open regular file `fd`; false (nothing held) when the system cannot map it, so the
+  /// caller reads it instead.
+  bool map(int fd, std::size_t n) noexcept {
+    if (n == 0) return true;  // mmap of 0 bytes fails; an empty file is an empty view
     void* p = ::mmap(nullptr, n, PROT_READ, MAP_PRIVATE, fd, 0);
-    ::close(fd);  // the mapping keeps the file referenced
     if (p == MAP_FAILED) return false;
     data_ = static_cast<const std::uint8_t*>(p);
     size_ = n;
     mapped_ = true;
     return true;
   }
-#endif
-
+  template <class = void>
+  void read(int fd, const std::string& path) {
+    std::vector<std::uint8_t> bytes;
+    std::uint8_t chunk[65536];
+    for (;;) {
+      const ::ssize_t got = ::read(fd, chunk, sizeof chunk);
+      if (got == 0) break;
+      if (got < 0) {
+        if (errno == EINTR) continue;
+        const int e = errno;
+        fail(errc::io, "cannot read '", path, "': ", std::strerror(e));
+      }
+      bytes.insert(bytes.end(), chunk, chunk + got);
+    }
+    keep(std::move(bytes));
+  }
+#else
   template <class = void>
   void read(const std::string& path) {
     std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (f == nullptr) {
-      const int e = errno;
-      fail(errc::io, "cannot open '", path, "' for reading: ", std::strerror(e));
-    }
+    if (f == nullptr) fail_to_open(path, errno);
     std::vector<std::uint8_t> bytes;
     std::uint8_t chunk[65536];
     for (std::size_t got; (got = std::fread(chunk, 1, sizeof chunk, f)) > 0;)
@@ -122,10 +141,9 @@ class mapped_file {
     const bool failed = std::ferror(f) != 0;
     std::fclose(f);
     if (failed) fail(errc::io, "cannot read '", path, "'");
-    buffer_ = std::move(bytes);
-    data_ = buffer_.empty() ? nullptr : buffer_.data();
-    size_ = buffer_.size();
+    keep(std::move(bytes));
   }
+#endif
 
   const std::uint8_t* data_ = nullptr;
   std::size_t size_ = 0;

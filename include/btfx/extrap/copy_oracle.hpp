@@ -58,31 +58,57 @@ oracle_space map_to_oracle_space(const tsvd_btf<Real>& reference, const tsvd_btf
   }
   return s;
 }
+
+/// The best match `Search` finds for every reference texel among the sample's, in the oracle space.
+template <class Search>
+match_result nearest_in_oracle_space(const oracle_space& s, const search_params& p, Search search) {
+  search.build(s.sample);
+  match_result m;
+  search.query(s.reference, p, m);
+  return m;
+}
 }  // namespace detail
 
-/// \brief The copy oracle and the random copy of `sample`'s texels for every texel of `reference` (same
-/// angular sampling and channels), each with its e against `reference`. The oracle's nearest ABRDF is found
-/// exactly (`Search`, exact by default) in the sample's eigen-texture space, never decompressing either BTF.
+/// \brief i(j) of the copy oracle: for every texel j of `reference`, the texel of `sample` (same angular
+/// sampling and channels) of nearest ABRDF, found exactly (`Search`, exact by default) in the sample's
+/// eigen-texture space, never decompressing either BTF. `texel_copy(sample, m, …)` makes the copy.
+/// \throws btfx::error `errc::invalid_argument` for different layouts, `errc::invalid_input` for non-finite factors.
+template <class Search = default_search, class Real>
+match_result copy_oracle_match(const tsvd_btf<Real>& reference, const tsvd_btf<Real>& sample,
+                               const search_params& p = {}) {
+  return detail::nearest_in_oracle_space(detail::map_to_oracle_space(reference, sample), p, Search{});
+}
+
+/// \brief i(j) of the random copy: a uniformly random texel of `sample` per texel of `reference` (`random_search`
+/// with `random_seed`), its distances in the oracle's space. Throws as `copy_oracle_match`.
+template <class Real>
+match_result random_copy_match(const tsvd_btf<Real>& reference, const tsvd_btf<Real>& sample,
+                               const search_params& p = {}, std::uint64_t random_seed = 1) {
+  return detail::nearest_in_oracle_space(detail::map_to_oracle_space(reference, sample), p, random_search(random_seed));
+}
+
+/// The texel copy `m` describes: a `width` × `height` BTF with `sample`'s U and, at texel j, `sample`'s
+/// eigen-texture row m.index[j].
+template <class Real>
+tsvd_btf<Real> texel_copy(const tsvd_btf<Real>& sample, const match_result& m, index_t width, index_t height) {
+  return sample.with_eigen_textures(copy_eigen_texture_rows<Real>(sample.eigen_textures(), m), width, height);
+}
+
+/// \brief The copy oracle and the random copy of `sample`'s texels for every texel of `reference` (as
+/// `copy_oracle_match` and `random_copy_match`, the oracle space mapped once), each with its e against
+/// `reference`.
 /// \throws btfx::error `errc::invalid_argument` for different layouts, `errc::invalid_input` for non-finite factors.
 template <class Search = default_search, class Real>
 copy_bounds_result copy_bounds(const tsvd_btf<Real>& reference, const tsvd_btf<Real>& sample,
                                const search_params& p = {}, std::uint64_t random_seed = 1) {
   const detail::oracle_space s = detail::map_to_oracle_space(reference, sample);
   copy_bounds_result r;
-  Search search;
-  search.build(s.sample);
-  search.query(s.reference, p, r.oracle);
+  r.oracle = detail::nearest_in_oracle_space(s, p, Search{});
   auto error_of = [&](const match_result& m) {
-    const tsvd_btf<Real> copy = sample.with_eigen_textures(copy_eigen_texture_rows<Real>(sample.eigen_textures(), m),
-                                                           reference.width(), reference.height());
-    return relative_error(reference, copy).percent;
+    return relative_error(reference, texel_copy(sample, m, reference.width(), reference.height())).percent;
   };
   r.oracle_percent = error_of(r.oracle);
-  random_search random(random_seed);
-  random.build(s.sample);
-  match_result m;
-  random.query(s.reference, p, m);
-  r.random_percent = error_of(m);
+  r.random_percent = error_of(detail::nearest_in_oracle_space(s, p, random_search(random_seed)));
   return r;
 }
 

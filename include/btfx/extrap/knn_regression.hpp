@@ -87,7 +87,7 @@ class knn_regression_extrapolator {
       const tile t = grid[g];
       const knn_result m = ex_.match_knn(scans, t, kp_.neighbours, p);
       for (index_t j = 0; j < t.texels(); ++j) {
-        const index_t at = t.x + j % t.width + w * (t.y + j / t.width);
+        const index_t at = t.texel_of(j, w);
         const size_t first = size_t(j * m.k);
         detail::knn_weights(m.distance.data() + first, m.k, kp_.bandwidth, weight);
         mixed.setZero();

@@ -61,6 +61,13 @@ ridge_metric fit_ridge_metric(const constraint_matrix& c, const Eigen::MatrixXd&
   std::array<std::vector<index_t>, folds> held;
   for (index_t i = 0; i < n; ++i) held[size_t(i % folds)].push_back(i);
   const Eigen::MatrixXd xty = x.transpose() * yc;
+  // W = (G + λI)⁻¹ B from G = Q diag(e) Qᵀ and qb = Qᵀ B, e clipped at 0 (G is a Gram matrix): one
+  // decomposition serves every λ.
+  using eigen_solver = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>;
+  const auto ridge_solve = [](const eigen_solver& es, const Eigen::MatrixXd& qb, double lambda) -> Eigen::MatrixXd {
+    const Eigen::VectorXd inv = (es.eigenvalues().array().max(0.0) + lambda).inverse();
+    return es.eigenvectors() * (inv.asDiagonal() * qb);
+  };
   double best = std::numeric_limits<double>::max();
   std::array<double, grid.size()> error{};
   for (int f = 0; f < folds; ++f) {
@@ -68,23 +75,17 @@ ridge_metric fit_ridge_metric(const constraint_matrix& c, const Eigen::MatrixXd&
     for (index_t r = 0; r < xh.rows(); ++r)
       xh.row(r) = x.row(held[size_t(f)][size_t(r)]), yh.row(r) = yc.row(held[size_t(f)][size_t(r)]);
     const Eigen::MatrixXd gt = g - xh.transpose() * xh, bt = xty - xh.transpose() * yh;
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(gt);
+    const eigen_solver es(gt);
     const Eigen::MatrixXd qb = es.eigenvectors().transpose() * bt;
-    for (size_t l = 0; l < grid.size(); ++l) {
-      const double lambda = grid[l] * scale;
-      const Eigen::VectorXd inv = (es.eigenvalues().array().max(0.0) + lambda).inverse();
-      const Eigen::MatrixXd w = es.eigenvectors() * (inv.asDiagonal() * qb);
-      error[l] += (xh * w - yh).squaredNorm();
-    }
+    for (size_t l = 0; l < grid.size(); ++l) error[l] += (xh * ridge_solve(es, qb, grid[l] * scale) - yh).squaredNorm();
   }
   size_t chosen = 0;
   for (size_t l = 0; l < grid.size(); ++l)
     if (error[l] <= best) best = error[l], chosen = l;  // ties to the larger λ: the smoother fit
   m.lambda = grid[chosen] * scale;
   m.held_out_error = best / double(n);
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(g);
-  const Eigen::VectorXd inv = (es.eigenvalues().array().max(0.0) + m.lambda).inverse();
-  const Eigen::MatrixXd w = es.eigenvectors() * (inv.asDiagonal() * (es.eigenvectors().transpose() * xty));
+  const eigen_solver es(g);
+  const Eigen::MatrixXd w = ridge_solve(es, es.eigenvectors().transpose() * xty, m.lambda);
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(w, Eigen::ComputeThinU);
   m.transform = svd.matrixU() * svd.singularValues().asDiagonal();
   if (!(svd.singularValues().size() > 0 && svd.singularValues()(0) > 0)) m.transform = Eigen::MatrixXd::Identity(d, d);

@@ -210,7 +210,7 @@ class pixel_extrapolator {
     r.matches.distance.resize(r.matches.index.size());
     for_each_tile(scans, p, [&](const tile& t, const match_result& m) {
       for (index_t j = 0; j < t.texels(); ++j) {
-        const auto at = size_t(t.x + j % t.width + w * (t.y + j / t.width));
+        const auto at = size_t(t.texel_of(j, w));
         r.matches.index[at] = m.index[size_t(j)];
         r.matches.distance[at] = m.distance[size_t(j)];
       }
@@ -311,7 +311,7 @@ class pixel_extrapolator {
     for (const auto* rows : sample_rows) vs.emplace_back(w * h, rows->cols());
     for_each_tile(scans, p, [&](const tile& t, const match_result& m) {
       for (index_t j = 0; j < t.texels(); ++j) {
-        const index_t at = t.x + j % t.width + w * (t.y + j / t.width);
+        const index_t at = t.texel_of(j, w);
         r.matches.index[size_t(at)] = m.index[size_t(j)];
         r.matches.distance[size_t(at)] = m.distance[size_t(j)];
         for (size_t c = 0; c < vs.size(); ++c) vs[c].row(at) = sample_rows[c]->row(m.index[size_t(j)]);

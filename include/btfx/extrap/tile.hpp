@@ -21,6 +21,10 @@ struct tile {
   index_t x = 0, y = 0, width = 0, height = 0;
   index_t texels() const noexcept { return width * height; }
   bool empty() const noexcept { return width <= 0 || height <= 0; }
+  /// Row `j` of the tile as a texel of the `output_width`-wide output (raster order).
+  index_t texel_of(index_t j, index_t output_width) const noexcept {
+    return x + j % width + output_width * (y + j / width);
+  }
   /// The tile grown by `r` texels on every side and clipped to a `w` × `h` image: what a tile reads to compute
   /// C_R (Sec. 3.2.4) of its own texels, which reach R texels beyond it.
   tile halo(index_t r, index_t w, index_t h) const noexcept {

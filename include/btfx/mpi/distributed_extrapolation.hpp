@@ -106,8 +106,7 @@ extrapolation_report extrapolate_to_file(const communicator& comm, const btf_fil
       std::size_t at = 0;
       for (index_t i = 0; i < grid.size(); ++i) {
         const tile t = grid[i];
-        for (index_t j = 0; j < t.texels(); ++j)
-          r.distance_map.planes()(btfx::detail::texel_of(t, j, r.width), 0) = all[at++];
+        for (index_t j = 0; j < t.texels(); ++j) r.distance_map.planes()(t.texel_of(j, r.width), 0) = all[at++];
       }
       write_extrapolation_report(r, out.report);
     } catch (...) {

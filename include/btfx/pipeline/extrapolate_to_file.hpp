@@ -116,11 +116,6 @@ void check_extrapolation_job(const btf_file& sample, const prepared_scans& prepa
   for (const std::string& file : output_files(out)) require_not_an_input(file, job_inputs(sample, prepared));
 }
 
-/// Row `j` of a `t.width`-wide tile at (t.x, t.y) as a texel of the `width`-wide output.
-inline index_t texel_of(const tile& t, index_t j, index_t width) noexcept {
-  return t.x + j % t.width + width * (t.y + j / t.width);
-}
-
 /// The report's fields that the job decides before any matching (inputs, settings, sizes, scan preparation).
 template <class = void>
 extrapolation_report begin_report(const btf_file& sample, const prepared_scans& prepared, const pipeline_params& p,
@@ -184,7 +179,7 @@ tile_grid extrapolate_tile_range(const btf_file& sample, prepared_scans& prepare
     const auto t1 = std::chrono::steady_clock::now();
     write(t, m);
     for (index_t j = 0; j < t.texels() && !r.distance_map.empty(); ++j)
-      r.distance_map.planes()(texel_of(t, j, r.width), 0) = float(m.distance[size_t(j)]);
+      r.distance_map.planes()(t.texel_of(j, r.width), 0) = float(m.distance[size_t(j)]);
     for (double v : m.distance) sum += v, r.distance_max = std::max(r.distance_max, v);
     count += m.distance.size();
     r.write_seconds += seconds_since(t1);
@@ -225,7 +220,7 @@ void extrapolate_tiles(const btf_file& sample, prepared_scans& prepared, const p
           const auto rows = copy_eigen_texture_rows<float>(sample.eigen_textures(b), m);
           if (piece) piece->write_tile(b, t.x, t.y, t.width, t.height, rows);
           if (!same_format)
-            for (index_t j = 0; j < t.texels(); ++j) in_memory[size_t(b)].row(texel_of(t, j, r.width)) = rows.row(j);
+            for (index_t j = 0; j < t.texels(); ++j) in_memory[size_t(b)].row(t.texel_of(j, r.width)) = rows.row(j);
         }
       },
       r);
