@@ -3,7 +3,15 @@ file(GLOB BTFX_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/btfx/*.
 if(NOT TARGET btfx::sane)
   list(FILTER BTFX_CLI_SOURCES EXCLUDE REGEX "/sane_device\\.cpp$")  # the SANE opener needs libsane
 endif()
+# The jobs' option parsing and steps, and the pictures, are shared with btfx-mpi: compiled once for both.
+set(BTFX_CLI_SHARED btfx/extrapolate_job.cpp btfx/import_job.cpp btfx/convert_job.cpp btfx/common.cpp btfx/pictures.cpp)
+list(TRANSFORM BTFX_CLI_SHARED PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+list(REMOVE_ITEM BTFX_CLI_SOURCES ${BTFX_CLI_SHARED})
+add_library(btfx_cli_shared OBJECT ${BTFX_CLI_SHARED})
+btfx_unity(btfx_cli_shared)
+target_link_libraries(btfx_cli_shared PUBLIC btfx::image_io btfx_warnings btfx_native)
 add_executable(btfx_cli ${BTFX_CLI_SOURCES})
+target_link_libraries(btfx_cli PRIVATE btfx_cli_shared)
 set_target_properties(btfx_cli PROPERTIES OUTPUT_NAME btfx)
 btfx_unity(btfx_cli)
 # btfx view's page (examples/btfx/viewer/index.html) is compiled in as a string: the program needs no data files.
@@ -19,11 +27,9 @@ endif()
 # btfx-mpi: btfx's extrapolate, import-images and convert on the ranks of an MPI job, with the same arguments (the option
 # parsing and the job's steps are the btfx program's own files).
 if(TARGET btfx::mpi)
-  add_executable(btfx_mpi_cli btfx-mpi/main.cpp btfx/extrapolate_job.cpp btfx/import_job.cpp btfx/convert_job.cpp
-                              btfx/common.cpp btfx/pictures.cpp)
+  add_executable(btfx_mpi_cli btfx-mpi/main.cpp)
   set_target_properties(btfx_mpi_cli PROPERTIES OUTPUT_NAME btfx-mpi)
-  btfx_unity(btfx_mpi_cli)
-  target_link_libraries(btfx_mpi_cli PRIVATE btfx::mpi btfx::image_io btfx_warnings btfx_native)
+  target_link_libraries(btfx_mpi_cli PRIVATE btfx_cli_shared btfx::mpi btfx::image_io btfx_warnings btfx_native)
 endif()
 
 # The teaching examples (docs/examples.md): one program each, our warnings, smoke-run by tests/CMakeLists.txt.

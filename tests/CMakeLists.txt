@@ -15,14 +15,18 @@ if(BTFX_TEST_FILTER)
   list(FILTER BTFX_CORE_TESTS INCLUDE REGEX "${BTFX_TEST_FILTER}")
 endif()
 
-# Catch2's implementation (test_main.cpp) is compiled once for both test programs and kept out of unity
-# batches: it must be the first to include catch.hpp in its TU.
+# Catch2's implementation (catch_session.cpp) is compiled once for every test program and kept out of unity
+# batches: it must be the first to include catch.hpp in its TU. btfx_test_main is the plain main (object files
+# are linked only into the targets that name their library, so each program names both).
+add_library(btfx_catch_session OBJECT catch_session.cpp)
+target_link_libraries(btfx_catch_session PRIVATE Catch2::Catch2 btfx_warnings)
 add_library(btfx_test_main OBJECT test_main.cpp)
-target_link_libraries(btfx_test_main PRIVATE btfx::image_io Catch2::Catch2 btfx_warnings)
+target_link_libraries(btfx_test_main PRIVATE btfx_warnings)
+target_compile_definitions(btfx_catch_session PRIVATE BTFX_TEST_DATA_DIR="${CMAKE_CURRENT_BINARY_DIR}/data")
 target_compile_definitions(btfx_test_main PRIVATE BTFX_TEST_DATA_DIR="${CMAKE_CURRENT_BINARY_DIR}/data")
 add_executable(btfx_tests ${BTFX_CORE_TESTS})
-target_link_libraries(btfx_tests PRIVATE btfx_test_main btfx::image_io Catch2::Catch2 btfx_warnings)
-btfx_unity(btfx_tests)
+target_link_libraries(btfx_tests PRIVATE btfx_test_main btfx_catch_session btfx::image_io Catch2::Catch2 btfx_warnings)
+btfx_unity(btfx_tests 16)  # the test files share most instantiations: fewer, larger batches cost less in all
 target_compile_definitions(btfx_tests PRIVATE BTFX_TEST_DATA_DIR="${CMAKE_CURRENT_BINARY_DIR}/data")
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/data)
 # Every test has a time limit, so a hang fails with the test's name instead of running into CI's limit
@@ -34,7 +38,7 @@ catch_discover_tests(btfx_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/da
 if(TARGET btfx::sane)
   file(GLOB BTFX_SANE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/device/sane/*.cpp)
   add_executable(btfx_sane_tests ${BTFX_SANE_TESTS})
-  target_link_libraries(btfx_sane_tests PRIVATE btfx_test_main btfx::sane Catch2::Catch2 btfx_warnings)
+  target_link_libraries(btfx_sane_tests PRIVATE btfx_test_main btfx_catch_session btfx::sane Catch2::Catch2 btfx_warnings)
   btfx_unity(btfx_sane_tests)
   target_compile_definitions(btfx_sane_tests PRIVATE BTFX_TEST_DATA_DIR="${CMAKE_CURRENT_BINARY_DIR}/data")
   # One ctest entry per test file, each with its own stack, so they run in parallel.
@@ -49,6 +53,15 @@ if(TARGET btfx::sane)
   # They talk to a real saned with read delays and timeouts: run them alone, not beside the parallel suite
   # (sane.errors failed once on a machine loaded by two builds).
   set_tests_properties(sane.frame sane.options sane.scan sane.errors sane.other PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+  # with_sane_stack.sh restarts a run that hangs in libsane's test backend: after 50 s under the sanitizers (a
+  # run takes up to ~20 s there), 20 s otherwise (~6 s), so a hang costs a Release suite less idle time.
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+    set(_btfx_sane_hang 50)
+  else()
+    set(_btfx_sane_hang 20)
+  endif()
+  set_tests_properties(sane.frame sane.options sane.scan sane.errors sane.other
+                       PROPERTIES ENVIRONMENT BTFX_SANE_HANG_SECONDS=${_btfx_sane_hang})
   # Without a private network namespace the saned instances would share port 6566.
   execute_process(COMMAND unshare --net true RESULT_VARIABLE _btfx_no_netns OUTPUT_QUIET ERROR_QUIET)
   if(NOT _btfx_no_netns EQUAL 0)
@@ -84,7 +97,8 @@ if(TARGET btfx::mpi)
   endif()
   file(GLOB BTFX_MPI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.cpp)
   add_executable(btfx_mpi_tests ${BTFX_MPI_TESTS})
-  target_link_libraries(btfx_mpi_tests PRIVATE btfx::mpi Catch2::Catch2 btfx_warnings)
+  target_link_libraries(btfx_mpi_tests PRIVATE btfx_catch_session btfx::mpi Catch2::Catch2 btfx_warnings)
+  btfx_unity(btfx_mpi_tests)
   target_compile_definitions(btfx_mpi_tests PRIVATE BTFX_TEST_DATA_DIR="${CMAKE_CURRENT_BINARY_DIR}/data")
   foreach(_n 1 2 3 4)
     add_test(NAME mpi.ranks_${_n} COMMAND ${BTFX_MPIRUN} ${MPIEXEC_NUMPROC_FLAG} ${_n} $<TARGET_FILE:btfx_mpi_tests>

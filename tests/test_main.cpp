@@ -1,11 +1,4 @@
-// The test main: Catch2 v2 with floating-point traps on, so a silent NaN, a division by zero or an
-// overflow inside btfx fails the test that caused it (issue: hard cases stay numerically stable).
-#define CATCH_CONFIG_RUNNER
-#include <catch2/catch.hpp>
-
+// The test main of btfx_tests and btfx_sane_tests: the Catch2 session of tests/catch_session.cpp.
 #include "test_support.hpp"
 
-int main(int argc, char* argv[]) {
-  btfx_test::enable_fp_traps();
-  return Catch::Session().run(argc, argv);
-}
+int main(int argc, char* argv[]) { return btfx_test::run_catch_session(argc, argv); }

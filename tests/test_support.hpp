@@ -15,6 +15,10 @@ inline void enable_fp_traps() {
 #endif
 }
 
+/// Runs the Catch2 session with floating-point traps on (tests/catch_session.cpp, compiled once for every test
+/// program); each program's main calls it.
+int run_catch_session(int argc, char* argv[]);
+
 /// Turns the traps off while a test constructs NaN/Inf inputs on purpose; restores them on scope exit.
 class fp_traps_off {
  public:

@@ -55,15 +55,17 @@ done
 
 # libsane's `test` backend can deadlock when its reader thread exits (in the non-blocking read case:
 # sane_test_read → sanei_thread_waitpid → pthread_join, the thread stuck in glibc's tcache_thread_shutdown on a
-# malloc arena lock nobody holds; docs/sane.md). Not ours to fix: a run that hangs is stopped after 50 s (a whole
-# run takes ~6 s, ~20 s under ASan) and run again, up to four times in all (ctest allows 300 s), saying so.
-attempt() { SANE_CONFIG_DIR="$work/client" BTFX_SANE_STACK=1 timeout 50 "$@"; }
+# malloc arena lock nobody holds; docs/sane.md). Not ours to fix: a run that hangs is stopped after
+# BTFX_SANE_HANG_SECONDS (default 50; tests/CMakeLists.txt sets 20 for unsanitized builds: a whole run takes ~6 s,
+# ~20 s under ASan) and run again, up to four times in all (ctest allows 300 s), saying so.
+hang=${BTFX_SANE_HANG_SECONDS:-50}
+attempt() { SANE_CONFIG_DIR="$work/client" BTFX_SANE_STACK=1 timeout "$hang" "$@"; }
 attempt "$@"
 rc=$?
 n=1
 while [ "$rc" -eq 124 ] && [ "$n" -lt 4 ]; do
   n=$((n + 1))
-  echo "with_sane_stack: the run hung for 50 s (libsane test backend thread-exit deadlock); attempt $n of 4" >&2
+  echo "with_sane_stack: the run hung for $hang s (libsane test backend thread-exit deadlock); attempt $n of 4" >&2
   attempt "$@"
   rc=$?
 done
