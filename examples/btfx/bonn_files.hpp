@@ -7,6 +7,7 @@
 #include <btfx/io/btf_file.hpp>
 
 #include <string>
+#include <variant>
 
 namespace cli {
 
@@ -22,6 +23,14 @@ inline btfx::colour_model parse_colour_model(const std::string& s) {
   if (s == "rgb" || s == "0") return btfx::colour_model::rgb;
   if (s == "ylog_u_over_y" || s == "11") return btfx::colour_model::ylog_u_over_y;
   btfx::fail(btfx::errc::invalid_argument, "--colour must be rgb (0) or ylog_u_over_y (11), got '", s, "'");
+}
+
+/// A TSVD or a DFMF BTF, not owned: what a command compares or shows, used through std::visit as the kind it
+/// is (no conversion).
+using btf_pointer = std::variant<const btfx::tsvd_btf<float>*, const btfx::dfmf_btf<float>*>;
+inline btf_pointer pointer_to(const btfx::btf_file& f) {
+  if (f.kind() == btfx::btf_kind::dfmf) return &f.dfmf();
+  return &f.fmf();
 }
 
 /// `--format fmf|dfmf` when given.

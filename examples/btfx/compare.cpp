@@ -54,14 +54,15 @@ int compare(const std::vector<std::string>& argv) {
   if (a.positional().size() != 2)
     btfx::fail(btfx::errc::invalid_argument, "usage: btfx compare REF.btf TEST.btf --out DIR [--report R.json]");
   const std::string dir = a.required("out");
-  const auto ref = btfx::btf_file::read(a.positional()[0]).to_tsvd();
-  const auto test = btfx::btf_file::read(a.positional()[1]).to_tsvd();
+  // FMF or DFMF, each evaluated as it is (no conversion).
+  const btfx::btf_file ref = btfx::btf_file::read(a.positional()[0]);
+  const btfx::btf_file test = btfx::btf_file::read(a.positional()[1]);
   if (ref.width() != test.width() || ref.height() != test.height() || ref.rows() != test.rows())
     btfx::fail(btfx::errc::invalid_argument, "btfx compare: the BTFs differ in layout (", ref.width(), "x",
                ref.height(), ", ", ref.rows(), " rows vs ", test.width(), "x", test.height(), ", ", test.rows(),
                " rows)");
   comparison_input in;
-  in.reference = &ref, in.test = &test;
+  in.reference = pointer_to(ref), in.test = pointer_to(test);
   in.reference_name = a.positional()[0], in.test_name = a.positional()[1];
   in.threads = unsigned(a.integer("threads", 0, 0, 1024));
   if (a.has("report"))

@@ -2,7 +2,7 @@
 #include "pictures.hpp"
 
 #include <btfx/btf/decoded_error.hpp>
-#include <btfx/btf/evaluator.hpp>
+#include <btfx/btf/dfmf_evaluator.hpp>
 #include <btfx/core/image_montage.hpp>
 #include <btfx/render/camera.hpp>
 #include <btfx/render/heat_map.hpp>
@@ -17,6 +17,8 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <type_traits>
+#include <variant>
 
 namespace cli {
 
@@ -41,6 +43,33 @@ void write_pair(const btfx::image<float>& a, const btfx::image<float>& b, const 
       btfx::side_by_side({btfx::enlarge(btfx::tone_map(a, tone), f), btfx::enlarge(btfx::tone_map(b, tone), f)}, 6),
       path);
 }
+/// What the page shows of one BTF: the renderings SSIM is computed on (the standard conditions) and a sphere and a
+/// draped roll under a key and a fill light (curved shapes show every direction at once).
+struct side_renderings {
+  std::vector<btfx::image<float>> conditions;
+  btfx::image<float> sphere, cylinder;
+};
+template <class Btf>
+side_renderings render_side(const Btf& btf, const btfx::perceptual_params& pp) {
+  side_renderings r;
+  r.conditions = btfx::condition_renderings<btfx::knn_directions<3>>(btf, pp);
+  const btfx::evaluator_for_t<Btf, btfx::knn_directions<3>> ev(btf);
+  //! [render a sphere]
+  const std::vector<btfx::scene_light> lights{
+      btfx::directional_light{Eigen::Vector3d(-0.5, 0.6, 0.8).normalized(), Eigen::Array3d::Constant(1.0)},
+      btfx::directional_light{Eigen::Vector3d(0.8, -0.3, 0.5).normalized(), Eigen::Array3d::Constant(0.35)}};
+  btfx::render_params rp;
+  rp.width = rp.height = 256;
+  rp.supersampling = 2;
+  rp.threads = pp.threads;
+  rp.tile_width = 2 * btfx::pi / 3;  // the tile repeats 3 times around
+  const auto front = btfx::orthographic_camera::toward_origin(btfx::direction{}, 1.05, 1.05);
+  r.sphere = btfx::render(ev, front, btfx::sphere{}, lights, rp);
+  //! [render a sphere]
+  const auto above = btfx::perspective_camera::toward_origin(btfx::direction::from_degrees(25, 90), 5.2, 35);
+  r.cylinder = btfx::render(ev, above, btfx::cylinder{{0, 0, 0}, 0.9, 2.2}, lights, rp);
+  return r;
+}
 double quantile(const btfx::image<float>& v, double q) {
   std::vector<float> x(v.planes().data(), v.planes().data() + v.texels());
   const size_t at = std::min(x.size() - 1, size_t(q * double(x.size())));
@@ -50,14 +79,15 @@ double quantile(const btfx::image<float>& v, double q) {
 }  // namespace
 
 comparison_summary write_comparison(const std::string& dir, const comparison_input& in) {
-  const auto& ref = *in.reference;
-  const auto& test = *in.test;
   make_folder(dir);
   comparison_summary s;
-  s.relative_error_percent = btfx::relative_error_any(ref, test).percent;
+  s.relative_error_percent = std::visit(
+      [](auto* ref, auto* test) { return btfx::relative_error_any(*ref, *test).percent; }, in.reference, in.test);
   btfx::perceptual_params pp;
   pp.threads = in.threads;
-  s.perceptual = btfx::perceptual_error(ref, test, pp);
+  const auto render = [&](auto* btf) { return render_side(*btf, pp); };
+  const side_renderings ref = std::visit(render, in.reference), test = std::visit(render, in.test);
+  s.perceptual = btfx::perceptual_error(ref.conditions, test.conditions, pp.ssim);
 
   std::ostringstream html;
   html
@@ -77,42 +107,25 @@ comparison_summary write_comparison(const std::string& dir, const comparison_inp
   row("SSIM of renderings", buf);
   for (const auto& [k, v] : in.extra_numbers) row(html_escape(k), v);
 
-  // Renderings under the standard conditions (the ones SSIM is computed on).
-  const btfx::btf_evaluator<float, btfx::knn_directions<3>> er(ref), et(test);
+  // Renderings under the standard conditions (the ones SSIM is computed on), the sphere and the roll.
   const auto conditions = btfx::standard_conditions();
   std::vector<std::pair<std::string, std::string>> figures = in.extra_images;
   for (size_t i = 0; i < conditions.size(); ++i) {
     const std::string name = "view_" + std::to_string(i) + ".png";
-    write_pair(btfx::render_condition(er, conditions[i], 256, in.threads),
-               btfx::render_condition(et, conditions[i], 256, in.threads), dir + "/" + name);
+    write_pair(ref.conditions[i], test.conditions[i], dir + "/" + name);
     std::snprintf(buf, sizeof buf, "plane, light %s, view %s, SSIM %.4f", degrees(conditions[i].light).c_str(),
                   degrees(conditions[i].view).c_str(), s.perceptual.per_condition[i]);
     figures.emplace_back(name, buf);
   }
-  // A sphere and a draped roll under a key and a fill light: curved shapes show every direction at once.
-  //! [render a sphere]
-  const std::vector<btfx::scene_light> lights{
-      btfx::directional_light{Eigen::Vector3d(-0.5, 0.6, 0.8).normalized(), Eigen::Array3d::Constant(1.0)},
-      btfx::directional_light{Eigen::Vector3d(0.8, -0.3, 0.5).normalized(), Eigen::Array3d::Constant(0.35)}};
-  btfx::render_params rp;
-  rp.width = rp.height = 256;
-  rp.supersampling = 2;
-  rp.threads = in.threads;
-  rp.tile_width = 2 * btfx::pi / 3;  // the tile repeats 3 times around
-  const auto front = btfx::orthographic_camera::toward_origin(btfx::direction{}, 1.05, 1.05);
-  write_pair(btfx::render(er, front, btfx::sphere{}, lights, rp), btfx::render(et, front, btfx::sphere{}, lights, rp),
-             dir + "/sphere.png");
-  //! [render a sphere]
+  write_pair(ref.sphere, test.sphere, dir + "/sphere.png");
   figures.emplace_back("sphere.png", "sphere (orthographic), key light upper left, fill light lower right");
-  const auto above = btfx::perspective_camera::toward_origin(btfx::direction::from_degrees(25, 90), 5.2, 35);
-  const btfx::cylinder roll{{0, 0, 0}, 0.9, 2.2};
-  write_pair(btfx::render(er, above, roll, lights, rp), btfx::render(et, above, roll, lights, rp),
-             dir + "/cylinder.png");
+  write_pair(ref.cylinder, test.cylinder, dir + "/cylinder.png");
   figures.emplace_back("cylinder.png", "cloth draped over a roll (perspective, seen from 25° above)");
 
-  // Where the error is: per texel, from the factors.
+  // Where the error is: per texel, from the factors where the encodings are linear.
   //! [error map]
-  const auto texel = btfx::texel_relative_error(ref, test, in.threads);
+  const auto texel = std::visit([&](auto* a, auto* b) { return btfx::texel_relative_error(*a, *b, in.threads); },
+                                in.reference, in.test);
   s.texel_error_median_percent = 100 * quantile(texel, 0.5);
   s.texel_error_p99_percent = 100 * quantile(texel, 0.99);
   btfx::heat_map_params hp;
@@ -131,16 +144,28 @@ comparison_summary write_comparison(const std::string& dir, const comparison_inp
   } else if (!in.match_note.empty()) {
     row("match distances", in.match_note);
   }
-  html << "</table>\n";
+  // The WebGL viewer decodes U · VΣ, so it shows a DFMF as its TSVD conversion (exact for RGB); the numbers and
+  // pictures above are the DFMF's own.
+  std::optional<btfx::tsvd_btf<float>> converted[2];
+  const auto as_tsvd = [](auto* btf, std::optional<btfx::tsvd_btf<float>>& keep) -> const btfx::tsvd_btf<float>* {
+    if constexpr (std::is_same_v<std::decay_t<decltype(*btf)>, btfx::tsvd_btf<float>>) return btf;
+    else return &keep.emplace(btfx::to_tsvd(*btf));
+  };
   viewer_input vin;
-  vin.a = &ref, vin.b = &test, vin.a_name = in.reference_name, vin.b_name = in.test_name, vin.error = &texel;
+  vin.a = std::visit([&](auto* b) { return as_tsvd(b, converted[0]); }, in.reference);
+  vin.b = std::visit([&](auto* b) { return as_tsvd(b, converted[1]); }, in.test);
+  vin.a_name = in.reference_name, vin.b_name = in.test_name, vin.error = &texel;
   write_viewer(dir + "/viewer", vin);
+  if (converted[0] || converted[1])
+    row("interactive viewer", "shows a DFMF as its TSVD conversion (to_tsvd; exact for the RGB colour model)");
+  html << "</table>\n";
   html << "<p><a href=\"viewer/index.html\"><b>Open the interactive viewer</b></a>: drag the light over reference | "
           "test, orbit the view, split or toggle them, overlay the per-texel error (WebGL2, works offline).</p>\n";
   for (const auto& [file, caption] : figures)
     html << "<figure><img src=\"" << html_escape(file) << "\" alt=\"" << html_escape(caption) << "\"><figcaption>"
          << html_escape(caption) << "</figcaption></figure>\n";
-  html << "<p>Renderings: btf_evaluator with 3-nearest directions and bilinear texels, tone-mapped with the exposure "
+  html << "<p>Renderings: btf_evaluator (FMF) or dfmf_evaluator (DFMF) with 3-nearest directions and bilinear texels, "
+          "tone-mapped with the exposure "
           "that "
           "puts the reference's 99th percentile at 0.9 (same exposure for both sides). See docs/rendering.md.</p>\n"
           "</body></html>\n";

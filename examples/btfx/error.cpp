@@ -8,6 +8,7 @@
 #include <btfx/render/perceptual_error.hpp>
 
 #include <cstdio>
+#include <variant>
 
 namespace cli {
 
@@ -20,13 +21,8 @@ int error(const std::vector<std::string>& argv) {
   const btfx::btf_file test = btfx::btf_file::read(a.positional()[1]);
   // Linear pairs are compared in the compressed domain; a log-encoded FMF, a DFMF colour model other than
   // RGB, or an FMF/DFMF pair is decoded texel block by texel block (path decoded-stream).
-  btfx::relative_error_result e;
-  using btfx::btf_kind;
-  if (ref.kind() == btf_kind::fmf && test.kind() == btf_kind::fmf) e = btfx::relative_error_any(ref.fmf(), test.fmf());
-  else if (ref.kind() == btf_kind::dfmf && test.kind() == btf_kind::dfmf)
-    e = btfx::relative_error(ref.dfmf(), test.dfmf());
-  else if (ref.kind() == btf_kind::fmf) e = btfx::relative_error(ref.fmf(), test.dfmf());
-  else e = btfx::relative_error(ref.dfmf(), test.fmf());
+  const btfx::relative_error_result e =
+      std::visit([](auto* r, auto* t) { return btfx::relative_error_any(*r, *t); }, pointer_to(ref), pointer_to(test));
   std::printf("relative_error_percent: %.6f\n", e.percent);
   std::printf("error_path: %s\n", e.path.c_str());
   if (a.has("sample")) {
@@ -41,7 +37,8 @@ int error(const std::vector<std::string>& argv) {
     // SSIM of tone-mapped renderings under the standard lights and views (docs/rendering.md#perceptual-error).
     btfx::perceptual_params p;
     p.threads = unsigned(a.integer("threads", 0, 0, 1024));
-    const auto s = btfx::perceptual_error(ref.to_tsvd(), test.to_tsvd(), p);
+    const auto s = std::visit([&](auto* r, auto* t) { return btfx::perceptual_error(*r, *t, p); }, pointer_to(ref),
+                              pointer_to(test));
     std::printf("perceptual_ssim: %.6f\n", s.mean_ssim);
     std::printf("perceptual_ssim_min: %.6f\n", s.min_ssim);
     std::printf("perceptual_conditions: %zu\n", s.per_condition.size());

@@ -38,8 +38,7 @@ std::string write_viewer(const std::string& dir, const viewer_input& in);
 
 /// What `write_comparison` shows.
 struct comparison_input {
-  const btfx::tsvd_btf<float>* reference = nullptr;
-  const btfx::tsvd_btf<float>* test = nullptr;
+  btf_pointer reference, test;  ///< FMF or DFMF, any pair; the interactive viewer shows a DFMF as `to_tsvd` of it
   std::string reference_name, test_name;
   std::optional<btfx::image<float>> match_distance;                ///< per texel of the test, when known
   std::string match_note;                                          ///< why it is missing, for the page

@@ -9,7 +9,6 @@
 #include <btfx/render/tone_mapping.hpp>
 
 #include <cstdio>
-#include <type_traits>
 
 namespace cli {
 
@@ -83,9 +82,7 @@ btfx::image<float> render_shape(const Evaluator& ev, const Shape& shape, const s
 /// A TSVD through `btf_evaluator`, a DFMF through `dfmf_evaluator` (no re-compression).
 template <class Angular, class Btf>
 btfx::image<float> render_with(const Btf& btf, scene_setup s, double repeat) {
-  const std::conditional_t<std::is_same_v<Btf, btfx::dfmf_btf<float>>, btfx::dfmf_evaluator<float, Angular>,
-                           btfx::btf_evaluator<float, Angular>>
-      ev(btf);
+  const btfx::evaluator_for_t<Btf, Angular> ev(btf);
   const double w = double(btf.width()), h = double(btf.height());
   if (s.shape == "plane") {  // the tile itself, w × h world units (one per texel), repeated `repeat` times across
     s.params.tile_width = w / repeat;

@@ -80,6 +80,45 @@ if(NOT e EQUAL 0 OR NOT s STREQUAL "1.000000")
   message(FATAL_ERROR "compare of a BTF with itself: e ${e}, SSIM ${s}")
 endif()
 
+# DFMF inputs are evaluated as they are. An RGB DFMF of the extrapolation gives the FMF's numbers (to rounding);
+# a ylog one of the reference gives btfx error's numbers (a re-compression to TSVD would not); the page says the
+# viewer shows DFMF as a conversion.
+btfx(compare ${ref} ${WORK}/out.btf --out ${WORK}/fmf_pair)
+btfx_value(relative_error_percent e_fmf)
+btfx_value(perceptual_ssim s_fmf)
+btfx_value(texel_error_median_percent m_fmf)
+btfx(convert ${WORK}/out.btf ${WORK}/out_dfmf.btf --format dfmf)
+btfx(convert ${ref} ${WORK}/ref_ylog.btf --format dfmf --colour ylog_u_over_y)
+btfx(compare ${ref} ${WORK}/out_dfmf.btf --out ${WORK}/dfmf_pair)
+btfx_value(relative_error_percent e_dfmf)
+btfx_value(perceptual_ssim s_dfmf)
+btfx_value(texel_error_median_percent m_dfmf)
+btfx(compare ${WORK}/ref_ylog.btf ${ref} --out ${WORK}/ylog_pair)
+btfx_value(relative_error_percent e_ylog)
+btfx_value(perceptual_ssim s_ylog)
+btfx(error ${WORK}/ref_ylog.btf ${ref})
+btfx_value(relative_error_percent e_ylog_error)
+btfx_value(perceptual_ssim s_ylog_error)
+if(NOT e_ylog STREQUAL e_ylog_error OR NOT s_ylog STREQUAL s_ylog_error OR NOT out MATCHES "decoded-stream")
+  message(FATAL_ERROR "compare of a ylog DFMF: e ${e_ylog}, SSIM ${s_ylog}; btfx error: ${out}")
+endif()
+execute_process(COMMAND awk -v a=${e_fmf} -v b=${e_dfmf} -v sa=${s_fmf} -v sb=${s_dfmf} -v ma=${m_fmf} -v mb=${m_dfmf}
+                        "BEGIN { d = a - b; if (d < 0) d = -d; s = sa - sb; if (s < 0) s = -s; m = ma - mb; if (m < 0) m = -m;
+                                 exit !(d < 1e-3 * a && s < 2e-3 && m < 1e-2 * ma + 1e-6) }"
+                RESULT_VARIABLE far)
+if(far)
+  message(FATAL_ERROR "compare of DFMF inputs: e ${e_dfmf} vs ${e_fmf} (FMF), SSIM ${s_dfmf} vs ${s_fmf}, "
+                      "median texel error ${m_dfmf} vs ${m_fmf}")
+endif()
+file(READ ${WORK}/dfmf_pair/index.html html)
+if(NOT html MATCHES "shows a DFMF as its TSVD conversion" OR NOT EXISTS ${WORK}/dfmf_pair/viewer/btf_b.js)
+  message(FATAL_ERROR "compare of a DFMF: the viewer is missing or the page does not say it converts")
+endif()
+file(READ ${WORK}/fmf_pair/index.html html)
+if(html MATCHES "TSVD conversion")
+  message(FATAL_ERROR "compare of two FMF files speaks of a conversion")
+endif()
+
 file(WRITE ${WORK}/short.json "{\"match_distance\": {\"per_texel\": [1, 2]}}\n")
 expect_failure("per_texel has 2 values" compare ${ref} ${WORK}/out.btf --out ${WORK}/bad --report ${WORK}/short.json)
 expect_failure("missing --out" compare ${ref} ${WORK}/out.btf)

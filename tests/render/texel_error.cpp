@@ -29,6 +29,45 @@ TEST_CASE("per-texel relative error from the factors equals decompressing the AB
   CHECK(btfx::texel_relative_error(ref, ref).planes().maxCoeff() == 0.f);  // exactly 0
 }
 
+namespace {
+/// A DFMF's decoded linear RGB values of texel t (every light, view and channel), in double.
+Eigen::VectorXd decoded_texel(const btfx::dfmf_btf<float>& d, index_t t) {
+  const index_t nl = index_t(d.sampling().lights.size()), nv = index_t(d.sampling().views.size());
+  Eigen::VectorXd x(3 * nl * nv);
+  for (index_t v = 0; v < nv; ++v)
+    for (index_t l = 0; l < nl; ++l) d.decode(t, l, v, x.data() + 3 * (l + nl * v));
+  return x;
+}
+}  // namespace
+
+TEST_CASE("per-texel relative error of DFMF BTFs: no conversion, the decoded values' error", "[render][error_map]") {
+  const auto ref = render_test::leather(8, 6, 8);
+  auto low = ref;
+  low.truncate(3);
+  const btfx::dfmf_btf<float> ref_rgb = btfx::to_dfmf(ref), low_rgb = btfx::to_dfmf(low);
+  btfx::dfmf_conversion_params ylog;
+  ylog.colour.model = btfx::colour_model::ylog_u_over_y;
+  ylog.components = 6;
+  const btfx::dfmf_btf<float> low_ylog = btfx::to_dfmf(ref, ylog);
+  // RGB pairs go channel by channel through the factors; the ylog one is decoded. Both equal the direct error of
+  // the decoded values, and of the TSVD each came from.
+  const auto rgb = btfx::texel_relative_error(ref_rgb, low_rgb);
+  const auto mixed = btfx::texel_relative_error(ref_rgb, low_ylog);
+  const auto tsvd_dfmf = btfx::texel_relative_error(ref, low_ylog);
+  const auto dfmf_tsvd = btfx::texel_relative_error(low_ylog, ref);
+  REQUIRE(mixed.width() == 8);
+  for (index_t t = 0; t < ref.texels(); ++t) {
+    CHECK(rgb.planes()(t, 0) == Approx(direct(ref, low, t)).epsilon(1e-3));
+    const Eigen::VectorXd a = decoded_texel(ref_rgb, t), b = decoded_texel(low_ylog, t);
+    CHECK(mixed.planes()(t, 0) == Approx((a - b).norm() / a.norm()).epsilon(1e-4));
+    CHECK(tsvd_dfmf.planes()(t, 0) == Approx(mixed.planes()(t, 0)).epsilon(1e-3));
+    CHECK(dfmf_tsvd.planes()(t, 0) == Approx((b - a).norm() / b.norm()).epsilon(1e-3));
+  }
+  CHECK(mixed.planes().maxCoeff() > 1e-3f);  // the ylog re-compression to 6 components does lose something
+  CHECK(btfx::texel_relative_error(low_ylog, low_ylog).planes().maxCoeff() == 0.f);
+  CHECK_THROWS_AS(btfx::texel_relative_error(ref_rgb, btfx::to_dfmf(render_test::leather(8, 5, 8))), btfx::error);
+}
+
 TEST_CASE("a black reference texel gives a finite, capped error", "[render][error_map]") {
   auto ref = render_test::leather(4, 4, 4);
   auto test = ref;

@@ -94,5 +94,19 @@ relative_error_result relative_error_any(const tsvd_btf<Real>& reference, const 
     return relative_error(reference, test);
   return decoded_relative_error(tsvd_linear_source<Real>(reference), tsvd_linear_source<Real>(test));
 }
+/// \brief e between BTFs of which one or both are DFMF: `relative_error` (it picks the path), so that code holding
+/// either kind calls one name.
+template <class Real>
+relative_error_result relative_error_any(const dfmf_btf<Real>& reference, const dfmf_btf<Real>& test) {
+  return relative_error(reference, test);
+}
+template <class Real>
+relative_error_result relative_error_any(const tsvd_btf<Real>& reference, const dfmf_btf<Real>& test) {
+  return relative_error(reference, test);
+}
+template <class Real>
+relative_error_result relative_error_any(const dfmf_btf<Real>& reference, const tsvd_btf<Real>& test) {
+  return relative_error(reference, test);
+}
 
 BTFX_END_NAMESPACE

@@ -110,4 +110,19 @@ class dfmf_evaluator {
   std::vector<plane_evaluator> planes_;
 };
 
+/// \brief The evaluator of a BTF type, so code that renders either kind names one type: `btf_evaluator` for a
+/// `tsvd_btf`, `dfmf_evaluator` for a `dfmf_btf` (no conversion).
+template <class Btf, class Angular = nearest_direction, class Spatial = bilinear_texels>
+struct evaluator_for;
+template <class Real, class Angular, class Spatial>
+struct evaluator_for<tsvd_btf<Real>, Angular, Spatial> {
+  using type = btf_evaluator<Real, Angular, Spatial>;
+};
+template <class Real, class Angular, class Spatial>
+struct evaluator_for<dfmf_btf<Real>, Angular, Spatial> {
+  using type = dfmf_evaluator<Real, Angular, Spatial>;
+};
+template <class Btf, class Angular = nearest_direction, class Spatial = bilinear_texels>
+using evaluator_for_t = typename evaluator_for<Btf, Angular, Spatial>::type;
+
 BTFX_END_NAMESPACE

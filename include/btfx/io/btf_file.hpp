@@ -91,6 +91,8 @@ class btf_file {
 
   index_t width() const noexcept { return kind_ == btf_kind::fmf ? fmf_.width() : dfmf_.width(); }
   index_t height() const noexcept { return kind_ == btf_kind::fmf ? fmf_.height() : dfmf_.height(); }
+  /// (channel, light, view) rows of the measurement matrix the file stands for (`tsvd_btf::rows()`).
+  index_t rows() const noexcept { return kind_ == btf_kind::fmf ? fmf_.rows() : dfmf_.channels() * dfmf_.rows(); }
   const btf_metadata& metadata() const noexcept { return kind_ == btf_kind::fmf ? fmf_.metadata() : dfmf_.metadata(); }
   const angular_sampling& sampling() const noexcept {
     return kind_ == btf_kind::fmf ? fmf_.sampling() : dfmf_.sampling();

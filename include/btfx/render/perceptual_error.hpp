@@ -5,11 +5,12 @@
 /// impression").
 ///
 /// Each condition renders the BTF as a flat plane, orthographically from the view direction, one image pixel per
-/// texel across (at most `max_size`), under one directional light, through `btf_evaluator<Real, Angular>`. Both
+/// texel across (at most `max_size`), under one directional light, through `btf_evaluator` or `dfmf_evaluator`
+/// (`evaluator_for_t`: a DFMF is not converted). Both
 /// renderings are tone-mapped with the exposure that puts the reference's 99th percentile at 0.9 (clamp operator),
 /// turned into 8-bit sRGB luma and compared with `ssim` (docs/rendering.md, "Perceptual error").
 
-#include <btfx/btf/evaluator.hpp>
+#include <btfx/btf/dfmf_evaluator.hpp>
 #include <btfx/render/renderer.hpp>
 #include <btfx/render/ssim.hpp>
 #include <btfx/render/tone_mapping.hpp>
@@ -99,26 +100,32 @@ inline double detail_ratio(const image<float>& reference_luma, const image<float
 }
 }  // namespace detail
 
-/// \brief SSIM between renderings of `reference` and `test` (same texel size) under `p.conditions`.
-/// \tparam Angular the evaluator's angular policy (`knn_directions<3>` by default: continuous in the directions)
-/// \throws btfx::error `errc::invalid_argument` if the sizes differ or a rendering is smaller than the SSIM window
-template <class Angular = knn_directions<3>, class Real>
-perceptual_result perceptual_error(const tsvd_btf<Real>& reference, const tsvd_btf<Real>& test,
-                                   const perceptual_params& p = {}) {
-  if (reference.width() != test.width() || reference.height() != test.height())
-    detail::fail(errc::invalid_argument, "perceptual_error: sizes differ (", reference.width(), "x", reference.height(),
-                 " and ", test.width(), "x", test.height(), ")");
-  if (p.conditions.empty()) detail::fail(errc::invalid_argument, "perceptual_error: no viewing conditions");
-  const btf_evaluator<Real, Angular> ref_eval(reference), test_eval(test);
+/// \brief The renderings `perceptual_error` compares: `render_condition` of each of `p.conditions`.
+template <class Angular = knn_directions<3>, class Btf>
+std::vector<image<float>> condition_renderings(const Btf& btf, const perceptual_params& p = {}) {
+  const evaluator_for_t<Btf, Angular> ev(btf);
+  std::vector<image<float>> r;
+  for (const viewing_condition& c : p.conditions) r.push_back(render_condition(ev, c, p.max_size, p.threads));
+  return r;
+}
+
+/// \brief SSIM between two sets of renderings, pairwise (`condition_renderings` of a reference and a test), each
+/// pair exposed by the reference.
+/// \throws btfx::error `errc::invalid_argument` if the sets are empty or differ in count or sizes, or a rendering is
+/// smaller than the SSIM window
+template <class = void>
+perceptual_result perceptual_error(const std::vector<image<float>>& reference, const std::vector<image<float>>& test,
+                                   const ssim_params& sp = {}) {
+  if (reference.empty() || reference.size() != test.size())
+    detail::fail(errc::invalid_argument, "perceptual_error: ", reference.size(), " reference and ", test.size(),
+                 " test renderings");
   perceptual_result r;
   double sum = 0, detail = 0;
-  for (const viewing_condition& c : p.conditions) {
-    const image<float> a = render_condition(ref_eval, c, p.max_size, p.threads);
-    const image<float> b = render_condition(test_eval, c, p.max_size, p.threads);
+  for (size_t i = 0; i < reference.size(); ++i) {
     tone_mapping_params tm;
-    tm.exposure = auto_exposure(a);
-    const image<float> la = srgb8_luma(tone_map(a, tm)), lb = srgb8_luma(tone_map(b, tm));
-    const double s = ssim(la, lb, p.ssim).mean;
+    tm.exposure = auto_exposure(reference[i]);
+    const image<float> la = srgb8_luma(tone_map(reference[i], tm)), lb = srgb8_luma(tone_map(test[i], tm));
+    const double s = ssim(la, lb, sp).mean;
     r.per_condition.push_back(s);
     sum += s;
     detail += detail::detail_ratio(la, lb);
@@ -127,6 +134,19 @@ perceptual_result perceptual_error(const tsvd_btf<Real>& reference, const tsvd_b
   r.detail_ratio = detail / double(r.per_condition.size());
   r.min_ssim = *std::min_element(r.per_condition.begin(), r.per_condition.end());
   return r;
+}
+
+/// \brief SSIM between renderings of `reference` and `test` (same texel size; each a `tsvd_btf` or a `dfmf_btf`)
+/// under `p.conditions`.
+/// \tparam Angular the evaluator's angular policy (`knn_directions<3>` by default: continuous in the directions)
+/// \throws btfx::error `errc::invalid_argument` if the sizes differ or a rendering is smaller than the SSIM window
+template <class Angular = knn_directions<3>, class RefBtf, class TestBtf>
+perceptual_result perceptual_error(const RefBtf& reference, const TestBtf& test, const perceptual_params& p = {}) {
+  if (reference.width() != test.width() || reference.height() != test.height())
+    detail::fail(errc::invalid_argument, "perceptual_error: sizes differ (", reference.width(), "x", reference.height(),
+                 " and ", test.width(), "x", test.height(), ")");
+  if (p.conditions.empty()) detail::fail(errc::invalid_argument, "perceptual_error: no viewing conditions");
+  return perceptual_error(condition_renderings<Angular>(reference, p), condition_renderings<Angular>(test, p), p.ssim);
 }
 
 BTFX_END_NAMESPACE
