@@ -2,13 +2,18 @@
 #include "pictures.hpp"
 
 #include <btfx/btf/dfmf_evaluator.hpp>
+#include <btfx/btf/mip_pyramid.hpp>
 #include <btfx/render/camera.hpp>
 #include <btfx/render/light.hpp>
 #include <btfx/render/renderer.hpp>
 #include <btfx/render/shape.hpp>
 #include <btfx/render/tone_mapping.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <optional>
+#include <type_traits>
+#include <utility>
 
 namespace cli {
 
@@ -55,16 +60,32 @@ std::vector<btfx::scene_light> parse_lights(const args& a) {
   return lights;
 }
 
+/// "X,Y,Z" of --eye and --target.
+Eigen::Vector3d point(const args& a, const std::string& name) {
+  const auto v = numbers(a.get(name, ""), "--" + name, 3, 3);
+  return {v[0], v[1], v[2]};
+}
+
 struct scene_setup {
   std::string shape, camera;
   btfx::direction view;
   double fov = 30, radius = 1;  ///< field of view; bounding radius of the shape (framing)
   std::vector<btfx::scene_light> lights;
   btfx::render_params params;
+  std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> eye_target;  ///< --eye/--target: a placed camera
+  bool filter = false;  ///< --filter mip: each sample looks up the eigen-textures' mip pyramid for its footprint
 };
 
 template <class Evaluator, class Shape>
 btfx::image<float> render_shape(const Evaluator& ev, const Shape& shape, const scene_setup& s) {
+  if (s.eye_target) {
+    const auto& [eye, target] = *s.eye_target;
+    // Up is the plane's normal +z (a camera above the plane), or +y when looking (nearly) along z.
+    const double along_z = std::abs((target - eye).normalized().z());
+    const btfx::perspective_camera camera(eye, target,
+                                          along_z < 0.999 ? Eigen::Vector3d(0, 0, 1) : Eigen::Vector3d(0, 1, 0), s.fov);
+    return btfx::render(ev, camera, shape, s.lights, s.params);
+  }
   if (s.camera == "perspective") {
     const double distance = 1.08 * s.radius / std::sin(btfx::deg_to_rad(s.fov) / 2);
     return btfx::render(ev, btfx::perspective_camera::toward_origin(s.view, distance, s.fov), shape, s.lights,
@@ -79,11 +100,10 @@ btfx::image<float> render_shape(const Evaluator& ev, const Shape& shape, const s
                       shape, s.lights, s.params);
 }
 
-/// A TSVD through `btf_evaluator`, a DFMF through `dfmf_evaluator` (no re-compression).
-template <class Angular, class Btf>
-btfx::image<float> render_with(const Btf& btf, scene_setup s, double repeat) {
-  const btfx::evaluator_for_t<Btf, Angular> ev(btf);
-  const double w = double(btf.width()), h = double(btf.height());
+/// The scene of `s` with `material` (an evaluator, or a mip pyramid of one) on the chosen shape.
+template <class Material>
+btfx::image<float> render_scene(const Material& ev, scene_setup s, double repeat, index_t tex_w, index_t tex_h) {
+  const double w = double(tex_w), h = double(tex_h);
   if (s.shape == "plane") {  // the tile itself, w × h world units (one per texel), repeated `repeat` times across
     s.params.tile_width = w / repeat;
     s.radius = 0.5 * std::hypot(w, h) / 1.04;
@@ -101,12 +121,28 @@ btfx::image<float> render_with(const Btf& btf, scene_setup s, double repeat) {
   }
   btfx::fail(btfx::errc::invalid_argument, "--shape must be plane, sphere or cylinder, got '", s.shape, "'");
 }
+
+/// A TSVD through `btf_evaluator`, a DFMF through `dfmf_evaluator` (no re-compression); with --filter mip, a TSVD
+/// through the `mip_pyramid` of its evaluator.
+template <class Angular, class Btf>
+btfx::image<float> render_with(const Btf& btf, scene_setup s, double repeat) {
+  const btfx::evaluator_for_t<Btf, Angular> ev(btf);
+  if constexpr (std::is_same_v<Btf, btfx::tsvd_btf<float>>) {
+    if (s.filter) {  // the same scene with the pyramid as the material
+      const btfx::mip_pyramid<btfx::evaluator_for_t<Btf, Angular>> pyramid(ev);
+      return render_scene(pyramid, s, repeat, btf.width(), btf.height());
+    }
+  } else if (s.filter) {
+    btfx::fail(btfx::errc::invalid_argument, "--filter mip needs an FMF (TSVD) file: btfx convert --format fmf first");
+  }
+  return render_scene(ev, s, repeat, btf.width(), btf.height());
+}
 }  // namespace
 
 int render(const std::vector<std::string>& argv) {
   const args a(argv,
                {"light", "point-light", "view", "out", "exposure", "threads", "shape", "camera", "fov", "size",
-                "supersampling", "repeat", "angular", "tone", "white"},
+                "supersampling", "repeat", "angular", "tone", "white", "eye", "target", "filter"},
                {"progress"});
   if (a.positional().size() != 1)
     btfx::fail(btfx::errc::invalid_argument,
@@ -128,6 +164,14 @@ int render(const std::vector<std::string>& argv) {
   if (op == "reinhard") tone.op = btfx::tone_operator::reinhard;
   else if (op != "clamp") btfx::fail(btfx::errc::invalid_argument, "--tone must be clamp or reinhard, got '", op, "'");
   tone.white = a.real("white", 4);
+  if (a.has("eye") != a.has("target"))
+    btfx::fail(btfx::errc::invalid_argument,
+               "--eye and --target go together (a perspective camera placed in the scene)");
+  if (a.has("eye")) s.eye_target = std::pair(point(a, "eye"), point(a, "target"));
+  const std::string filter = a.get("filter", "none");
+  if (filter != "none" && filter != "mip")
+    btfx::fail(btfx::errc::invalid_argument, "--filter must be none or mip, got '", filter, "'");
+  s.filter = filter == "mip";
   const std::string angular = a.get("angular", "knn");
   if (angular != "knn" && angular != "nearest")
     btfx::fail(btfx::errc::invalid_argument, "--angular must be nearest or knn, got '", angular, "'");
@@ -156,9 +200,10 @@ int render(const std::vector<std::string>& argv) {
                                                           : render_with<btfx::nearest_direction>(in.fmf(), s, repeat));
   if (exposure == "auto") tone.exposure = btfx::auto_exposure(img);
   write_rendering(img, out, tone);
-  std::printf("rendered %s as a %s (%s camera, %zu light(s), %s directions, exposure %g) %lldx%lld -> %s\n",
-              a.positional()[0].c_str(), s.shape.c_str(), s.camera.c_str(), s.lights.size(), angular.c_str(),
-              tone.exposure, (long long)img.width(), (long long)img.height(), out.c_str());
+  std::printf("rendered %s as a %s (%s camera, %zu light(s), %s directions%s, exposure %g) %lldx%lld -> %s\n",
+              a.positional()[0].c_str(), s.shape.c_str(), s.eye_target ? "placed perspective" : s.camera.c_str(),
+              s.lights.size(), angular.c_str(), s.filter ? ", mip-filtered" : "", tone.exposure, (long long)img.width(),
+              (long long)img.height(), out.c_str());
   return 0;
 }
 
@@ -167,7 +212,8 @@ const command_registrar render_registrar{
     {"render",
      "IN.btf --out IMG.png [--shape plane|sphere|cylinder] [--camera ortho|perspective] [--view THETA,PHI] [--fov DEG] "
      "[--light THETA,PHI[,I][+...]] [--point-light X,Y,Z[,I][+...]] [--size N|WxH] [--supersampling N] [--repeat N] "
-     "[--angular nearest|knn] [--exposure E|auto] [--tone clamp|reinhard] [--white W] [--threads T] [--progress]",
+     "[--eye X,Y,Z --target X,Y,Z] [--filter none|mip] [--angular nearest|knn] [--exposure E|auto] "
+     "[--tone clamp|reinhard] [--white W] [--threads T] [--progress]",
      &render}};
 }  // namespace
 

@@ -91,6 +91,13 @@ class mip_pyramid {
   }
   explicit mip_pyramid(const Evaluator&&, filter_params = {}) = delete;
 
+  /// The BTF, and its unfiltered value (the evaluator's): `render` takes the pyramid as a material and passes it
+  /// each sample's ray footprint (docs/rendering.md#filtering).
+  const btf_type& btf() const noexcept { return ev_->btf(); }
+  Eigen::Array3f eval(double u, double v, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) const noexcept {
+    return ev_->eval(u, v, wi, wo);
+  }
+
   int levels() const noexcept { return int(w_.size()); }
   index_t width(int level) const noexcept { return w_[size_t(level)]; }
   index_t height(int level) const noexcept { return h_[size_t(level)]; }

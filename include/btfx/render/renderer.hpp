@@ -10,7 +10,13 @@
 /// Lights below a point's horizon contribute nothing; there are no cast shadows between parts of a shape (plane
 /// and sphere are convex; the cylinder's inside is lit as if the tube were not there). Surfaces are two-sided:
 /// seen from behind, the frame is mirrored (x, −y, −n).
+///
+/// A material that takes a ray footprint (`mip_pyramid`: `eval(const footprint&, ω_i, ω_o)`) gets one per sample,
+/// from ray differentials (Igehy 1999): the rays through the next sample position to the right and below meet the
+/// hit's tangent plane, and their offsets along the tangent and against the bitangent are the arc-length
+/// derivatives of (s, r) along the screen axes, divided by the tile size like (s, r) themselves.
 
+#include <btfx/btf/mip_pyramid.hpp>
 #include <btfx/core/finite.hpp>
 #include <btfx/core/image.hpp>
 #include <btfx/core/parallel.hpp>
@@ -34,6 +40,29 @@ template <class B, class = void>
 struct has_planes : std::false_type {};
 template <class B>
 struct has_planes<B, std::void_t<decltype(std::declval<const B&>().planes())>> : std::true_type {};
+/// Whether a material takes a ray footprint: `eval(const footprint&, ω_i, ω_o)`.
+template <class M, class = void>
+struct takes_footprint : std::false_type {};
+template <class M>
+struct takes_footprint<M, std::void_t<decltype(std::declval<const M&>().eval(
+                              std::declval<const footprint&>(), std::declval<const Eigen::Vector3d&>(),
+                              std::declval<const Eigen::Vector3d&>()))>> : std::true_type {};
+
+/// (∂s, ∂r) in world units between `hit` and where the camera ray through (sx, sy) meets the hit's tangent plane
+/// (s along the tangent, r against the bitangent: the shapes' convention); 0 when that ray runs parallel to the
+/// plane or meets it behind the camera.
+template <class Camera>
+Eigen::Vector2d tangent_plane_offset(const Camera& camera, double sx, double sy, index_t width, index_t height,
+                                     const surface_hit& hit) noexcept {
+  const ray q = camera.generate(sx, sy, width, height);
+  const double along = q.dir.dot(hit.normal);
+  if (!(std::abs(along) > 1e-12)) return {0, 0};
+  const double t = (hit.point - q.origin).dot(hit.normal) / along;
+  if (!(t > 0) || !std::isfinite(t)) return {0, 0};
+  const Eigen::Vector3d d = q.origin + t * q.dir - hit.point;
+  return {d.dot(hit.tangent), -d.dot(hit.bitangent)};
+}
+
 /// Whether every factor of a `tsvd_btf`, or of each channel plane of a `dfmf_btf`, is finite.
 template <class Btf>
 bool factors_finite(const Btf& btf) {
@@ -62,7 +91,7 @@ struct render_params {
 /// \brief Renders `shape` seen by `camera` under `lights` with the BTF behind `material` (a `btf_evaluator`).
 /// \tparam Evaluator has `Eigen::Array3f eval(double u, double v, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo)
 /// const noexcept` and `btf()` (for the cosine flag, the texture aspect and a finiteness check): `btf_evaluator`
-/// or `dfmf_evaluator`
+/// or `dfmf_evaluator`; or `mip_pyramid`, which is given each sample's ray footprint (filtered lookups)
 /// \tparam Camera `orthographic_camera`, `perspective_camera` or anything with `ray generate(sx, sy, w, h) const`
 /// \tparam Shape has `bool intersect(const ray&, surface_hit&) const` (`plane`, `sphere`, `cylinder`)
 /// \return linear RGB, width × height
@@ -100,7 +129,8 @@ image<float> render(const Evaluator& material, const Camera& camera, const Shape
         Eigen::Array3d sum(0, 0, 0);
         for (int j = 0; j < n; ++j)
           for (int i = 0; i < n; ++i) {
-            const ray q = camera.generate(double(px) + (i + 0.5) / n, double(py) + (j + 0.5) / n, p.width, p.height);
+            const double sx = double(px) + (i + 0.5) / n, sy = double(py) + (j + 0.5) / n;
+            const ray q = camera.generate(sx, sy, p.width, p.height);
             if (!shape.intersect(q, h)) {
               sum += p.background.cast<double>();
               continue;
@@ -110,12 +140,21 @@ image<float> render(const Evaluator& material, const Camera& camera, const Shape
             if (nz.dot(wo) < 0) nz = -nz, ty = -ty;  // seen from behind: mirrored frame
             const Eigen::Vector3d wo_l(h.tangent.dot(wo), ty.dot(wo), nz.dot(wo));
             const double u = h.s / tile_w, v = h.r / tile_h;
+            [[maybe_unused]] footprint f{u, v, 0, 0, 0, 0};
+            if constexpr (detail::takes_footprint<Evaluator>::value) {
+              const Eigen::Vector2d dx = detail::tangent_plane_offset(camera, sx + 1.0 / n, sy, p.width, p.height, h);
+              const Eigen::Vector2d dy = detail::tangent_plane_offset(camera, sx, sy + 1.0 / n, p.width, p.height, h);
+              f.dudx = dx.x() / tile_w, f.dvdx = dx.y() / tile_h, f.dudy = dy.x() / tile_w, f.dvdy = dy.y() / tile_h;
+            }
             for (const scene_light& l : scene) {
               const light_sample ls = sample_light(l, h.point);
               const Eigen::Vector3d wi_l(h.tangent.dot(ls.to_light), ty.dot(ls.to_light), nz.dot(ls.to_light));
               if (!(wi_l.z() > 0) || !(ls.intensity > 0).any()) continue;  // below the horizon, or dark
               const double cosine = multiply_cosine ? wi_l.z() : 1.0;
-              sum += material.eval(u, v, wi_l, wo_l).template cast<double>() * ls.intensity * cosine;
+              Eigen::Array3f value;
+              if constexpr (detail::takes_footprint<Evaluator>::value) value = material.eval(f, wi_l, wo_l);
+              else value = material.eval(u, v, wi_l, wo_l);
+              sum += value.template cast<double>() * ls.intensity * cosine;
             }
           }
         for (index_t c = 0; c < 3; ++c)
