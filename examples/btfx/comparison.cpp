@@ -52,8 +52,8 @@ struct side_renderings {
 template <class Btf>
 side_renderings render_side(const Btf& btf, const btfx::perceptual_params& pp) {
   side_renderings r;
-  r.conditions = btfx::condition_renderings<btfx::knn_directions<3>>(btf, pp);
   const btfx::evaluator_for_t<Btf, btfx::knn_directions<3>> ev(btf);
+  r.conditions = btfx::evaluator_condition_renderings(ev, pp);
   //! [render a sphere]
   const std::vector<btfx::scene_light> lights{
       btfx::directional_light{Eigen::Vector3d(-0.5, 0.6, 0.8).normalized(), Eigen::Array3d::Constant(1.0)},

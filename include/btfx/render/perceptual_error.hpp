@@ -100,13 +100,18 @@ inline double detail_ratio(const image<float>& reference_luma, const image<float
 }
 }  // namespace detail
 
-/// \brief The renderings `perceptual_error` compares: `render_condition` of each of `p.conditions`.
-template <class Angular = knn_directions<3>, class Btf>
-std::vector<image<float>> condition_renderings(const Btf& btf, const perceptual_params& p = {}) {
-  const evaluator_for_t<Btf, Angular> ev(btf);
+/// \brief The renderings `perceptual_error` compares: `render_condition` of each of `p.conditions`, through an
+/// evaluator the caller already has.
+template <class Evaluator>
+std::vector<image<float>> evaluator_condition_renderings(const Evaluator& ev, const perceptual_params& p = {}) {
   std::vector<image<float>> r;
   for (const viewing_condition& c : p.conditions) r.push_back(render_condition(ev, c, p.max_size, p.threads));
   return r;
+}
+/// \brief The same for a BTF, through its `evaluator_for_t<Btf, Angular>`.
+template <class Angular = knn_directions<3>, class Btf>
+std::vector<image<float>> condition_renderings(const Btf& btf, const perceptual_params& p = {}) {
+  return evaluator_condition_renderings(evaluator_for_t<Btf, Angular>(btf), p);
 }
 
 /// \brief SSIM between two sets of renderings, pairwise (`condition_renderings` of a reference and a test), each
