@@ -19,6 +19,8 @@ option(BTFX_BUILD_BENCHMARKS "Build the Catch2 benchmarks" ${BTFX_TOP_LEVEL})
 option(BTFX_NATIVE "Build the btfx program, examples and benchmarks for the local CPU (-march=native)" ON)
 option(BTFX_WERROR "Treat warnings in btfx's own targets as errors (CI)" OFF)
 option(BTFX_HEADER_CHECK "Target btfx_header_check: every public header compiled alone in its own TU (CI)" OFF)
+# CI's clang variant runs no benchmark: there they are only compile-checked (benchmarks/CMakeLists.txt).
+option(BTFX_BENCHMARKS_CHECK_ONLY "Compile-check the benchmark programs with -fsyntax-only, build none (CI, clang)" OFF)
 # Our tests, the btfx program and the benchmarks compile in batches of sources (CMake unity build): most of a
 # TU's time is instantiating the same library templates, so batching halves the build. Turn it off for quick
 # edit-compile cycles on one file. It never affects the library targets a consumer links.

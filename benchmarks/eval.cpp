@@ -153,7 +153,7 @@ TEST_CASE("sample + pdf and filtered eval throughput, k = 100, Dome I sampling, 
       }
     return sum;
   };
-  WARN("mip pyramid: " << double(mip_bb.extra_bytes()) / double(btf.eigen_textures().size() * sizeof(float))
+  WARN("mip pyramid: " << double(mip_bb.extra_bytes()) / (double(btf.eigen_textures().size()) * double(sizeof(float)))
                        << " of VΣ on top of it");
   BENCHMARK("65536 sample + pdf: nearest direction") { return sample_plane(sample_nn); };
   BENCHMARK("65536 sample + pdf: barycentric") { return sample_plane(sample_bb); };

@@ -129,15 +129,18 @@ btfx::extrapolation_params setting(index_t radius, double ws, double wc, unsigne
   return p;
 }
 
+// Policies hold their index and are not copyable: make one per run.
+template <class Search>
+Search make_search([[maybe_unused]] const btfx::pca_params& pca) {
+  if constexpr (std::is_same_v<Search, btfx::pca_search>) return Search(pca);
+  else return Search();
+}
+
 template <class Search>
 method pixelwise(std::string name, btfx::extrapolation_params p, btfx::pca_params pca = {}) {
   return {std::move(name), [p, pca](const btfx::sim::ground_truth<float>& g) {
-            // policies hold their index and are not copyable: make one per run
-            auto make = [&] {
-              if constexpr (std::is_same_v<Search, btfx::pca_search>) return Search(pca);
-              else return Search();
-            };
-            btfx::pixel_extrapolator<btfx::features<btfx::surface_descriptor, btfx::colour>, Search> ex(make());
+            btfx::pixel_extrapolator<btfx::features<btfx::surface_descriptor, btfx::colour>, Search> ex(
+                make_search<Search>(pca));
             return ex.run(g.sample, g.scans, p).btf;
           }};
 }

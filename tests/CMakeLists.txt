@@ -93,7 +93,10 @@ if(TARGET btfx::mpi)
   set(BTFX_MPIRUN ${MPIEXEC_EXECUTABLE})
   execute_process(COMMAND ${MPIEXEC_EXECUTABLE} --version OUTPUT_VARIABLE _btfx_mpi_version ERROR_QUIET)
   if(_btfx_mpi_version MATCHES "Open MPI|OpenRTE")
-    list(APPEND BTFX_MPIRUN --oversubscribe --allow-run-as-root --mca btl self,vader --mca btl_vader_single_copy_mechanism none)
+    # HWLOC_COMPONENTS=-pci: with more ranks than cores every rank discovers the PCI devices itself, and
+    # libpciaccess's parse of pci.ids took 12 s per rank under AddressSanitizer (0.1 s without the scan).
+    list(APPEND BTFX_MPIRUN --oversubscribe --allow-run-as-root --mca btl self,vader --mca btl_vader_single_copy_mechanism none
+         -x HWLOC_COMPONENTS=-pci)
   endif()
   file(GLOB BTFX_MPI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.cpp)
   add_executable(btfx_mpi_tests ${BTFX_MPI_TESTS})
@@ -174,3 +177,23 @@ foreach(_test IN LISTS _btfx_tests)
     set_tests_properties(${_test} PROPERTIES TIMEOUT 900)
   endif()
 endforeach()
+
+# The slowest entries start first (ctest runs the highest COST first, and a fresh build has no timings yet), so
+# the parallel suite does not end on one long test while the other core idles.
+foreach(_test cli_mpi.extrapolate cli_mpi.convert cli.compare cli.calibrate cli.view cli.formats
+              example.renderer_plugins)
+  if(TEST ${_test})
+    set_tests_properties(${_test} PROPERTIES COST 60)
+  endif()
+endforeach()
+
+# Under AddressSanitizer (.ci/variants) leak checks are off for these, address and UB checks stay on:
+# libsane's dlopen'ed backends (test, net) leak their buffers and are unloaded by sane_exit, and OpenMPI keeps
+# its own allocations past MPI_Finalize, so LeakSanitizer reports them as "<unknown module>" or in libmpi.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+  foreach(_test IN LISTS _btfx_tests)
+    if(_test MATCHES "^(sane\\.|cli\\.scan$|mpi\\.|cli_mpi\\.)")
+      set_property(TEST ${_test} APPEND PROPERTY ENVIRONMENT ASAN_OPTIONS=detect_leaks=0:abort_on_error=1)
+    endif()
+  endforeach()
+endif()

@@ -45,7 +45,8 @@ int check(const plugin_calls& p, const Evaluator& ev) {
   };
   double worst_weight = 0, worst_eval = 0, worst_gap = 0, albedo_lo = 1e30, albedo_hi = 0;
   for (int shading_point = 0; shading_point < 48; ++shading_point) {
-    const Eigen::Vector2f uv(u01(rng), u01(rng));
+    const float uu = u01(rng), vv = u01(rng);  // in this order: arguments are evaluated in the compiler's
+    const Eigen::Vector2f uv(uu, vv);
     Eigen::Vector3f view = on_hemisphere(rng);
     view.z() = std::max(view.z(), 0.05f), view.normalize();
     // eval is btfx's f·cos in the renderer's units, and nothing below the horizon.
@@ -65,7 +66,8 @@ int check(const plugin_calls& p, const Evaluator& ev) {
       Eigen::Vector3f light;
       Eigen::Array3f weight;
       float pdf = 0;
-      const Eigen::Vector2f xi(u01(rng), u01(rng));
+      const float x1 = u01(rng), x2 = u01(rng);
+      const Eigen::Vector2f xi(x1, x2);
       double e = 0;
       if (p.sample(uv, view, xi, light, weight, pdf)) {
         const double direct = double(p.f_cos(uv, light, view).mean()) / double(p.pdf(uv, light, view));

@@ -99,7 +99,8 @@ TEST_CASE("btf_sampler and render take a dfmf_evaluator", "[btf][eval][dfmf][sam
   for (int i = 0; i < n; ++i) {
     const double z = u01(rng), phi = 2 * btfx::pi * u01(rng), r = std::sqrt(1 - z * z);
     integral += 2 * btfx::pi * s.pdf(0, 0, Eigen::Vector3d(r * std::cos(phi), r * std::sin(phi), z), wo) / n;
-    const auto smp = s.sample(0.4, 0.7, wo, u01(rng), u01(rng));
+    const double xi1 = u01(rng), xi2 = u01(rng);
+    const auto smp = s.sample(0.4, 0.7, wo, xi1, xi2);
     REQUIRE(smp.pdf > 0);
     const Eigen::Array3f f = ev.eval_cos(0.4, 0.7, smp.wi, wo);
     worst = std::max(worst, double((f / float(smp.pdf) - smp.weight).abs().maxCoeff() /

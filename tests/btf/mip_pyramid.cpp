@@ -92,7 +92,7 @@ TEST_CASE("mip pyramid: footprints 0, NaN and Inf; anisotropic probes; wrap vs c
   const auto big = random_btf(256, 256, 4, 5);
   const btfx::btf_evaluator<float> eb(big);
   const btfx::mip_pyramid<decltype(eb)> pb(eb);
-  const double ratio = double(pb.extra_bytes()) / double(big.eigen_textures().size() * sizeof(float));
+  const double ratio = double(pb.extra_bytes()) / (double(big.eigen_textures().size()) * double(sizeof(float)));
   INFO("extra / VΣ = " << ratio);
   CHECK(ratio < 0.34);
   CHECK(pb.levels() == 9);

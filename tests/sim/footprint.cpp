@@ -59,12 +59,13 @@ TEST_CASE("supersampling 1 is the plain dome, and a uniform surface keeps its va
   dome.read_columns(0, dome.cols(), direct);
   CHECK((m - direct).cwiseAbs().maxCoeff() == 0);
 
-  using lambert_only = btfx::sim::shading<btfx::sim::lambert>;
+  using lambert_shading = btfx::sim::shading<btfx::sim::lambert>;
   const flat_grey grey;
-  const Eigen::MatrixXd one = btfx::sim::measure_with_footprint<lambert_only>(grey, 0, 0, 5, 4, 1, sampling, 0, {});
-  const Eigen::MatrixXd four = btfx::sim::measure_with_footprint<lambert_only>(grey, 0, 0, 5, 4, 4, sampling, 0, {});
+  const Eigen::MatrixXd one = btfx::sim::measure_with_footprint<lambert_shading>(grey, 0, 0, 5, 4, 1, sampling, 0, {});
+  const Eigen::MatrixXd four = btfx::sim::measure_with_footprint<lambert_shading>(grey, 0, 0, 5, 4, 4, sampling, 0, {});
   CHECK((one - four).cwiseAbs().maxCoeff() <= 1e-12 * one.cwiseAbs().maxCoeff());
-  CHECK_THROWS_AS(btfx::sim::measure_with_footprint<lambert_only>(grey, 0, 0, 5, 4, 0, sampling, 0, {}), btfx::error);
+  CHECK_THROWS_AS(btfx::sim::measure_with_footprint<lambert_shading>(grey, 0, 0, 5, 4, 0, sampling, 0, {}),
+                  btfx::error);
 }
 
 TEST_CASE("the scanner's footprint at 300 dpi equals a 1200 dpi scan resampled to 300", "[sim][footprint]") {

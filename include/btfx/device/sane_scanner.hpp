@@ -173,10 +173,10 @@ class sane_scanner {
       expected = p.lines > 0 ? expected + static_cast<long long>(p.lines) * p.bytes_per_line : -1;
       for (;;) {
         SANE_Int len = 0;
-        SANE_Status s;
+        int s;
         {
           detail::sane_lock lock;
-          s = sane_read(st.handle, buffer.data(), max, &len);
+          s = detail::sane_read_status(st.handle, buffer.data(), max, &len);
         }
         if (s == SANE_STATUS_EOF) break;
         if (s != SANE_STATUS_GOOD) detail::sane_fail(s, st.name, "sane_read");

@@ -283,7 +283,9 @@ global_statistics<Features> measure_global_statistics(const image_set& sample_to
   g.alignment = histogram_alignment_factors(channel_means(sample_topviews), mean);
   // Every extractor's passes over bands of `band_rows` rows of the aligned scans.
   const tile_grid grid(g.width, g.height, g.width, std::max<index_t>(1, band_rows));
-  const auto [b0, b1] = bands.range(grid.size());
+  // Not a structured binding: the lambda below captures b0, which C++17 (and clang 14) do not allow.
+  const std::pair<index_t, index_t> band_range = bands.range(grid.size());
+  const index_t b0 = band_range.first, b1 = band_range.second;
   for (int pass = 0; pass < tf::passes_for(p); ++pass) {
     std::vector<typename tf::statistics> part(size_t(b1 - b0), g.features);
     parallel_for(b1 - b0, threads, [&](index_t i0, index_t i1) {

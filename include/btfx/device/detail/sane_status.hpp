@@ -60,12 +60,26 @@ inline const char* sane_status_advice(SANE_Status s) noexcept {
   return "the backend or saned is faulty; scan again, without non-blocking mode or read delays";
 }
 
-/// Throws the `btfx::error` for a failed SANE call: "SANE device 'D': CALL failed: NAME: advice".
-[[noreturn]] inline void sane_fail(SANE_Status s, const std::string& device, const std::string& call) {
-  const std::string status = int(s) >= 0 && int(s) <= int(SANE_STATUS_ACCESS_DENIED)
-                                 ? std::string(sane_status_name(s))
-                                 : "status " + std::to_string(int(s)) + ", which SANE does not define";
-  fail(errc::device, "SANE device '", device, "': ", call, " failed with ", status, ": ", sane_status_advice(s));
+/// Throws the `btfx::error` for a failed SANE call: "SANE device 'D': CALL failed: NAME: advice". The status
+/// is an int: a faulty backend returns values SANE does not define (the test backend -1), and holding one in a
+/// SANE_Status is undefined behaviour.
+[[noreturn]] inline void sane_fail(int s, const std::string& device, const std::string& call) {
+  if (s >= 0 && s <= int(SANE_STATUS_ACCESS_DENIED)) {
+    const auto status = static_cast<SANE_Status>(s);
+    fail(errc::device, "SANE device '", device, "': ", call, " failed with ", sane_status_name(status), ": ",
+         sane_status_advice(status));
+  }
+  fail(errc::device, "SANE device '", device, "': ", call, " failed with status ", s,
+       ", which SANE does not define: the backend or saned is faulty; scan again, without non-blocking mode or read "
+       "delays");
+}
+
+/// sane_read's status as the int the backend returned (see sane_fail), through its C ABI: SANE_Status is an
+/// int-sized C enum, so the call is the same with int as the result type.
+inline int sane_read_status(SANE_Handle h, SANE_Byte* data, SANE_Int max, SANE_Int* len) noexcept {
+  using raw_read = int (*)(SANE_Handle, SANE_Byte*, SANE_Int, SANE_Int*);
+  static_assert(sizeof(SANE_Status) == sizeof(int), "SANE_Status is an int-sized C enum");
+  return reinterpret_cast<raw_read>(&sane_read)(h, data, max, len);
 }
 
 }  // namespace detail
