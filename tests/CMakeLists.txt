@@ -180,8 +180,8 @@ endforeach()
 
 # The slowest entries start first (ctest runs the highest COST first, and a fresh build has no timings yet), so
 # the parallel suite does not end on one long test while the other core idles.
-foreach(_test cli_mpi.extrapolate cli_mpi.convert cli.compare cli.calibrate cli.view cli.formats
-              example.renderer_plugins)
+foreach(_test consumer.find_package cli_mpi.extrapolate cli_mpi.convert cli.compare cli.calibrate cli.view
+              cli.formats compile_fail.concept_messages example.renderer_plugins)
   if(TEST ${_test})
     set_tests_properties(${_test} PROPERTIES COST 60)
   endif()

@@ -2,6 +2,7 @@
 #include "pictures.hpp"
 
 #include <btfx/btf/dfmf_evaluator.hpp>
+#include <btfx/btf/dfmf_mip_pyramid.hpp>
 #include <btfx/btf/mip_pyramid.hpp>
 #include <btfx/render/camera.hpp>
 #include <btfx/render/light.hpp>
@@ -122,18 +123,14 @@ btfx::image<float> render_scene(const Material& ev, scene_setup s, double repeat
   btfx::fail(btfx::errc::invalid_argument, "--shape must be plane, sphere or cylinder, got '", s.shape, "'");
 }
 
-/// A TSVD through `btf_evaluator`, a DFMF through `dfmf_evaluator` (no re-compression); with --filter mip, a TSVD
-/// through the `mip_pyramid` of its evaluator.
+/// A TSVD through `btf_evaluator`, a DFMF through `dfmf_evaluator` (no re-compression); with --filter mip,
+/// through the `mip_pyramid` of that evaluator.
 template <class Angular, class Btf>
 btfx::image<float> render_with(const Btf& btf, scene_setup s, double repeat) {
   const btfx::evaluator_for_t<Btf, Angular> ev(btf);
-  if constexpr (std::is_same_v<Btf, btfx::tsvd_btf<float>>) {
-    if (s.filter) {  // the same scene with the pyramid as the material
-      const btfx::mip_pyramid<btfx::evaluator_for_t<Btf, Angular>> pyramid(ev);
-      return render_scene(pyramid, s, repeat, btf.width(), btf.height());
-    }
-  } else if (s.filter) {
-    btfx::fail(btfx::errc::invalid_argument, "--filter mip needs an FMF (TSVD) file: btfx convert --format fmf first");
+  if (s.filter) {  // the same scene with the pyramid as the material
+    const btfx::mip_pyramid<btfx::evaluator_for_t<Btf, Angular>> pyramid(ev);
+    return render_scene(pyramid, s, repeat, btf.width(), btf.height());
   }
   return render_scene(ev, s, repeat, btf.width(), btf.height());
 }

@@ -6,6 +6,7 @@
 #include <btfx/btf/decoded_error.hpp>
 #include <btfx/btf/dfmf_btf.hpp>
 #include <btfx/btf/dfmf_evaluator.hpp>
+#include <btfx/btf/dfmf_mip_pyramid.hpp>
 #include <btfx/btf/evaluator.hpp>
 #include <btfx/btf/exact_svd.hpp>
 #include <btfx/btf/metadata.hpp>

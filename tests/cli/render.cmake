@@ -36,7 +36,7 @@ btfx(render ${in} --view 45,180 --light 45,0 --size 24x20 --repeat 2 --supersamp
 expect_png(${WORK}/oblique.png 24 20)
 
 # A plane to the horizon from a placed camera, plain and mip-filtered (tests/render/filtered_rendering.cpp checks
-# the filtering itself); --filter needs an FMF.
+# the filtering itself).
 set(horizon --repeat 8 --eye 0,-15,1 --target 0,0,0 --fov 40 --size 48x32)
 btfx(render ${in} ${horizon} --out ${WORK}/horizon.png)
 expect_png(${WORK}/horizon.png 48 32)
@@ -50,8 +50,16 @@ file(SHA256 ${WORK}/horizon_mip.png mip_sha)
 if(plain_sha STREQUAL mip_sha)
   message(FATAL_ERROR "the mip-filtered horizon is the unfiltered one")
 endif()
-btfx(convert ${in} ${WORK}/in_dfmf.btf --format dfmf)
-expect_failure("--filter mip needs an FMF" render ${WORK}/in_dfmf.btf ${horizon} --filter mip --out ${WORK}/bad.png)
+# A DFMF filters through the pyramids of its channel planes (tests/btf/mip_pyramid.cpp checks the values).
+btfx(convert ${in} ${WORK}/in_dfmf.btf --format dfmf --colour ylog_u_over_y)
+btfx(render ${WORK}/in_dfmf.btf ${horizon} --out ${WORK}/horizon_dfmf.png)
+btfx(render ${WORK}/in_dfmf.btf ${horizon} --filter mip --out ${WORK}/horizon_dfmf_mip.png)
+expect_png(${WORK}/horizon_dfmf_mip.png 48 32)
+file(SHA256 ${WORK}/horizon_dfmf.png plain_sha)
+file(SHA256 ${WORK}/horizon_dfmf_mip.png mip_sha)
+if(NOT out MATCHES "mip-filtered" OR plain_sha STREQUAL mip_sha)
+  message(FATAL_ERROR "--filter mip of a DFMF: not filtered\n${out}")
+endif()
 expect_failure("--eye and --target go together" render ${in} --eye 0,-15,1 --out ${WORK}/bad.png)
 expect_failure("--filter must be none or mip" render ${in} --filter box --out ${WORK}/bad.png)
 expect_failure("--target needs 3 to 3" render ${in} --eye 0,-15,1 --target 0,0 --out ${WORK}/bad.png)

@@ -53,14 +53,29 @@ class dfmf_evaluator {
     const auto taps = planes_[0].taps(u, v);  // the same texel grid in every plane
     Eigen::Array3d sum(0, 0, 0);
     constexpr size_t tap_count = std::is_same_v<Spatial, nearest_texel> ? 1 : 4;
-    for (size_t t = 0; t < tap_count; ++t)
-      for (int p = 0; p < d[0].count; ++p) {
-        std::array<double, 3> stored{};
-        for (size_t c = 0; c < 3; ++c) stored[c] = stored_value(c, d[c], p, taps.texel[t]);
-        const auto rgb = decode_colour(btf_->colour(), stored);
-        sum += double(taps.w[t]) * double(d[0].w[size_t(p)]) * Eigen::Array3d(rgb[0], rgb[1], rgb[2]);
-      }
+    for (size_t t = 0; t < tap_count; ++t) {
+      std::array<const Real*, 3> rows{};
+      for (size_t c = 0; c < 3; ++c) rows[c] = texel_row(c, taps.texel[t]);
+      sum += double(taps.w[t]) * decoded_blend(d, rows);
+    }
     return (sum * planes_[0].grazing_fade(wi)).template cast<float>();
+  }
+
+  /// \brief The value of one VΣ row per channel (K_c values each), as `eval` values a texel's rows: e.g. a
+  /// `mip_pyramid`'s filtered rows. With the rgb model each channel is its plane's value of its row (linear,
+  /// so filtered rows give filtered values); with a non-linear model every measured pair is decoded from the
+  /// rows' stored values first, so filtered rows decode a mean of stored (encoded) values.
+  Eigen::Array3f eval_rows(const std::array<const Real*, 3>& rows, const Eigen::Vector3d& wi,
+                           const Eigen::Vector3d& wo) const noexcept {
+    Eigen::Array3f out(0, 0, 0);
+    if (linear_) {
+      for (size_t c = 0; c < planes_.size(); ++c)
+        out(Eigen::Index(c)) = planes_[c].eval_row(planes_[c].directions(wi, wo), rows[c])(0);
+      return out;
+    }
+    std::array<pairs, 3> d;
+    for (size_t c = 0; c < 3; ++c) d[c] = planes_[c].angular_pairs(wi, wo);
+    return (decoded_blend(d, rows) * planes_[0].grazing_fade(wi)).template cast<float>();
   }
 
   /// f·cos θ_i (see `btf_evaluator::eval_cos`).
@@ -94,14 +109,25 @@ class dfmf_evaluator {
   const plane_evaluator& plane(index_t c) const noexcept { return planes_[size_t(c)]; }
 
  private:
-  /// Channel c's stored value of pair p at texel t: U_c row · VΣ_c row.
-  double stored_value(size_t c, const pairs& d, int p, index_t texel) const noexcept {
+  /// Channel c's VΣ_c row of a texel.
+  const Real* texel_row(size_t c, index_t texel) const noexcept {
     const auto& pl = btf_->channel(index_t(c));
-    const index_t k = pl.components();
-    const Real* row = pl.eigen_textures().data() + texel * k;
-    pairs one;
-    one.rows[0] = d.rows[size_t(p)], one.w[0] = 1, one.count = 1;
-    return double(planes_[c].eval_row(one, row)(0));
+    return pl.eigen_textures().data() + texel * pl.components();
+  }
+  /// Σ_p w_p · decode(stored values of pair p): each channel's stored value U_c row · rows[c], unfaded.
+  Eigen::Array3d decoded_blend(const std::array<pairs, 3>& d, const std::array<const Real*, 3>& rows) const noexcept {
+    Eigen::Array3d sum(0, 0, 0);
+    for (int p = 0; p < d[0].count; ++p) {
+      std::array<double, 3> stored{};
+      for (size_t c = 0; c < 3; ++c) {
+        pairs one;
+        one.rows[0] = d[c].rows[size_t(p)], one.w[0] = 1, one.count = 1;
+        stored[c] = double(planes_[c].eval_row(one, rows[c])(0));
+      }
+      const auto rgb = decode_colour(btf_->colour(), stored);
+      sum += double(d[0].w[size_t(p)]) * Eigen::Array3d(rgb[0], rgb[1], rgb[2]);
+    }
+    return sum;
   }
   const Real* mean_row(size_t c) const noexcept { return planes_[c].mean_row(); }
 

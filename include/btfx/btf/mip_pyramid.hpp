@@ -7,7 +7,7 @@
 /// a level-L texel (the mean of the 2 × 2 level-(L−1) rows it covers) evaluates to the mean of the finer
 /// texels' values, for every light and view at once. This holds for a TSVD with linear values; for an FMF12
 /// log-encoded file or a non-linear DFMF colour model the pyramid averages the stored (encoded) values,
-/// i.e. a geometric-like mean.
+/// i.e. a geometric-like mean. The pyramid of a `dfmf_evaluator` is in btf/dfmf_mip_pyramid.hpp.
 
 #include <btfx/btf/evaluator.hpp>
 #include <btfx/core/error.hpp>
@@ -39,6 +39,15 @@ struct footprint {
   double dudx = 0, dvdx = 0, dudy = 0, dvdy = 0;
 };
 
+template <class Real, class Angular, class Spatial>
+class dfmf_evaluator;  // its pyramid: btf/dfmf_mip_pyramid.hpp
+namespace detail {
+template <class Evaluator>
+struct is_dfmf_evaluator : std::false_type {};
+template <class Real, class Angular, class Spatial>
+struct is_dfmf_evaluator<dfmf_evaluator<Real, Angular, Spatial>> : std::true_type {};
+}  // namespace detail
+
 /// How `mip_pyramid` turns a footprint into probes.
 struct filter_params {
   int max_anisotropy = 8;  ///< probes along the major axis (1 = isotropic trilinear)
@@ -54,17 +63,21 @@ struct filter_params {
 /// \throws btfx::error `errc::invalid_argument` for more than 1024 components or max_anisotropy outside 1 … 64
 template <class Evaluator, class Addressing = wrap_addressing>
 class mip_pyramid {
+  static_assert(!detail::is_dfmf_evaluator<Evaluator>::value,
+                "mip_pyramid of a dfmf_evaluator: include <btfx/btf/dfmf_mip_pyramid.hpp>");
   using btf_type = typename Evaluator::btf_type;
   using Real = typename btf_type::scalar;
   static_assert(std::is_same_v<typename btf_type::storage, Real>,
                 "mip_pyramid: the BTF's storage must be its Real type");
-  static constexpr index_t max_k = 1024;
 
  public:
+  static constexpr index_t max_components = 1024;  ///< the longest row `level_row` and `filtered_row` write
+
   explicit mip_pyramid(const Evaluator& ev, filter_params p = {}) : ev_(&ev), p_(p) {
     const btf_type& b = ev.btf();
-    if (b.components() > max_k)
-      detail::fail(errc::invalid_argument, "mip_pyramid: at most ", max_k, " components, got ", b.components());
+    if (b.components() > max_components)
+      detail::fail(errc::invalid_argument, "mip_pyramid: at most ", max_components, " components, got ",
+                   b.components());
     if (p.max_anisotropy < 1 || p.max_anisotropy > 64)
       detail::fail(errc::invalid_argument, "mip_pyramid: max_anisotropy ", p.max_anisotropy, " must be 1 … 64");
     const index_t k = b.components();
@@ -112,8 +125,8 @@ class mip_pyramid {
   /// the two nearest levels of their bilinear values.
   Eigen::Array3f eval_level(double level, double u, double v, const Eigen::Vector3d& wi,
                             const Eigen::Vector3d& wo) const noexcept {
-    alignas(64) Real row[max_k];
-    blend_level(level, u, v, row, Real(1), true);
+    alignas(64) Real row[max_components];
+    level_row(level, u, v, row);
     return ev_->eval_row(ev_->directions(wi, wo), row);
   }
 
@@ -122,6 +135,18 @@ class mip_pyramid {
   /// axis), each probe trilinear. A zero or non-finite derivative counts as 0 (level 0, bilinear); an
   /// infinite footprint gives the coarsest level (the texture mean). Non-finite (u, v) read as (0, 0).
   Eigen::Array3f eval(const footprint& f, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) const noexcept {
+    alignas(64) Real row[max_components];
+    filtered_row(f, row);
+    return ev_->eval_row(ev_->directions(wi, wo), row);
+  }
+
+  /// The eigen-texture row (k values into `row`) that `eval_level` evaluates.
+  void level_row(double level, double u, double v, Real* row) const noexcept {
+    blend_level(level, u, v, row, Real(1), true);
+  }
+  /// The eigen-texture row (k values into `row`) that `eval(footprint, …)` evaluates: the filtering itself,
+  /// independent of the directions.
+  void filtered_row(const footprint& f, Real* row) const noexcept {
     auto finite_or_0 = [](double d) { return std::isfinite(d) ? d : (std::isnan(d) ? 0.0 : 1e30); };
     const double tw = double(w_[0]), th = double(h_[0]);
     const Eigen::Vector2d ax(finite_or_0(f.dudx) * tw, finite_or_0(f.dvdx) * th),
@@ -134,12 +159,10 @@ class mip_pyramid {
       n = int(std::min<double>(p_.max_anisotropy, std::ceil(major / std::max(minor, 1e-30))));
     const double level = major > 0 ? std::log2(major / n) : 0.0;
     double u = std::isfinite(f.u) ? f.u : 0.0, v = std::isfinite(f.v) ? f.v : 0.0;
-    alignas(64) Real row[max_k];
     for (int i = 0; i < n; ++i) {
       const double t = n > 1 ? (i + 0.5) / n - 0.5 : 0.0;  // along the major axis, in texels of level 0
       blend_level(level, u + t * major_axis.x() / tw, v + t * major_axis.y() / th, row, Real(1) / Real(n), i == 0);
     }
-    return ev_->eval_row(ev_->directions(wi, wo), row);
   }
 
  private:

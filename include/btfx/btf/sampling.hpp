@@ -67,7 +67,9 @@ class btf_sampler {
   /// horizon or not finite).
   double pdf(double /*u*/, double /*v*/, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) const noexcept {
     if (!detail::above_horizon(wi) || !detail::above_horizon(wo)) return 0;
-    return pdf_of(detail::upper_unit(wi), ev_->view_table().weigh(wo));
+    const Eigen::Vector3d w = detail::upper_unit(wi);
+    return pdf_at(p_.cosine_fraction < 1 ? detail::hemisphere_to_square(w) : Eigen::Vector2d(0, 0), w.z(),
+                  ev_->view_table().weigh(wo));
   }
 
   /// ω_i for the view ω_o from uniform (ξ₁, ξ₂) ∈ [0, 1)², with weight = f·cos / pdf (`eval_cos`) and its pdf.
@@ -80,19 +82,20 @@ class btf_sampler {
     const auto vw = ev_->view_table().weigh(wo);
     const double c = p_.cosine_fraction;
     Eigen::Vector3d wi;
+    Eigen::Vector2d st(0, 0);  // ω_i's point of the equal-area square, where the tables are read (c < 1)
     if (xi1 < c) {
       wi = detail::square_to_cosine_hemisphere(xi1 / c, xi2);
+      if (c < 1) st = detail::hemisphere_to_square(wi);
     } else {
       double x = (xi1 - c) / (1 - c), at = 0;
       int a = 0;  // the view whose segment [at, at + w) of ξ holds x
       while (a + 1 < vw.used && x >= at + double(vw.w[size_t(a)])) at += double(vw.w[size_t(a)]), ++a;
       x = std::clamp((x - at) / double(vw.w[size_t(a)]), 0.0, 1.0);
-      double s = 0, t = 0;
-      tables_[size_t(vw.idx[size_t(a)])].sample(x, xi2, s, t);
-      wi = detail::square_to_hemisphere(s, t);
+      tables_[size_t(vw.idx[size_t(a)])].sample(x, xi2, st.x(), st.y());
+      wi = detail::square_to_hemisphere(st.x(), st.y());  // its inverse map would give st back: not recomputed
     }
     if (!(wi.z() > 0)) return r;  // on the horizon: f·cos = 0
-    r.pdf = pdf_of(wi, vw);
+    r.pdf = pdf_at(st, wi.z(), vw);
     if (!(r.pdf > 0)) return bsdf_sample{};
     r.wi = wi;
     r.weight = (ev_->eval_cos(u, v, wi, wo).template cast<double>() / r.pdf).template cast<float>();
@@ -103,16 +106,15 @@ class btf_sampler {
   const sampling_params& params() const noexcept { return p_; }
 
  private:
+  /// The pdf at the direction with equal-area point st and cos θ_i = z.
   template <class Weights>
-  double pdf_of(const Eigen::Vector3d& wi, const Weights& vw) const noexcept {
+  double pdf_at(const Eigen::Vector2d& st, double z, const Weights& vw) const noexcept {
     const double c = p_.cosine_fraction;
     double tab = 0;
-    if (c < 1) {
-      const Eigen::Vector2d st = detail::hemisphere_to_square(wi);
+    if (c < 1)
       for (int a = 0; a < vw.used; ++a)
         tab += double(vw.w[size_t(a)]) * double(tables_[size_t(vw.idx[size_t(a)])].density(st.x(), st.y()));
-    }
-    return c * wi.z() / pi + (1 - c) * tab / (2 * pi);
+    return c * z / pi + (1 - c) * tab / (2 * pi);
   }
 
   /// Per measured view, the texture-mean f·cos (`eval_mean`, sum of the first three channels, negatives as 0)
