@@ -93,8 +93,8 @@ if(TARGET btfx::mpi)
   set(BTFX_MPIRUN ${MPIEXEC_EXECUTABLE})
   execute_process(COMMAND ${MPIEXEC_EXECUTABLE} --version OUTPUT_VARIABLE _btfx_mpi_version ERROR_QUIET)
   if(_btfx_mpi_version MATCHES "Open MPI|OpenRTE")
-    # HWLOC_COMPONENTS=-pci: with more ranks than cores every rank discovers the PCI devices itself, and
-    # libpciaccess's parse of pci.ids took 12 s per rank under AddressSanitizer (0.1 s without the scan).
+    # HWLOC_COMPONENTS=-pci: with more ranks than cores every rank discovers the PCI devices itself, and under
+    # AddressSanitizer libpciaccess's parse of pci.ids made `mpirun -np 3` take 12.4 s (1.1 s without the scan).
     list(APPEND BTFX_MPIRUN --oversubscribe --allow-run-as-root --mca btl self,vader --mca btl_vader_single_copy_mechanism none
          -x HWLOC_COMPONENTS=-pci)
   endif()
