@@ -230,36 +230,75 @@ rigid_transform coarse_search(const feature_map& f0, const feature_map& f1, cons
   if (w - 2 * margin < 8 || h - 2 * margin < 8)
     fail(errc::invalid_input, "registration: the scans are too small (", w, "x", h, ") to register");
   const Eigen::Vector2d c = centre_of(f0);
-  const index_t side = 2 * s + 1;
+  const index_t side = 2 * s + 1, nch = f0.channels(), iw = w - 2 * margin, ih = h - 2 * margin;
+  if (f1.channels() < nch)
+    fail(errc::invalid_argument, "registration: ", f1.channels(), " feature channels against ", nch);
+  // NCC is unchanged by a constant offset: both maps are centred by their means, which keeps the sums below
+  // well conditioned. f0's interior is fixed, so its sums are taken once.
+  auto mean = [&](const feature_map& f) {
+    double sum = 0;
+    for (index_t ch = 0; ch < nch; ++ch) sum += f.plane(ch).cast<double>().sum();
+    return sum / double(nch * f.texels());
+  };
+  const double mean0 = mean(f0), mean1 = mean(f1), n = double(nch * iw * ih);
+  Eigen::MatrixXd a(iw, ih * nch);  // column y + ih·ch: interior row y of channel ch
+  for (index_t ch = 0; ch < nch; ++ch)
+    for (index_t y = 0; y < ih; ++y)
+      for (index_t x = 0; x < iw; ++x) a(x, y + ih * ch) = double(f0(x + margin, y + margin, ch)) - mean0;
+  const double sa = a.sum(), saa = a.squaredNorm(), va = saa - sa * sa / n;
+  // Per rotation (in parallel; each writes its own slice), the NCC of every shift: the shifted window's sums
+  // of b and b² from summed-area tables, Σ a·b as dot products of rows. Merged in rotation order below, so the
+  // thread count does not change the result.
+  const index_t nrot = 2 * nr + 1;
+  std::vector<double> ncc_of(size_t(nrot * side * side));
+  parallel_for(nrot, p.threads, [&](index_t k0, index_t k1) {
+    Eigen::MatrixXd b(w, h * nch);                           // column y + h·ch: row y of channel ch, centred
+    Eigen::MatrixXd sat1(w + 1, h + 1), sat2(w + 1, h + 1);  // Σ over channels and [0, x) × [0, y) of b, b²
+    for (index_t k = k0; k < k1; ++k) {
+      const rigid_transform r{double(k - nr) * step, 0, 0};
+      for (index_t y = 0; y < h; ++y)
+        for (index_t x = 0; x < w; ++x) {
+          const Eigen::Vector2d q = r.apply({double(x), double(y)}, c);
+          // rounded to float as the features are, so the search sees what a stored rotated map would hold
+          for (index_t ch = 0; ch < nch; ++ch) b(x, y + h * ch) = double(float(bilinear(f1, q.x(), q.y(), ch))) - mean1;
+        }
+      sat1.setZero(), sat2.setZero();
+      for (index_t y = 0; y < h; ++y)
+        for (index_t x = 0; x < w; ++x) {
+          double v = 0, v2 = 0;
+          for (index_t ch = 0; ch < nch; ++ch) v += b(x, y + h * ch), v2 += b(x, y + h * ch) * b(x, y + h * ch);
+          sat1(x + 1, y + 1) = v + sat1(x, y + 1) + sat1(x + 1, y) - sat1(x, y);
+          sat2(x + 1, y + 1) = v2 + sat2(x, y + 1) + sat2(x + 1, y) - sat2(x, y);
+        }
+      auto window = [&](const Eigen::MatrixXd& t, index_t x0, index_t y0) {
+        return t(x0 + iw, y0 + ih) - t(x0, y0 + ih) - t(x0 + iw, y0) + t(x0, y0);
+      };
+      for (index_t sy = -s; sy <= s; ++sy)
+        for (index_t sx = -s; sx <= s; ++sx) {
+          const index_t x0 = margin + sx, y0 = margin + sy;
+          double sab = 0;
+          for (index_t ch = 0; ch < nch; ++ch)
+            for (index_t y = 0; y < ih; ++y) sab += a.col(y + ih * ch).dot(b.col(y0 + y + h * ch).segment(x0, iw));
+          const double sb = window(sat1, x0, y0), sbb = window(sat2, x0, y0), vb = sbb - sb * sb / n;
+          // a flat window: the table's differences leave rounding, not variance
+          const bool flat = !(va > 1e-12 * saa) || !(vb > 1e-12 * sbb);
+          ncc_of[size_t(k * side * side + (sx + s) + side * (sy + s))] =
+              flat ? -1 : (sab - sa * sb / n) / std::sqrt(va * vb);
+        }
+    }
+  });
   std::vector<double> peak(size_t(side * side), -2);  // per shift: the best NCC over the rotations …
   std::vector<rigid_transform> at(peak.size());       // … and its transform
-  feature_map rotated(w, h, f1.channels());
-  for (index_t k = -nr; k <= nr; ++k) {
-    const double deg = double(k) * step;
-    const rigid_transform r{deg, 0, 0};
-    for (index_t y = 0; y < h; ++y)
-      for (index_t x = 0; x < w; ++x) {
-        const Eigen::Vector2d q = r.apply({double(x), double(y)}, c);
-        for (index_t ch = 0; ch < f1.channels(); ++ch) rotated(x, y, ch) = float(bilinear(f1, q.x(), q.y(), ch));
-      }
+  for (index_t k = 0; k < nrot; ++k) {
+    const double deg = double(k - nr) * step, rad = deg * 3.14159265358979323846 / 180;
     for (index_t sy = -s; sy <= s; ++sy)
       for (index_t sx = -s; sx <= s; ++sx) {
-        double n = 0, sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
-        for (index_t y = margin; y < h - margin; ++y)
-          for (index_t x = margin; x < w - margin; ++x) {
-            for (index_t ch = 0; ch < f0.channels(); ++ch) {
-              const double a = f0(x, y, ch), b = rotated(x + sx, y + sy, ch);
-              n += 1, sa += a, sb += b, saa += a * a, sbb += b * b, sab += a * b;
-            }
-          }
-        const double va = saa - sa * sa / n, vb = sbb - sb * sb / n;
-        const double ncc = va > 0 && vb > 0 ? (sab - sa * sb / n) / std::sqrt(va * vb) : -1;
         const size_t i = size_t((sx + s) + side * (sy + s));
+        const double ncc = ncc_of[size_t(k * side * side) + i];
         if (ncc > peak[i]) {
           peak[i] = ncc;
-          const double a = deg * 3.14159265358979323846 / 180;
-          at[i] = {deg, std::cos(a) * double(sx) - std::sin(a) * double(sy),
-                   std::sin(a) * double(sx) + std::cos(a) * double(sy)};
+          at[i] = {deg, std::cos(rad) * double(sx) - std::sin(rad) * double(sy),
+                   std::sin(rad) * double(sx) + std::cos(rad) * double(sy)};
         }
       }
   }

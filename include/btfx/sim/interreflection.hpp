@@ -44,9 +44,7 @@ struct interreflection {
         for (index_t x = 0; x < pw; ++x) {
           double sum = 0;
           for (const auto& r : rays) {
-            double tan_beta = 0;
-            detail::march(m, x, y, r, p.sky_reach,
-                          [&](index_t s, double ex, double, double) { tan_beta = std::max(tan_beta, ex / double(s)); });
+            const double tan_beta = detail::horizon_tangent(m, x, y, r, p.sky_reach);
             sum += 1.0 / (1.0 + tan_beta * tan_beta);  // cos²β
           }
           st.sky[size_t(x + pw * y)] = float(sum / double(k));

@@ -75,8 +75,9 @@ struct ggx_specular {
     const double d = a2 / (pi * den * den);
     const double gl = c.n_dot_v * std::sqrt(c.n_dot_l * c.n_dot_l * (1 - a2) + a2);
     const double gv = c.n_dot_l * std::sqrt(c.n_dot_v * c.n_dot_v * (1 - a2) + a2);
-    const double vis = 0.5 / (gl + gv);  // G / (4 n·l n·v)
-    const double f = c.point.specular + (1 - c.point.specular) * std::pow(1 - vh, 5);
+    const double vis = 0.5 / (gl + gv);   // G / (4 n·l n·v)
+    const double m = 1 - vh, m2 = m * m;  // Schlick's (1 − v·h)⁵ by products: std::pow was a quarter of a scan
+    const double f = c.point.specular + (1 - c.point.specular) * (m2 * m2 * m);
     return Eigen::Array3d::Constant(pi * d * vis * f * c.n_dot_l);
   }
 };

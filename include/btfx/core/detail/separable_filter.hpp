@@ -33,28 +33,44 @@ inline std::vector<double> box_taps(index_t r) { return std::vector<double>(size
 
 /// Filters `m` (width·height × channels) with the symmetric taps `w` along rows, then columns. Taps that
 /// fall outside the image are dropped and the rest renormalised, so a constant image stays constant.
+/// Each texel's taps are added in the order k = −r … r, in double; the loops run over whole rows per tap
+/// (contiguous, vectorisable) rather than over taps per texel, which gives the same sums.
 inline void separable_filter(planar_map& m, index_t width, index_t height, const std::vector<double>& w) {
   const index_t r = index_t(w.size()) - 1;
-  if (r <= 0) return;
+  if (r <= 0 || width <= 0 || height <= 0) return;
   planar_map tmp(m.rows(), m.cols());
-  for (int pass = 0; pass < 2; ++pass) {
-    const planar_map& src = pass == 0 ? m : tmp;
-    planar_map& dst = pass == 0 ? tmp : m;
-    const index_t n = pass == 0 ? width : height;  // extent along the filtered axis
-    for (index_t c = 0; c < m.cols(); ++c)
-      for (index_t y = 0; y < height; ++y)
-        for (index_t x = 0; x < width; ++x) {
-          const index_t at = pass == 0 ? x : y;
-          double sum = 0, norm = 0;
-          for (index_t k = -r; k <= r; ++k) {
-            const index_t q = at + k;
-            if (q < 0 || q >= n) continue;
-            const double wk = w[size_t(std::abs(k))];
-            sum += wk * double(src(pass == 0 ? q + width * y : x + width * q, c));
-            norm += wk;
-          }
-          dst(x + width * y, c) = float(sum / norm);
+  std::vector<double> sum(static_cast<size_t>(width)), norm(static_cast<size_t>(width));
+  for (index_t c = 0; c < m.cols(); ++c) {
+    // Along rows: texel x of row y adds src(x + k) for the k that stay inside the row.
+    for (index_t y = 0; y < height; ++y) {
+      const float* src = m.col(c).data() + width * y;
+      std::fill(sum.begin(), sum.end(), 0.0);
+      std::fill(norm.begin(), norm.end(), 0.0);
+      for (index_t k = -r; k <= r; ++k) {
+        const double wk = w[size_t(std::abs(k))];
+        for (index_t x = std::max<index_t>(0, -k), end = std::min(width, width - k); x < end; ++x) {
+          sum[size_t(x)] += wk * double(src[x + k]);
+          norm[size_t(x)] += wk;
         }
+      }
+      float* dst = tmp.col(c).data() + width * y;
+      for (index_t x = 0; x < width; ++x) dst[x] = float(sum[size_t(x)] / norm[size_t(x)]);
+    }
+    // Along columns: row y adds rows y + k inside the image.
+    for (index_t y = 0; y < height; ++y) {
+      std::fill(sum.begin(), sum.end(), 0.0);
+      double row_norm = 0;
+      for (index_t k = -r; k <= r; ++k) {
+        const index_t q = y + k;
+        if (q < 0 || q >= height) continue;
+        const double wk = w[size_t(std::abs(k))];
+        const float* src = tmp.col(c).data() + width * q;
+        for (index_t x = 0; x < width; ++x) sum[size_t(x)] += wk * double(src[x]);
+        row_norm += wk;
+      }
+      float* dst = m.col(c).data() + width * y;
+      for (index_t x = 0; x < width; ++x) dst[x] = float(sum[size_t(x)] / row_norm);
+    }
   }
 }
 

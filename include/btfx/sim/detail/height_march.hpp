@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
 
 BTFX_BEGIN_NAMESPACE
@@ -40,6 +41,26 @@ void march(const surface_map& m, index_t x, index_t y, const height_ray& ray, in
     const double px = double(x) + double(s) * ray.dx, py = double(y) + double(s) * ray.drow;
     f(s, m.height_at(px, py) - z, px, py);
   }
+}
+
+/// max over s = 1 … reach of (terrain height − ray height) / s along the ray from padded texel (x, y), at least 0:
+/// the tangent of the horizon's elevation for a horizontal ray. Stops once no farther texel can raise it: the
+/// excess at step s is at most max_height − h0, so (max_height − h0) / s ≤ the maximum so far ends the search with
+/// the same result as the full march (the slack covers bilinear rounding above max_height).
+inline double horizon_tangent(const surface_map& m, index_t x, index_t y, const height_ray& ray,
+                              index_t reach) noexcept {
+  if (ray.vertical) return 0;
+  const double h0 = m.padded_heights[size_t(x + m.padded_width() * y)];
+  const double headroom = (m.max_height - h0) + 1e-12 * (std::abs(m.max_height) + std::abs(h0));
+  double tan_beta = 0;
+  for (index_t s = 1; s <= reach; ++s) {
+    if (headroom <= tan_beta * double(s)) break;
+    const double z = h0 + double(s) * ray.rise;
+    if (z > m.max_height) break;
+    const double px = double(x) + double(s) * ray.dx, py = double(y) + double(s) * ray.drow;
+    tan_beta = std::max(tan_beta, (m.height_at(px, py) - z) / double(s));
+  }
+  return tan_beta;
 }
 
 }  // namespace detail
