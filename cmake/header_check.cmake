@@ -5,7 +5,8 @@
 # re-checks only the headers whose includes changed). Headers of the optional targets are checked when the
 # target exists: io/png, io/jpeg, io/image_file, io/image_folder, io/image_io with btfx::image_io,
 # device/sane_scanner with btfx::sane (its detail/sane_* headers refuse to be included alone, by design), mpi/*
-# with btfx::mpi.
+# with btfx::mpi. pipeline/instances.hpp instantiates the whole pipeline: btfx_pipeline_instances (examples/)
+# compiles it alone already.
 file(GLOB_RECURSE _btfx_public_headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include
      ${PROJECT_SOURCE_DIR}/include/btfx/*.hpp)
 set(_btfx_header_tus "")
@@ -14,6 +15,9 @@ foreach(_h IN LISTS _btfx_public_headers)
     continue()
   endif()
   if(_h MATCHES "^btfx/device/detail/sane_")  # they refuse to be included but through device/sane_scanner.hpp
+    continue()
+  endif()
+  if(_h STREQUAL "btfx/pipeline/instances.hpp")  # compiled alone by btfx_pipeline_instances (examples/)
     continue()
   endif()
   if(_h MATCHES "^btfx/device/sane_" AND NOT BTFX_HAVE_SANE)

@@ -3,13 +3,18 @@ file(GLOB BTFX_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/btfx/*.
 if(NOT TARGET btfx::sane)
   list(FILTER BTFX_CLI_SOURCES EXCLUDE REGEX "/sane_device\\.cpp$")  # the SANE opener needs libsane
 endif()
+# prepare_scans and extrapolate_to_file instantiated once (<btfx/pipeline/instances.hpp>) for every program below
+# that calls them; linking this target defines BTFX_EXTERN_PIPELINE, so the others only declare them.
+add_library(btfx_pipeline_instances STATIC pipeline_instances.cpp)
+target_compile_definitions(btfx_pipeline_instances PUBLIC BTFX_EXTERN_PIPELINE)
+target_link_libraries(btfx_pipeline_instances PUBLIC btfx::image_io btfx_native PRIVATE btfx_warnings)
 # The jobs' option parsing and steps, and the pictures, are shared with btfx-mpi: compiled once for both.
 set(BTFX_CLI_SHARED btfx/extrapolate_job.cpp btfx/import_job.cpp btfx/convert_job.cpp btfx/common.cpp btfx/pictures.cpp)
 list(TRANSFORM BTFX_CLI_SHARED PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 list(REMOVE_ITEM BTFX_CLI_SOURCES ${BTFX_CLI_SHARED})
 add_library(btfx_cli_shared OBJECT ${BTFX_CLI_SHARED})
 btfx_unity(btfx_cli_shared)
-target_link_libraries(btfx_cli_shared PUBLIC btfx::image_io btfx_warnings btfx_native)
+target_link_libraries(btfx_cli_shared PUBLIC btfx::image_io btfx_warnings btfx_native btfx_pipeline_instances)
 add_executable(btfx_cli ${BTFX_CLI_SOURCES})
 target_link_libraries(btfx_cli PRIVATE btfx_cli_shared)
 set_target_properties(btfx_cli PROPERTIES OUTPUT_NAME btfx)
@@ -41,5 +46,5 @@ endforeach()
 # Only these read or write image files.
 target_link_libraries(example_extrapolate_minimal PRIVATE btfx::image_io)
 # The CLI's flags, so its output can be compared byte for byte with `btfx extrapolate`'s.
-target_link_libraries(example_extrapolate_pipeline PRIVATE btfx::image_io btfx_native)
+target_link_libraries(example_extrapolate_pipeline PRIVATE btfx::image_io btfx_native btfx_pipeline_instances)
 target_link_libraries(example_renderer_integration PRIVATE btfx::image_io)

@@ -53,10 +53,11 @@ if(TARGET btfx::sane)
   # They talk to a real saned with read delays and timeouts: run them alone, not beside the parallel suite
   # (sane.errors failed once on a machine loaded by two builds).
   set_tests_properties(sane.frame sane.options sane.scan sane.errors sane.other PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
-  # with_sane_stack.sh restarts a run that hangs in libsane's test backend: after 50 s under the sanitizers (a
-  # run takes up to ~20 s there), 20 s otherwise (~6 s), so a hang costs a Release suite less idle time.
+  # with_sane_stack.sh restarts a run that hangs in libsane's test backend: after 25 s under the sanitizers (a
+  # run takes up to ~7 s there with clang's ASan: sane.scan 6.3 s), 20 s otherwise (~6 s). They run serially, so
+  # a hang idles the other core for that long.
   if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
-    set(_btfx_sane_hang 50)
+    set(_btfx_sane_hang 25)
   else()
     set(_btfx_sane_hang 20)
   endif()

@@ -296,4 +296,9 @@ extrapolation_report extrapolate_to_file(const btf_file& sample, prepared_scans 
   return r;
 }
 
+#ifdef BTFX_EXTERN_PIPELINE  // opt-in: instantiated once, in the TU that includes <btfx/pipeline/instances.hpp>
+extern template extrapolation_report extrapolate_to_file<>(const btf_file&, prepared_scans, const pipeline_params&,
+                                                           const extrapolation_output&);
+#endif
+
 BTFX_END_NAMESPACE

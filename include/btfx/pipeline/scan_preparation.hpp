@@ -166,4 +166,8 @@ prepared_scans prepare_scans(raw_scans raw, const btf_file& sample, const pipeli
   return r;
 }
 
+#ifdef BTFX_EXTERN_PIPELINE  // opt-in: instantiated once, in the TU that includes <btfx/pipeline/instances.hpp>
+extern template prepared_scans prepare_scans<>(raw_scans, const btf_file&, const pipeline_params&);
+#endif
+
 BTFX_END_NAMESPACE

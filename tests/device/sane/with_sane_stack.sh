@@ -56,8 +56,8 @@ done
 # libsane's `test` backend can deadlock when its reader thread exits (in the non-blocking read case:
 # sane_test_read → sanei_thread_waitpid → pthread_join, the thread stuck in glibc's tcache_thread_shutdown on a
 # malloc arena lock nobody holds; docs/sane.md). Not ours to fix: a run that hangs is stopped after
-# BTFX_SANE_HANG_SECONDS (default 50; tests/CMakeLists.txt sets 20 for unsanitized builds: a whole run takes ~6 s,
-# ~20 s under ASan) and run again, up to four times in all (ctest allows 300 s), saying so.
+# BTFX_SANE_HANG_SECONDS (default 50; tests/CMakeLists.txt sets 20, and 25 under the sanitizers: a whole run takes
+# ~6 s, ~7 s under clang's ASan) and run again, up to four times in all (ctest allows 300 s), saying so.
 hang=${BTFX_SANE_HANG_SECONDS:-50}
 attempt() { SANE_CONFIG_DIR="$work/client" BTFX_SANE_STACK=1 timeout "$hang" "$@"; }
 attempt "$@"
