@@ -43,22 +43,7 @@ class dfmf_evaluator {
 
   /// Linear RGB at (u, v) for light ω_i and view ω_o (the BTF's quantity: with cos θ_i when the flag is set).
   Eigen::Array3f eval(double u, double v, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) const noexcept {
-    Eigen::Array3f out(0, 0, 0);
-    if (linear_) {
-      for (size_t c = 0; c < planes_.size(); ++c) out(Eigen::Index(c)) = planes_[c].eval(u, v, wi, wo)(0);
-      return out;
-    }
-    std::array<pairs, 3> d;
-    for (size_t c = 0; c < 3; ++c) d[c] = planes_[c].angular_pairs(wi, wo);
-    const auto taps = planes_[0].taps(u, v);  // the same texel grid in every plane
-    Eigen::Array3d sum(0, 0, 0);
-    constexpr size_t tap_count = std::is_same_v<Spatial, nearest_texel> ? 1 : 4;
-    for (size_t t = 0; t < tap_count; ++t) {
-      std::array<const Real*, 3> rows{};
-      for (size_t c = 0; c < 3; ++c) rows[c] = texel_row(c, taps.texel[t]);
-      sum += double(taps.w[t]) * decoded_blend(d, rows);
-    }
-    return (sum * planes_[0].grazing_fade(wi)).template cast<float>();
+    return eval(u, v, wi, view_table().weigh(wo));
   }
 
   /// \brief The value of one VΣ row per channel (K_c values each), as `eval` values a texel's rows: e.g. a
@@ -67,21 +52,23 @@ class dfmf_evaluator {
   /// rows' stored values first, so filtered rows decode a mean of stored (encoded) values.
   Eigen::Array3f eval_rows(const std::array<const Real*, 3>& rows, const Eigen::Vector3d& wi,
                            const Eigen::Vector3d& wo) const noexcept {
+    const auto d = channel_pairs(wi, view_table().weigh(wo), linear_);
+    if (!linear_) return (decoded_blend(d, rows) * planes_[0].grazing_fade(wi)).template cast<float>();
     Eigen::Array3f out(0, 0, 0);
-    if (linear_) {
-      for (size_t c = 0; c < planes_.size(); ++c)
-        out(Eigen::Index(c)) = planes_[c].eval_row(planes_[c].directions(wi, wo), rows[c])(0);
-      return out;
-    }
-    std::array<pairs, 3> d;
-    for (size_t c = 0; c < 3; ++c) d[c] = planes_[c].angular_pairs(wi, wo);
-    return (decoded_blend(d, rows) * planes_[0].grazing_fade(wi)).template cast<float>();
+    for (size_t c = 0; c < planes_.size(); ++c) out(Eigen::Index(c)) = planes_[c].eval_row(d[c], rows[c])(0);
+    return out;
   }
 
   /// f·cos θ_i (see `btf_evaluator::eval_cos`).
   Eigen::Array3f eval_cos(double u, double v, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) const noexcept {
+    return eval_cos(u, v, wi, wo, view_table().weigh(wo));
+  }
+  /// `eval_cos` with the view already weighed: `vw` = `view_table().weigh(ω_o)` (what `btf_sampler` has).
+  template <class ViewWeights>
+  Eigen::Array3f eval_cos(double u, double v, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo,
+                          const ViewWeights& vw) const noexcept {
     if (!detail::above_horizon(wi) || !detail::above_horizon(wo)) return {0, 0, 0};
-    const Eigen::Array3f f = eval(u, v, wi, wo);
+    const Eigen::Array3f f = eval(u, v, wi, vw);
     return cosine_included() ? f : Eigen::Array3f(f * float(detail::upper_unit(wi).z()));
   }
 
@@ -93,9 +80,9 @@ class dfmf_evaluator {
       for (size_t c = 0; c < planes_.size(); ++c) out(Eigen::Index(c)) = planes_[c].eval_mean(wi, wo)(0);
       return out;
     }
+    const auto d = channel_pairs(wi, view_table().weigh(wo), false);
     std::array<double, 3> stored{};
-    for (size_t c = 0; c < 3; ++c)
-      stored[c] = double(planes_[c].eval_row(planes_[c].angular_pairs(wi, wo), mean_row(c))(0));
+    for (size_t c = 0; c < 3; ++c) stored[c] = double(planes_[c].eval_row(d[c], mean_row(c))(0));
     const auto rgb = decode_colour(btf_->colour(), stored);
     return (Eigen::Array3d(rgb[0], rgb[1], rgb[2]) * planes_[0].grazing_fade(wi)).template cast<float>();
   }
@@ -109,6 +96,36 @@ class dfmf_evaluator {
   const plane_evaluator& plane(index_t c) const noexcept { return planes_[size_t(c)]; }
 
  private:
+  /// Every channel plane's pairs for ω_i and the view's weights, from one light and one view lookup (the planes
+  /// share the DFMF's sampling); with the grazing fade in the weights when `faded` (linear planes), else without
+  /// (decoding comes first, the fade after).
+  template <class ViewWeights>
+  std::array<pairs, 3> channel_pairs(const Eigen::Vector3d& wi, const ViewWeights& vw, bool faded) const noexcept {
+    const auto lw = light_table().weigh(wi);
+    std::array<pairs, 3> d;
+    for (size_t c = 0; c < planes_.size(); ++c)
+      d[c] = planes_[c].pairs_of(lw, vw, faded ? Real(planes_[c].grazing_fade(wi)) : Real(1));
+    return d;
+  }
+  template <class ViewWeights>
+  Eigen::Array3f eval(double u, double v, const Eigen::Vector3d& wi, const ViewWeights& vw) const noexcept {
+    const auto d = channel_pairs(wi, vw, linear_);
+    if (linear_) {
+      Eigen::Array3f out(0, 0, 0);
+      for (size_t c = 0; c < planes_.size(); ++c) out(Eigen::Index(c)) = planes_[c].eval(d[c], u, v)(0);
+      return out;
+    }
+    const auto taps = planes_[0].taps(u, v);  // the same texel grid in every plane
+    Eigen::Array3d sum(0, 0, 0);
+    constexpr size_t tap_count = std::is_same_v<Spatial, nearest_texel> ? 1 : 4;
+    for (size_t t = 0; t < tap_count; ++t) {
+      std::array<const Real*, 3> rows{};
+      for (size_t c = 0; c < 3; ++c) rows[c] = texel_row(c, taps.texel[t]);
+      sum += double(taps.w[t]) * decoded_blend(d, rows);
+    }
+    return (sum * planes_[0].grazing_fade(wi)).template cast<float>();
+  }
+
   /// Channel c's VΣ_c row of a texel.
   const Real* texel_row(size_t c, index_t texel) const noexcept {
     const auto& pl = btf_->channel(index_t(c));

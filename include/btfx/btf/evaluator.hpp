@@ -86,8 +86,8 @@ struct nearest_direction {
     template <class = void>
     detail::angular_weights<1> weigh(const Eigen::Vector3d& w) const noexcept {
       detail::angular_weights<1> r;
-      std::array<float, 1> dist{};
-      t_.nearest<1>(detail::upper_unit(w).cast<float>(), r.idx, dist);
+      std::array<float, 1> dist{};  // squared: only the index is used
+      t_.nearest<1, true>(detail::upper_unit(w).cast<float>(), r.idx, dist);
       r.w[0] = 1, r.used = 1;
       return r;
     }
@@ -253,8 +253,13 @@ class btf_evaluator {
   }
   /// The pairs of `directions` with their weights times `scale` (1: without the fade, for non-linear decoding).
   direction_pairs angular_pairs(const Eigen::Vector3d& wi, const Eigen::Vector3d& wo, Real scale = 1) const noexcept {
-    const auto lw = lights_.weigh(wi);
-    const auto vw = views_.weigh(wo);
+    return pairs_of(lights_.weigh(wi), views_.weigh(wo), scale);
+  }
+  /// \brief `angular_pairs` from lookups the caller made: `lw` = `light_table().weigh(ω_i)`, `vw` =
+  /// `view_table().weigh(ω_o)`, of this or another evaluator of the same sampling (a DFMF's channel planes share
+  /// them; a sampler weighs its view once for the table and the value).
+  template <class LightWeights, class ViewWeights>
+  direction_pairs pairs_of(const LightWeights& lw, const ViewWeights& vw, Real scale = 1) const noexcept {
     const Real fade = scale;
     direction_pairs d;
     const index_t k = btf_->components();
@@ -310,8 +315,14 @@ class btf_evaluator {
   /// `btf_metadata::cosine_included`, set in btfx's files), `eval` · cos θ_i when the flag is clear; 0 when ω_i
   /// or ω_o is at or below the horizon (a one-sided surface: a renderer mirrors the frame for the back side).
   Eigen::Array3f eval_cos(double u, double v, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo) const noexcept {
+    return eval_cos(u, v, wi, wo, views_.weigh(wo));
+  }
+  /// `eval_cos` with the view already weighed: `vw` = `view_table().weigh(ω_o)` (what `btf_sampler` has).
+  template <class ViewWeights>
+  Eigen::Array3f eval_cos(double u, double v, const Eigen::Vector3d& wi, const Eigen::Vector3d& wo,
+                          const ViewWeights& vw) const noexcept {
     if (!detail::above_horizon(wi) || !detail::above_horizon(wo)) return {0, 0, 0};
-    const Eigen::Array3f f = eval(u, v, wi, wo);
+    const Eigen::Array3f f = eval(pairs_of(lights_.weigh(wi), vw, Real(grazing_fade(wi))), u, v);
     return cosine_included_ ? f : Eigen::Array3f(f * float(detail::upper_unit(wi).z()));
   }
 

@@ -98,7 +98,7 @@ class btf_sampler {
     r.pdf = pdf_at(st, wi.z(), vw);
     if (!(r.pdf > 0)) return bsdf_sample{};
     r.wi = wi;
-    r.weight = (ev_->eval_cos(u, v, wi, wo).template cast<double>() / r.pdf).template cast<float>();
+    r.weight = (ev_->eval_cos(u, v, wi, wo, vw).template cast<double>() / r.pdf).template cast<float>();
     return r;
   }
 

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -38,13 +39,17 @@ inline bool above_horizon(const Eigen::Vector3d& w) noexcept {
 
 /// Any direction as a unit vector on or above the horizon: z < 0 is clamped to 0, non-finite or zero
 /// vectors become the normal, any finite length works (no overflow). Deterministic, so a measured direction maps to the
-/// same bits every time.
+/// same bits every time. A vector already of unit length to a few ulps (what a renderer passes) is returned as
+/// is: that skips four divisions and a square root per call, and makes the map idempotent.
 template <class Real>
 Eigen::Matrix<Real, 3, 1> upper_unit(const Eigen::Matrix<Real, 3, 1>& w_in) noexcept {
   if (!std::isfinite(w_in.x()) || !std::isfinite(w_in.y()) || !std::isfinite(w_in.z())) return {0, 0, 1};
   Eigen::Matrix<Real, 3, 1> w(w_in.x(), w_in.y(), std::max(w_in.z(), Real(0)));
   const Real m = w.cwiseAbs().maxCoeff();  // scaled first: |w|² of 1e±200 would over- or underflow
   if (!(m > 0)) return {0, 0, 1};
+  // A unit vector's largest |coordinate| is in [1/√3, 1], where |w|² cannot over- or underflow.
+  if (m >= Real(0.5) && m <= Real(1) && std::abs(w.squaredNorm() - 1) <= 8 * std::numeric_limits<Real>::epsilon())
+    return w;
   w /= m;
   return w / w.norm();
 }
@@ -97,8 +102,9 @@ class direction_table {
   const vector3& at(int i) const noexcept { return vec_[size_t(i)]; }
 
   /// The up to N nearest measured directions to the unit vector w (z ≥ 0) by chord distance, nearest
-  /// first, ties to the lower index; returns how many were found (min(N, size())).
-  template <int N>
+  /// first, ties to the lower index; returns how many were found (min(N, size())). `dist` gets the chord
+  /// distances, or their squares when `Squared` (a caller that needs only the order skips the square roots).
+  template <int N, bool Squared = false>
   int nearest(const vector3& w, std::array<int, N>& idx, std::array<Real, N>& dist) const noexcept {
     const Real s = 1 / (1 + w.z()), px = w.x() * s, py = w.y() * s;
     const int cx = std::clamp(int((px + 1) * Real(0.5) * grid), 0, grid - 1),
@@ -117,7 +123,8 @@ class direction_table {
       dist[size_t(pos)] = d, idx[size_t(pos)] = i;
       found = std::min(found + 1, N);
     }
-    for (int k = 0; k < found; ++k) dist[size_t(k)] = std::sqrt(dist[size_t(k)]);
+    if constexpr (!Squared)
+      for (int k = 0; k < found; ++k) dist[size_t(k)] = std::sqrt(dist[size_t(k)]);
     return found;
   }
 
