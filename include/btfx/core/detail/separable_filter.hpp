@@ -39,19 +39,19 @@ inline void separable_filter(planar_map& m, index_t width, index_t height, const
   const index_t r = index_t(w.size()) - 1;
   if (r <= 0 || width <= 0 || height <= 0) return;
   planar_map tmp(m.rows(), m.cols());
-  std::vector<double> sum(static_cast<size_t>(width)), norm(static_cast<size_t>(width));
+  // Along rows, texel x adds src(x + k) for the k that stay inside the row: its weights' sum depends on x alone.
+  std::vector<double> sum(static_cast<size_t>(width)), norm(static_cast<size_t>(width), 0.0);
+  for (index_t k = -r; k <= r; ++k)
+    for (index_t x = std::max<index_t>(0, -k), end = std::min(width, width - k); x < end; ++x)
+      norm[size_t(x)] += w[size_t(std::abs(k))];
   for (index_t c = 0; c < m.cols(); ++c) {
-    // Along rows: texel x of row y adds src(x + k) for the k that stay inside the row.
     for (index_t y = 0; y < height; ++y) {
       const float* src = m.col(c).data() + width * y;
       std::fill(sum.begin(), sum.end(), 0.0);
-      std::fill(norm.begin(), norm.end(), 0.0);
       for (index_t k = -r; k <= r; ++k) {
         const double wk = w[size_t(std::abs(k))];
-        for (index_t x = std::max<index_t>(0, -k), end = std::min(width, width - k); x < end; ++x) {
+        for (index_t x = std::max<index_t>(0, -k), end = std::min(width, width - k); x < end; ++x)
           sum[size_t(x)] += wk * double(src[x + k]);
-          norm[size_t(x)] += wk;
-        }
       }
       float* dst = tmp.col(c).data() + width * y;
       for (index_t x = 0; x < width; ++x) dst[x] = float(sum[size_t(x)] / norm[size_t(x)]);
