@@ -18,7 +18,7 @@ target_link_libraries(btfx_cli_shared PUBLIC btfx::image_io btfx_warnings btfx_n
 add_executable(btfx_cli ${BTFX_CLI_SOURCES})
 target_link_libraries(btfx_cli PRIVATE btfx_cli_shared)
 set_target_properties(btfx_cli PROPERTIES OUTPUT_NAME btfx)
-btfx_unity(btfx_cli)
+btfx_unity(btfx_cli 32)  # one batch: its commands share instantiations (121 s; 88 + 81 + 25 s in three of 8, GCC 12)
 # btfx view's page (examples/btfx/viewer/index.html) is compiled in as a string: the program needs no data files.
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/btfx/viewer/index.html BTFX_VIEWER_HTML)
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/btfx/viewer/viewer_html.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/btfx_generated/viewer_html.hpp @ONLY)

@@ -26,7 +26,10 @@ target_compile_definitions(btfx_catch_session PRIVATE BTFX_TEST_DATA_DIR="${CMAK
 target_compile_definitions(btfx_test_main PRIVATE BTFX_TEST_DATA_DIR="${CMAKE_CURRENT_BINARY_DIR}/data")
 add_executable(btfx_tests ${BTFX_CORE_TESTS})
 target_link_libraries(btfx_tests PRIVATE btfx_test_main btfx_catch_session btfx::image_io Catch2::Catch2 btfx_warnings)
-btfx_unity(btfx_tests 16)  # the test files share most instantiations: fewer, larger batches cost less in all
+# The test files share most instantiations, so fewer, larger batches cost less in all (GCC 12, -O3, AMD EPYC): two
+# batches of 32 and 25 files compile in 172 + 165 s, four of 16, 16, 16, 9 took 115 + 175 + 108 + 96 s. One batch
+# would not compile (two files define the same helpers) and would end the build on one core.
+btfx_unity(btfx_tests 32)
 target_compile_definitions(btfx_tests PRIVATE BTFX_TEST_DATA_DIR="${CMAKE_CURRENT_BINARY_DIR}/data")
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/data)
 # Every test has a time limit, so a hang fails with the test's name instead of running into CI's limit

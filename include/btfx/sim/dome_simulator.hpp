@@ -61,9 +61,9 @@ class neighbourhood_effects<shading<Effects...>> {
       for (index_t t = b; t < e; ++t) {
         const Eigen::Vector3d& n = m.padded_normals[size_t(t)];
         // Diffuse terms are view-independent: evaluated with ω_o = n, masked per view at lookup.
-        const Eigen::Array3d d =
-            config::template eval_part<1>(m.padded_points[size_t(t)], n, wi, n) * double(s.visibility[size_t(t)]);
-        s.diffuse.row(t) = d.cast<float>().matrix().transpose();
+        const Eigen::Array3d d = config::template eval_part<1>(m.padded_points[size_t(t)], n, wi, n);
+        const double vis = double(s.visibility[size_t(t)]);
+        for (index_t c = 0; c < 3; ++c) s.diffuse(t, c) = float(d.data()[c] * vis);
       }
     });
     transport<0>(m, ep, s.diffuse);
@@ -83,15 +83,21 @@ class neighbourhood_effects<shading<Effects...>> {
     return seen;
   }
 
-  /// The value of padded texel `q` for a computed light and view direction.
-  static Eigen::Array3d value(const surface_map& m, const light_state& ls, index_t q, const Eigen::Vector3d& wi,
-                              const Eigen::Vector3d& wo) noexcept {
+  /// The value of padded texel `q` for a computed light and view direction, into rgb[0 … 2]. In scalars: it
+  /// runs per texel, light and view, where Eigen's 3-vector expressions are calls in the -O1 sanitizer build.
+  static void value(const surface_map& m, const light_state& ls, index_t q, const Eigen::Vector3d& wi,
+                    const Eigen::Vector3d& wo, double* rgb) noexcept {
     const Eigen::Vector3d& n = m.padded_normals[size_t(q)];
-    if (!(n.dot(wo) > 0) || !(wo.z() > 0)) return Eigen::Array3d::Zero();
-    Eigen::Array3d v = ls.diffuse.row(q).transpose().template cast<double>().array();
-    if constexpr (has_specular)
-      v += double(ls.visibility[size_t(q)]) * config::template eval_part<0>(m.padded_points[size_t(q)], n, wi, wo);
-    return v;
+    if (!(dot3(n, wo) > 0) || !(wo.z() > 0)) {
+      rgb[0] = rgb[1] = rgb[2] = 0;
+      return;
+    }
+    for (index_t c = 0; c < 3; ++c) rgb[c] = double(ls.diffuse(q, c));
+    if constexpr (has_specular) {
+      const Eigen::Array3d s = config::template eval_part<0>(m.padded_points[size_t(q)], n, wi, wo);
+      const double vis = double(ls.visibility[size_t(q)]);
+      for (index_t c = 0; c < 3; ++c) rgb[c] += vis * s.data()[c];
+    }
   }
 
  private:
@@ -172,7 +178,8 @@ class dome_simulator : private detail::effects_holder<Shading> {
             for (index_t l = 0; l < nl; ++l) {
               const Eigen::Array3d rgb =
                   Shading::eval(map_.points[t], map_.normals[t], light_vec_[size_t(l)], view_vec_[size_t(v)]);
-              out.block<3, 1>(3 * (l + nl * v), j) = rgb.matrix();
+              double* o = &out(3 * (l + nl * v), j);  // as value(): no Eigen expression per value
+              for (index_t c = 0; c < 3; ++c) o[c] = rgb.data()[c];
             }
         }
       });
@@ -191,9 +198,8 @@ class dome_simulator : private detail::effects_holder<Shading> {
           for (index_t v = 0; v < nv; ++v) {
             const index_t q = c.views[size_t(v)][size_t(p)];
             for (index_t l = 0; l < nl; ++l)
-              out.block<3, 1>(3 * (l + nl * v), j) =
-                  effects_type::value(map_, c.lights[size_t(l)], q, light_vec_[size_t(l)], view_vec_[size_t(v)])
-                      .matrix();
+              effects_type::value(map_, c.lights[size_t(l)], q, light_vec_[size_t(l)], view_vec_[size_t(v)],
+                                  &out(3 * (l + nl * v), j));
           }
         }
       });
@@ -217,8 +223,9 @@ class dome_simulator : private detail::effects_holder<Shading> {
       parallel_for(img.texels(), threads_, [&](index_t b, index_t e) {
         for (index_t t = b; t < e; ++t) {
           const index_t q = seen[size_t(map_.padded_index(t))];
-          const Eigen::Array3d rgb = detail::neighbourhood_effects<Shading>::value(map_, ls, q, wi, wo);
-          for (index_t c = 0; c < 3; ++c) img.planes()(t, c) = float(rgb(c));
+          double rgb[3];
+          detail::neighbourhood_effects<Shading>::value(map_, ls, q, wi, wo, rgb);
+          for (index_t c = 0; c < 3; ++c) img.planes()(t, c) = float(rgb[c]);
         }
       });
     }

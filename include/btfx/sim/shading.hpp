@@ -48,8 +48,8 @@ struct effect_params {
 /// What an effect sees at one texel for one light/view pair.
 struct shading_context {
   const surface_point& point;
-  Eigen::Vector3d n, wi, wo;  ///< local normal, light and view directions (unit, local frame)
-  double n_dot_l, n_dot_v;    ///< both > 0 when an effect is evaluated
+  const Eigen::Vector3d &n, &wi, &wo;  ///< local normal, light and view directions (unit, local frame)
+  double n_dot_l, n_dot_v;             ///< both > 0 when an effect is evaluated
 };
 
 /// Lambertian diffuse reflection.
@@ -68,9 +68,20 @@ struct ggx_specular {
   static const char* name() noexcept { return "ggx_specular"; }
   static index_t reach(const effect_params&) noexcept { return 0; }
   static Eigen::Array3d radiance(const shading_context& c) noexcept {
-    const Eigen::Vector3d h = (c.wi + c.wo).normalized();
+    // In scalars, as detail::dot3: per texel, light and view, Eigen's 3-vector expressions are calls in the -O1
+    // sanitizer build, where they were most of a dome simulation's time.
+    const double* wi = c.wi.data();
+    const double* wo = c.wo.data();
+    const double* n = c.n.data();
+    double hx = wi[0] + wo[0], hy = wi[1] + wo[1], hz = wi[2] + wo[2];
+    // As Eigen's normalized(): h = 0 (opposite directions, never both above the facet) stays 0.
+    if (const double hh = hx * hx + hy * hy + hz * hz; hh > 0) {
+      const double len = std::sqrt(hh);
+      hx /= len, hy /= len, hz /= len;
+    }
     const double a2 = std::max(1e-6, c.point.roughness * c.point.roughness);
-    const double nh = std::max(0.0, c.n.dot(h)), vh = std::max(0.0, c.wo.dot(h));
+    const double nh = std::max(0.0, n[0] * hx + n[1] * hy + n[2] * hz);
+    const double vh = std::max(0.0, wo[0] * hx + wo[1] * hy + wo[2] * hz);
     const double den = nh * nh * (a2 - 1) + 1;
     const double d = a2 / (pi * den * den);
     const double gl = c.n_dot_v * std::sqrt(c.n_dot_l * c.n_dot_l * (1 - a2) + a2);
@@ -83,6 +94,11 @@ struct ggx_specular {
 };
 
 namespace detail {
+/// a · b written out: per texel, light and view, where Eigen's expression is a call in the -O1 sanitizer build.
+inline double dot3(const Eigen::Vector3d& a, const Eigen::Vector3d& b) noexcept {
+  const double *x = a.data(), *y = b.data();
+  return x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+}
 template <class E, effect_kind K>
 inline constexpr bool is_kind_v = E::kind == K;
 template <class E, bool Diffuse>
@@ -133,7 +149,7 @@ struct shading {
   template <int Which>
   static Eigen::Array3d eval_part(const surface_point& p, const Eigen::Vector3d& n, const Eigen::Vector3d& wi,
                                   const Eigen::Vector3d& wo) noexcept {
-    const double nl = n.dot(wi), nv = n.dot(wo);
+    const double nl = detail::dot3(n, wi), nv = detail::dot3(n, wo);
     if (!(nl > 0) || !(nv > 0) || !(wi.z() > 0)) return Eigen::Array3d::Zero();
     const shading_context c{p, n, wi, wo, nl, nv};
     return detail::local_sum<Which, Effects...>(c);
