@@ -43,9 +43,24 @@ btfx::tsvd_btf<float> decoded(const btfx::dfmf_btf<float>& d) {
   return btfx::tsvd_btf<float>(M(values.cast<float>()), btfx::tsvd_btf<float>::vector::Ones(src.cols()),
                                M(M::Identity(src.cols(), src.cols())), d.sampling(), d.width(), d.height(), 3, meta);
 }
+/// The same BTF with |x| for every factor. Evaluated like the original it gives, per value, the sum of the
+/// magnitudes of the terms the float evaluation adds (all pair, tap and fade weights are ≥ 0): a sum of n terms
+/// is exact to n·u times that scale (u = 2⁻²⁴), whatever the order of its additions.
+btfx::dfmf_btf<float> magnitudes(const btfx::dfmf_btf<float>& d) {
+  using P = btfx::tsvd_btf<float>;
+  std::vector<P> planes;
+  for (const P& p : d.planes())
+    planes.emplace_back(P::matrix(p.eigen_abrdfs().cwiseAbs()), P::vector(p.sigma().cwiseAbs()),
+                        P::matrix(p.eigen_textures().cwiseAbs()), p.sampling(), p.width(), p.height(), 1, p.metadata());
+  return btfx::dfmf_btf<float>(std::move(planes), d.colour(), d.metadata());
+}
+/// The worst difference between the direct and the decode-then-evaluate value over 2000 random lookups:
+/// relative to the value (floor 10⁻³) or, with `in_rounding_units`, in units of u times the value's term
+/// magnitudes (rgb only: a non-linear model's decode is not a sum of the factors' terms).
 template <class Angular, class Spatial>
-double worst_relative(const btfx::dfmf_btf<float>& d, const btfx::tsvd_btf<float>& ref) {
-  const btfx::dfmf_evaluator<float, Angular, Spatial> direct(d);
+double worst_difference(const btfx::dfmf_btf<float>& d, const btfx::tsvd_btf<float>& ref, bool in_rounding_units) {
+  const auto mag = magnitudes(d);
+  const btfx::dfmf_evaluator<float, Angular, Spatial> direct(d), scale(mag);
   const btfx::btf_evaluator<float, Angular, Spatial> reference(ref);
   std::mt19937 rng(21);
   std::uniform_real_distribution<double> u01(0, 1);
@@ -55,8 +70,13 @@ double worst_relative(const btfx::dfmf_btf<float>& d, const btfx::tsvd_btf<float
     // θ_i up to 89°: inside and beyond the hull (67.5°), where the fade applies
     const Eigen::Vector3d wi = btfx::direction::from_degrees(89 * u01(rng), 360 * u01(rng)).vector();
     const Eigen::Vector3d wo = btfx::direction::from_degrees(80 * u01(rng), 360 * u01(rng)).vector();
-    const Eigen::Array3f a = direct.eval(u, v, wi, wo), b = reference.eval(u, v, wi, wo);
-    worst = std::max(worst, double((a - b).abs().maxCoeff()) / std::max(1e-3, double(b.abs().maxCoeff())));
+    const Eigen::Array3d a = direct.eval(u, v, wi, wo).template cast<double>(),
+                         b = reference.eval(u, v, wi, wo).template cast<double>();
+    if (in_rounding_units)
+      worst = std::max(
+          worst, ((a - b).abs() / (scale.eval(u, v, wi, wo).template cast<double>() + b.abs()).max(1e-30)).maxCoeff() /
+                     0x1p-24);
+    else worst = std::max(worst, (a - b).abs().maxCoeff() / std::max(1e-3, b.abs().maxCoeff()));
   }
   return worst;
 }
@@ -69,9 +89,15 @@ TEST_CASE("dfmf_evaluator equals decode-then-evaluate, colour models 0 and 11", 
       const auto d = as_dfmf(t, model, cos_in);
       const auto ref = decoded(d);
       INFO("model " << btfx::to_string(model) << ", cosine flag " << cos_in);
-      CHECK(worst_relative<btfx::barycentric_directions, btfx::bilinear_texels>(d, ref) < 2e-5);
-      CHECK(worst_relative<btfx::nearest_direction, btfx::nearest_texel>(d, ref) < 2e-5);
-      CHECK(worst_relative<btfx::knn_directions<3>, btfx::bilinear_texels>(d, ref) < 2e-5);
+      // rgb: each value is a float sum of ~20 terms (k = 6 products, 4 taps, up to 9 pairs, fade), so its
+      // rounding is bounded by ~20 u of the terms' magnitudes (measured: 2–5 u), while a value near zero made
+      // of cancelling terms may be off by more than 2e-5 of itself. Model 11's decode is no sum of the factors'
+      // terms: it keeps the bound relative to the value (measured: under 1e-6).
+      const bool rgb = model == btfx::colour_model::rgb;
+      const double bound = rgb ? 20 : 2e-5;
+      CHECK(worst_difference<btfx::barycentric_directions, btfx::bilinear_texels>(d, ref, rgb) < bound);
+      CHECK(worst_difference<btfx::nearest_direction, btfx::nearest_texel>(d, ref, rgb) < bound);
+      CHECK(worst_difference<btfx::knn_directions<3>, btfx::bilinear_texels>(d, ref, rgb) < bound);
     }
 }
 

@@ -28,26 +28,50 @@
 BTFX_BEGIN_NAMESPACE
 
 namespace detail {
-/// out[c] += w · (a + c·stride)·b over n entries for c < nc ≤ 3, in one pass over b: fixed-size Eigen
-/// arrays keep W lanes per row in registers (vectorised for SSE, AVX or AVX-512 alike).
-template <class Real>
-inline void accumulate_dots(const Real* a, index_t stride, index_t nc, const Real* b, index_t n, Real w,
-                            std::array<Real, 3>& out) noexcept {
+/// out[c] += Σ_p w_p · (a_p + c·stride)·b over n entries, for c < NC and the `count` rows a_p = rows[p] + offset.
+/// The pairs' products accumulate in the same W lanes per channel, so each channel is reduced once, not once per
+/// pair (9 pairs for barycentric lookups); the last n mod W entries run on 4-lane blocks, then one by one.
+/// Fixed-size Eigen arrays: vectorised for SSE, AVX or AVX-512 alike.
+template <int NC, class Real>
+BTFX_NOINLINE void accumulate_pairs(const Real* const* rows, const Real* w, int count, index_t offset, index_t stride,
+                                    const Real* b, index_t n, std::array<Real, 3>& out) noexcept {
   constexpr index_t W = 16;
   using lanes = Eigen::Array<Real, W, 1>;
-  using lanes_map = Eigen::Map<const lanes>;
-  lanes s0 = lanes::Zero(), s1 = lanes::Zero(), s2 = lanes::Zero();
+  using quad = Eigen::Array<Real, 4, 1>;
+  std::array<lanes, NC> s;
+  std::array<quad, NC> q;
+  for (int c = 0; c < NC; ++c) s[size_t(c)].setZero(), q[size_t(c)].setZero();
   index_t j = 0;
   for (; j + W <= n; j += W) {
-    const lanes bj = lanes_map(b + j);
-    s0 += lanes_map(a + j) * bj;
-    if (nc > 1) s1 += lanes_map(a + stride + j) * bj;
-    if (nc > 2) s2 += lanes_map(a + 2 * stride + j) * bj;
+    const lanes bj = Eigen::Map<const lanes>(b + j);
+    for (int p = 0; p < count; ++p) {
+      const lanes wb = w[p] * bj;
+      const Real* a = rows[p] + offset + j;
+      for (int c = 0; c < NC; ++c) s[size_t(c)] += Eigen::Map<const lanes>(a + c * stride) * wb;
+    }
   }
-  std::array<Real, 3> t{s0.sum(), s1.sum(), s2.sum()};
+  for (; j + 4 <= n; j += 4) {
+    const quad bj = Eigen::Map<const quad>(b + j);
+    for (int p = 0; p < count; ++p) {
+      const quad wb = w[p] * bj;
+      const Real* a = rows[p] + offset + j;
+      for (int c = 0; c < NC; ++c) q[size_t(c)] += Eigen::Map<const quad>(a + c * stride) * wb;
+    }
+  }
+  std::array<Real, NC> t;
+  for (int c = 0; c < NC; ++c) t[size_t(c)] = s[size_t(c)].sum() + q[size_t(c)].sum();
   for (; j < n; ++j)
-    for (index_t c = 0; c < nc; ++c) t[size_t(c)] += a[c * stride + j] * b[j];
-  for (index_t c = 0; c < nc; ++c) out[size_t(c)] += w * t[size_t(c)];
+    for (int p = 0; p < count; ++p)
+      for (int c = 0; c < NC; ++c) t[size_t(c)] += rows[p][offset + j + c * stride] * (w[p] * b[j]);
+  for (int c = 0; c < NC; ++c) out[size_t(c)] += t[size_t(c)];
+}
+/// `accumulate_pairs` for nc = 1, 2 or 3 channels.
+template <class Real>
+inline void accumulate_pairs(index_t nc, const Real* const* rows, const Real* w, int count, index_t offset,
+                             index_t stride, const Real* b, index_t n, std::array<Real, 3>& out) noexcept {
+  if (nc >= 3) accumulate_pairs<3>(rows, w, count, offset, stride, b, n, out);
+  else if (nc == 2) accumulate_pairs<2>(rows, w, count, offset, stride, b, n, out);
+  else accumulate_pairs<1>(rows, w, count, offset, stride, b, n, out);
 }
 
 /// dst[0 … n) = src[0 … n) as Real. f16 → float uses F16C's 8-wide conversion when the compiler targets it
@@ -304,8 +328,7 @@ class btf_evaluator {
         bm = tw[0] * real_map(taps[0], n) + tw[1] * real_map(taps[1], n) + tw[2] * real_map(taps[2], n) +
              tw[3] * real_map(taps[3], n);
       }
-      for (int p = 0; p < d.count; ++p)
-        detail::accumulate_dots(d.rows[size_t(p)] + j0, k, nc, b, n, d.w[size_t(p)], acc);
+      detail::accumulate_pairs(nc, d.rows.data(), d.w.data(), d.count, j0, k, b, n, acc);
     }
     return {float(acc[0]), float(acc[1]), float(acc[2])};
   }
@@ -355,7 +378,7 @@ class btf_evaluator {
   Eigen::Array3f eval_row(const direction_pairs& d, const Real* row) const noexcept {
     const index_t k = btf_->components(), nc = std::min<index_t>(btf_->channels(), 3);
     std::array<Real, 3> acc{0, 0, 0};
-    for (int p = 0; p < d.count; ++p) detail::accumulate_dots(d.rows[size_t(p)], k, nc, row, k, d.w[size_t(p)], acc);
+    detail::accumulate_pairs(nc, d.rows.data(), d.w.data(), d.count, 0, k, row, k, acc);
     return {float(acc[0]), float(acc[1]), float(acc[2])};
   }
 

@@ -16,6 +16,14 @@
 #define BTFX_END_NAMESPACE } }
 // clang-format on
 
+// Keeps a small hot kernel out of line: it is generated once per translation unit instead of inside every
+// instantiation that calls it (compile time), at the cost of one call per use.
+#if defined(_MSC_VER)
+#define BTFX_NOINLINE __declspec(noinline)
+#else
+#define BTFX_NOINLINE __attribute__((noinline))
+#endif
+
 BTFX_BEGIN_NAMESPACE
 /// Signed index for texels, rows and components (Eigen's convention).
 using index_t = std::ptrdiff_t;

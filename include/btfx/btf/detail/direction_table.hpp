@@ -37,12 +37,9 @@ inline bool above_horizon(const Eigen::Vector3d& w) noexcept {
   return std::isfinite(w.x()) && std::isfinite(w.y()) && std::isfinite(w.z()) && w.z() > 0;
 }
 
-/// Any direction as a unit vector on or above the horizon: z < 0 is clamped to 0, non-finite or zero
-/// vectors become the normal, any finite length works (no overflow). Deterministic, so a measured direction maps to the
-/// same bits every time. A vector already of unit length to a few ulps (what a renderer passes) is returned as
-/// is: that skips four divisions and a square root per call, and makes the map idempotent.
+/// `upper_unit` for a vector that is not already a unit vector above the horizon.
 template <class Real>
-Eigen::Matrix<Real, 3, 1> upper_unit(const Eigen::Matrix<Real, 3, 1>& w_in) noexcept {
+Eigen::Matrix<Real, 3, 1> upper_unit_general(const Eigen::Matrix<Real, 3, 1>& w_in) noexcept {
   if (!std::isfinite(w_in.x()) || !std::isfinite(w_in.y()) || !std::isfinite(w_in.z())) return {0, 0, 1};
   Eigen::Matrix<Real, 3, 1> w(w_in.x(), w_in.y(), std::max(w_in.z(), Real(0)));
   const Real m = w.cwiseAbs().maxCoeff();  // scaled first: |w|² of 1e±200 would over- or underflow
@@ -52,6 +49,22 @@ Eigen::Matrix<Real, 3, 1> upper_unit(const Eigen::Matrix<Real, 3, 1>& w_in) noex
     return w;
   w /= m;
   return w / w.norm();
+}
+
+/// Any direction as a unit vector on or above the horizon: z < 0 is clamped to 0, non-finite or zero
+/// vectors become the normal, any finite length works (no overflow). Deterministic, so a measured direction maps to the
+/// same bits every time. A vector already of unit length to a few ulps (what a renderer passes) with z ≥ 0 is
+/// returned as is: that skips four divisions and a square root per call, and makes the map idempotent. The test
+/// for that case is small enough to inline: coordinates in [−1, 1] first, by quiet comparisons (a NaN fails them
+/// without raising FE_INVALID), so |w|² cannot overflow.
+template <class Real>
+inline Eigen::Matrix<Real, 3, 1> upper_unit(const Eigen::Matrix<Real, 3, 1>& w) noexcept {
+  const Real x = w.x(), y = w.y(), z = w.z();
+  if (std::islessequal(Real(0), z) && std::islessequal(z, Real(1)) && std::islessequal(std::abs(x), Real(1)) &&
+      std::islessequal(std::abs(y), Real(1)) &&
+      std::abs(x * x + y * y + z * z - 1) <= 8 * std::numeric_limits<Real>::epsilon())
+    return w;
+  return upper_unit_general(w);
 }
 
 /// \brief The measured directions and, per cell of a grid over the parabolic disk, every direction that can
@@ -109,9 +122,21 @@ class direction_table {
     const Real s = 1 / (1 + w.z()), px = w.x() * s, py = w.y() * s;
     const int cx = std::clamp(int((px + 1) * Real(0.5) * grid), 0, grid - 1),
               cy = std::clamp(int((py + 1) * Real(0.5) * grid), 0, grid - 1);
-    const int cell = cy * grid + cx;
+    const int cell = cy * grid + cx, first = offsets_[size_t(cell)], last = offsets_[size_t(cell + 1)];
+    if constexpr (N == 1) {  // the nearest alone: a running minimum (strictly less, so ties keep the lower index)
+      if (first == last) return 0;
+      int best = cells_[size_t(first)];
+      Real bd = (w - vec_[size_t(best)]).squaredNorm();
+      for (int k = first + 1; k < last; ++k) {
+        const int i = cells_[size_t(k)];
+        const Real d = (w - vec_[size_t(i)]).squaredNorm();
+        if (d < bd) bd = d, best = i;
+      }
+      idx[0] = best, dist[0] = Squared ? bd : std::sqrt(bd);
+      return 1;
+    }
     int found = 0;
-    for (int k = offsets_[size_t(cell)]; k < offsets_[size_t(cell + 1)]; ++k) {
+    for (int k = first; k < last; ++k) {
       const int i = cells_[size_t(k)];
       const Real d = (w - vec_[size_t(i)]).squaredNorm();
       if (found == N && !(d < dist[size_t(N - 1)])) continue;  // candidates come in index order: ties keep the lower

@@ -25,17 +25,20 @@ inline Eigen::Vector2d square_to_disk(double s, double t) noexcept {
   return {r * std::cos(phi), r * std::sin(phi)};
 }
 
-/// The inverse of `square_to_disk` for points of the closed unit disk.
-inline Eigen::Vector2d disk_to_square(const Eigen::Vector2d& p) noexcept {
-  const double r = std::min(1.0, p.norm());
-  double phi = std::atan2(p.y(), p.x());  // (−π, π]
-  if (phi < -pi / 4) phi += 2 * pi;       // [−π/4, 7π/4)
+/// The point of the square that `square_to_disk` maps to the disk point of radius r ≤ 1 and angle φ ∈ (−π, π].
+inline Eigen::Vector2d polar_to_square(double r, double phi) noexcept {
+  if (phi < -pi / 4) phi += 2 * pi;  // [−π/4, 7π/4)
   double a, b;
   if (phi < pi / 4) a = r, b = r * phi * (4 / pi);
   else if (phi < 3 * pi / 4) b = r, a = r * (pi / 2 - phi) * (4 / pi);
   else if (phi < 5 * pi / 4) a = -r, b = -r * (phi - pi) * (4 / pi);
   else b = -r, a = -r * (3 * pi / 2 - phi) * (4 / pi);
   return {std::clamp(0.5 * (a + 1), 0.0, 1.0), std::clamp(0.5 * (b + 1), 0.0, 1.0)};
+}
+
+/// The inverse of `square_to_disk` for points of the closed unit disk.
+inline Eigen::Vector2d disk_to_square(const Eigen::Vector2d& p) noexcept {
+  return polar_to_square(std::min(1.0, p.norm()), std::atan2(p.y(), p.x()));
 }
 
 /// [0, 1]² → upper hemisphere, equal area (dω = 2π ds dt): z = 1 − r², (x, y) scaled by √(2 − r²).
@@ -45,10 +48,10 @@ inline Eigen::Vector3d square_to_hemisphere(double s, double t) noexcept {
   return {d.x() * k, d.y() * k, 1 - r2};
 }
 
-/// The inverse of `square_to_hemisphere` for a unit vector with z ≥ 0.
+/// The inverse of `square_to_hemisphere` for a unit vector with z ≥ 0: the disk point has radius r = √(1 − z)
+/// and w's azimuth.
 inline Eigen::Vector2d hemisphere_to_square(const Eigen::Vector3d& w) noexcept {
-  const double k = 1 / std::sqrt(1 + std::clamp(w.z(), 0.0, 1.0));  // r = √(1 − z), |(x, y)| = r √(2 − r²)
-  return disk_to_square(Eigen::Vector2d(w.x() * k, w.y() * k));
+  return polar_to_square(std::sqrt(1 - std::clamp(w.z(), 0.0, 1.0)), std::atan2(w.y(), w.x()));
 }
 
 /// Cosine-weighted hemisphere sample (Malley: a uniform disk point lifted), pdf cos θ / π.
