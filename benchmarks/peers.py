@@ -8,7 +8,8 @@ btfx and four PFM scans), each writing its output file:
     benchmarks/peers.py --btfx build/examples/btfx --sim DIR [--runs 3] [--jobs r0,r2] [--work DIR]
 
 DIR holds sample.btf and scan_{000,090,180,270}.pfm (`btfx simulate --material leather --size 512
---sample-size 128 --k 100 --out DIR`). Needs Debian's python3-numpy, python3-scipy and python3-faiss.
+--sample-size 128 --k 100 --out DIR`). Needs Debian's python3-numpy, python3-scipy and python3-faiss, and
+libopenblas0-pthread: with the reference BLAS that --no-install-recommends leaves, faiss runs ~26x slower.
 The peer is this same file run with --peer r0|r2 (so its import and start-up count, as they would).
 """
 import argparse
