@@ -114,7 +114,8 @@ TEST_CASE("eval throughput, k = 100, Dome I sampling, 256² texels, one thread",
 
 // What a path tracer calls besides eval (issue targets: sample + pdf ≥ 5 M/s, trilinear filtered ≥ 3 M/s): a
 // plane rendered row by row under a perspective camera, one sample and its pdf (MIS needs both) or one
-// filtered lookup per pixel, whose footprint grows towards the horizon.
+// filtered lookup per pixel, whose footprint grows towards the horizon. The samples' (ξ₁, ξ₂) are (u, 1 − v),
+// coherent, or independent per pixel as a path tracer's are ("random ξ").
 TEST_CASE("sample + pdf and filtered eval throughput, k = 100, Dome I sampling, 256² texels, one thread",
           "[eval][sampling]") {
   const auto btf = random_btf(256, 100);
@@ -129,13 +130,17 @@ TEST_CASE("sample + pdf and filtered eval throughput, k = 100, Dome I sampling, 
   const btfx::mip_pyramid<decltype(bb)> mip_bb_iso(bb, iso);
   const btfx::mip_pyramid<decltype(nn)> mip_nn_iso(nn, iso);
   const Eigen::Vector3d eye(-0.2, -0.1, 1.2), light(0.6, 0.35, 0.9);
-  const auto sample_plane = [&](const auto& s) {
+  std::vector<double> xi(2 * 256 * 256);  // a path tracer's (ξ₁, ξ₂): independent per pixel
+  std::mt19937_64 rng(3);
+  for (double& x : xi) x = std::uniform_real_distribution<double>(0, 1)(rng);
+  const auto sample_plane = [&](const auto& s, bool random_xi = false) {
     double sum = 0;
     for (index_t y = 0; y < 256; ++y)
       for (index_t x = 0; x < 256; ++x) {
         const double u = (double(x) + 0.3) / 256, v = (double(y) + 0.6) / 256;
         const Eigen::Vector3d wo = (eye - Eigen::Vector3d(u - 0.5, 0.5 - v, 0)).normalized();
-        const btfx::bsdf_sample r = s.sample(u, v, wo, u, 1 - v);
+        const size_t i = size_t(2 * (y * 256 + x));
+        const btfx::bsdf_sample r = random_xi ? s.sample(u, v, wo, xi[i], xi[i + 1]) : s.sample(u, v, wo, u, 1 - v);
         sum += r.weight.sum() + s.pdf(u, v, r.wi, wo);
       }
     return sum;
@@ -157,6 +162,7 @@ TEST_CASE("sample + pdf and filtered eval throughput, k = 100, Dome I sampling, 
                        << " of VΣ on top of it");
   BENCHMARK("65536 sample + pdf: nearest direction") { return sample_plane(sample_nn); };
   BENCHMARK("65536 sample + pdf: barycentric") { return sample_plane(sample_bb); };
+  BENCHMARK("65536 sample + pdf, random ξ: nearest direction") { return sample_plane(sample_nn, true); };
   BENCHMARK("65536 filtered: trilinear (isotropic), nearest direction") { return filtered_plane(mip_nn_iso); };
   BENCHMARK("65536 filtered: trilinear (isotropic), barycentric") { return filtered_plane(mip_bb_iso); };
   BENCHMARK("65536 filtered: anisotropic (up to 8 probes), nearest direction") { return filtered_plane(mip_nn); };

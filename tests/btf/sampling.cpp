@@ -189,6 +189,42 @@ TEST_CASE("the tabulated density integrates to 1 and samples by its own CDFs", "
   }
 }
 
+TEST_CASE("the tabulated density's inversion lands where its CDFs equal ξ, empty rows and cells included",
+          "[btf][sampling]") {
+  // Rows 3–5 empty, a spike, zeros scattered: the guided search must find the same cells a bisection would.
+  constexpr int n = 32;
+  std::vector<double> v(n * n);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u01(0, 1);
+  for (int t = 0; t < n; ++t)
+    for (int s = 0; s < n; ++s)
+      v[size_t(t * n + s)] = (t >= 3 && t <= 5) || u01(rng) < 0.4 ? 0.0 : (t == 20 && s == 7 ? 500.0 : u01(rng));
+  const btfx::detail::piecewise_constant_2d d(v, n);
+  double total = 0;
+  std::vector<double> row(n, 0.0);
+  for (int t = 0; t < n; ++t)
+    for (int s = 0; s < n; ++s) row[size_t(t)] += v[size_t(t * n + s)], total += v[size_t(t * n + s)];
+  const auto cdf_at = [&](const double* cells, int count, double sum, double x) {  // the exact CDF, in double
+    const int i = std::min(int(x * count), count - 1);
+    double c = 0;
+    for (int j = 0; j < i; ++j) c += cells[j];
+    return (c + (x * count - i) * cells[i]) / sum;
+  };
+  double worst = 0, prev_t = 0;
+  for (int k = 0; k <= 4 * n * 16; ++k) {
+    const double xi1 = std::min(k / (4.0 * n * 16), 0x1.fffffffffffffp-1), xi2 = std::fmod(k * 0.618034, 1.0);
+    double s = 0, t = 0;
+    d.sample(xi1, xi2, s, t);
+    REQUIRE(d.density(s, t) > 0);
+    REQUIRE(t >= prev_t);  // the marginal's inverse is monotone
+    prev_t = t;
+    const int r = std::min(int(t * n), n - 1);
+    worst = std::max({worst, std::abs(cdf_at(row.data(), n, total, t) - xi1),
+                      std::abs(cdf_at(v.data() + r * n, n, row[size_t(r)], s) - xi2)});
+  }
+  CHECK(worst < 1e-5);  // float CDFs; a wrong cell is off by the mass between it and the right one
+}
+
 TEST_CASE("χ²: BTF sampling draws directions with the density pdf reports", "[btf][sampling][chi2]") {
   constexpr int tests = 4 * 3;  // the cases below × their views
   const auto coarse = glossy_btf(btfx::angular_sampling::coarse());

@@ -48,8 +48,8 @@ struct bsdf_sample {
 /// values (not the mean of the linear ones): still a valid proposal, only a less exact one.
 ///
 /// Construction evaluates n² · 4 directions per measured view on the texture-mean row (~0.3 s for Dome I at
-/// k = 100) and keeps (2n² + 2n + 1) floats per view (1.3 MB for Dome I at n = 32). `sample` and `pdf` are
-/// `noexcept`, allocation-free and thread-safe.
+/// k = 100) and keeps (2n² + 2n + 1) floats and n² + n 16-bit search guides per view (1.6 MB for Dome I at
+/// n = 32). `sample` and `pdf` are `noexcept`, allocation-free and thread-safe.
 /// \throws btfx::error `errc::invalid_argument` for n outside 2 … 256 or c outside [0, 1]
 template <class Evaluator>
 class btf_sampler {
