@@ -13,6 +13,7 @@
 #include <btfx/btf/detail/delaunay.hpp>
 #include <btfx/btf/detail/direction_table.hpp>
 #include <btfx/btf/tsvd_btf.hpp>
+#include <btfx/core/config.hpp>
 
 #include <Eigen/Core>
 
