@@ -36,11 +36,6 @@ inline Eigen::Vector2d polar_to_square(double r, double phi) noexcept {
   return {std::clamp(0.5 * (a + 1), 0.0, 1.0), std::clamp(0.5 * (b + 1), 0.0, 1.0)};
 }
 
-/// The inverse of `square_to_disk` for points of the closed unit disk.
-inline Eigen::Vector2d disk_to_square(const Eigen::Vector2d& p) noexcept {
-  return polar_to_square(std::min(1.0, p.norm()), std::atan2(p.y(), p.x()));
-}
-
 /// [0, 1]² → upper hemisphere, equal area (dω = 2π ds dt): z = 1 − r², (x, y) scaled by √(2 − r²).
 inline Eigen::Vector3d square_to_hemisphere(double s, double t) noexcept {
   const Eigen::Vector2d d = square_to_disk(s, t);
