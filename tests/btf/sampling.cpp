@@ -1,5 +1,6 @@
 #include <btfx/btf/evaluator.hpp>
 #include <btfx/btf/exact_svd.hpp>
+#include <btfx/btf/detail/octant_trig.hpp>
 #include <btfx/btf/sampling.hpp>
 #include <btfx/sim/dome_simulator.hpp>
 #include <btfx/sim/shading.hpp>
@@ -152,6 +153,32 @@ void check_chi2(const Sampler& sampler, const char* what, int tests) {
   }
 }
 }  // namespace
+
+TEST_CASE("the equal-area map's octant sin, cos and atan agree with libm to 3 ulps", "[btf][sampling]") {
+  const auto ulps = [](double got, double want) {  // |got − want| in units of want's ulp
+    const double a = std::abs(want), ulp = std::nextafter(a, INFINITY) - a;
+    return std::abs(got - want) / ulp;
+  };
+  double worst_sin = 0, worst_cos = 0, worst_atan = 0;
+  const int n = 200000;
+  for (int i = 0; i <= n; ++i) {
+    const double x = btfx::pi / 4 * (2.0 * i / n - 1);
+    double s = 0, c = 0;
+    btfx::detail::sin_cos_octant(x, s, c);
+    if (x != 0) worst_sin = std::max(worst_sin, ulps(s, std::sin(x)));
+    worst_cos = std::max(worst_cos, ulps(c, std::cos(x)));
+    const double t = 2.0 * i / n - 1;  // the range reductions' seams included: c_k and the midpoints between them
+    if (t != 0) worst_atan = std::max(worst_atan, ulps(btfx::detail::atan_octant(t), std::atan(t)));
+  }
+  for (double t : {1e-300, 3e-9, 0.098491403357164248, 0.19891236737965801, 0.3033466836073424, 0.41421356237309503,
+                   0.53451113595079169, 0.66817863791929888, 0.82067879082866035, 1.0})
+    for (double sign : {1.0, -1.0})
+      worst_atan = std::max(worst_atan, ulps(btfx::detail::atan_octant(sign * t), std::atan(sign * t)));
+  CHECK(btfx::detail::atan_octant(0.0) == 0);
+  CHECK(worst_sin <= 3);
+  CHECK(worst_cos <= 3);
+  CHECK(worst_atan <= 3);
+}
 
 TEST_CASE("equal-area map: square ↔ hemisphere round trip, constant Jacobian 2π", "[btf][sampling]") {
   double worst = 0, worst_jacobian = 0;
