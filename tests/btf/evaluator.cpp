@@ -245,6 +245,15 @@ TEST_CASE("barycentric weights: non-negative, sum to 1, reproduce the point, cla
 TEST_CASE("barycentric evaluation reproduces stored values at measured directions", "[btf][eval][barycentric]") {
   for (const auto& smp : samplings()) {
     INFO(smp.name);
+    const btfx::barycentric_directions::table t(smp.lights);
+    int not_alone = 0;  // a measured direction (and one a little off it) weighs that direction alone, weight 1
+    for (size_t l = 0; l < smp.lights.size(); ++l)
+      for (const double off : {0.0, 2e-8}) {
+        const Eigen::Vector3d w = (vec(smp.lights[l]) + Eigen::Vector3d(off, -off, 0)).normalized();
+        const auto r = t.weigh(w);
+        if (!(r.used == 1 && r.w[0] == 1.f && vec(smp.lights[size_t(r.idx[0])]) == vec(smp.lights[l]))) ++not_alone;
+      }
+    CHECK(not_alone == 0);
     const auto btf = random_btf(smp, 3, 2, 5, 11);
     const btfx::btf_evaluator<float, btfx::barycentric_directions, btfx::nearest_texel> ev(btf);
     const index_t n = smp.light_count();

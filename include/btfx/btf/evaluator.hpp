@@ -169,26 +169,35 @@ struct knn_directions {
 /// Exact at measured directions, continuous everywhere (neighbouring triangles share their edge's
 /// weights). Outside the hull of the measured directions (e.g. beyond Dome I's 75° ring) ω is clamped to
 /// the nearest point of the hull boundary (the evaluator then fades a light below the lowest ring:
-/// `btf_evaluator::grazing_fade`). The walk that finds the triangle starts at the nearest measured
-/// direction (from the O(1) lookup grid), so it takes a step or two.
+/// `btf_evaluator::grazing_fade`). The walk that finds the triangle starts at the triangle a 64 × 64 grid
+/// over the directions keeps for ω's cell, so it takes a step or none.
 struct barycentric_directions {
   static constexpr int count = 3;
   class table {
    public:
     template <class = void>
-    explicit table(const std::vector<direction>& dirs) : nearest_(dirs, 1), mesh_(parabolic(dirs)) {}
+    explicit table(const std::vector<direction>& dirs) : mesh_(parabolic(dirs)) {
+      for (const auto& d : dirs) vec_.push_back(detail::upper_unit(d.vector()).cast<float>());
+    }
     template <class = void>
     detail::angular_weights<3> weigh(const Eigen::Vector3d& w_in) const noexcept {
       detail::angular_weights<3> r;
       const Eigen::Vector3d w = detail::upper_unit(w_in);
-      std::array<int, 1> seed{};
-      std::array<float, 1> dist{};
-      nearest_.nearest<1>(w.cast<float>(), seed, dist);
-      if (dist[0] < 1e-7f) {  // on a measured direction: its value, bit for bit
-        r.idx[0] = seed[0], r.w[0] = 1, r.used = 1;
+      const detail::simplex_weights s = mesh_.locate(detail::to_parabolic(w));
+      // Within 1e-7 of a measured direction (one of the simplex's vertices, the nearest of them): its value,
+      // bit for bit.
+      const Eigen::Vector3f wf = w.cast<float>();
+      int on = -1;
+      float nearest = 0;
+      for (int i = 0; i < s.used; ++i) {
+        const int v = s.v[size_t(i)];
+        const float d = (wf - vec_[size_t(v)]).squaredNorm();
+        if (on < 0 || d < nearest || (d == nearest && v < on)) nearest = d, on = v;
+      }
+      if (on >= 0 && std::sqrt(nearest) < 1e-7f) {
+        r.idx[0] = on, r.w[0] = 1, r.used = 1;
         return r;
       }
-      const detail::simplex_weights s = mesh_.locate(detail::to_parabolic(w), seed[0]);
       for (int i = 0; i < s.used; ++i) r.idx[size_t(i)] = s.v[size_t(i)], r.w[size_t(i)] = float(s.w[size_t(i)]);
       r.used = s.used;
       return r;
@@ -203,7 +212,7 @@ struct barycentric_directions {
       for (const auto& d : dirs) p.push_back(detail::to_parabolic(detail::upper_unit(d.vector())));
       return p;
     }
-    detail::direction_table<> nearest_;
+    std::vector<Eigen::Vector3f> vec_;  ///< the measured directions as `direction_table` keeps them
     detail::planar_delaunay<> mesh_;
   };
 };

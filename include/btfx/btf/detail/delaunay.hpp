@@ -54,54 +54,87 @@ class planar_delaunay {
     build_triangles();
     build_adjacency();
     if (tris_.empty()) build_polyline();
+    else build_grid();
   }
 
   const std::vector<std::array<int, 3>>& triangles() const noexcept { return tris_; }
   const std::vector<std::array<int, 2>>& hull_edges() const noexcept { return hull_; }
   const point_type& point(int i) const noexcept { return pts_[size_t(i)]; }
 
-  /// Barycentric weights of p in the triangle containing it, found by a walk from a triangle of `seed`
-  /// (any vertex near p); outside the hull, the nearest point of the hull boundary (two vertices).
-  simplex_weights locate(const point_type& p, int seed) const noexcept {
-    simplex_weights r;
-    if (pts_.empty()) return r;
-    if (!tris_.empty()) {
-      int t = vertex_tri_[size_t(seed)] >= 0 ? vertex_tri_[size_t(seed)] : 0;
-      for (std::size_t step = 0; step <= tris_.size(); ++step) {
-        const int e = exit_edge(t, p);
-        if (e < 0) return inside(t, p);
-        const int nb = neighbours_[size_t(t)][size_t(e)];
-        if (nb < 0) return clamp(p);
-        t = nb;
-      }
-      for (int u = 0; u < int(tris_.size()); ++u)  // a walk never cycles on a Delaunay mesh; be safe anyway
-        if (exit_edge(u, p) < 0) return inside(u, p);
-    }
-    return clamp(p);
+  /// Barycentric weights of p (finite) in the triangle containing it, found by a walk from the triangle
+  /// the location grid keeps for p's cell (a step or none); outside the hull, the nearest point of the hull
+  /// boundary (two vertices).
+  simplex_weights locate(const point_type& p) const noexcept {
+    if (pts_.empty()) return {};
+    if (tris_.empty()) return clamp(p);
+    std::array<Real, 3> o{};
+    int e = 0;
+    const int t = walk(start_[size_t(cell_of(p))], p, o, e);
+    return e < 0 ? inside(t, o, p) : clamp(p);
   }
 
  private:
+  static constexpr int grid = 64;  ///< location grid cells per side, over the points' bounding box
+
   /// The edge (opposite vertex i) through which p leaves triangle t, −1 when p is inside (with a
-  /// tolerance, so rounding on an edge does not bounce the walk).
-  int exit_edge(int t, const point_type& p) const noexcept {
+  /// tolerance, so rounding on an edge does not bounce the walk). `o` gets the three orientations: the
+  /// unnormalised barycentric weights when p is inside.
+  int exit_edge(int t, const point_type& p, std::array<Real, 3>& o) const noexcept {
     const auto& v = tris_[size_t(t)];
     const Real tol = -1e-12 * area_[size_t(t)];
     int worst = -1;
     Real most = tol;
     for (int i = 0; i < 3; ++i) {
-      const Real o = orient2d(pts_[size_t(v[size_t((i + 1) % 3)])], pts_[size_t(v[size_t((i + 2) % 3)])], p);
-      if (o < most) most = o, worst = i;
+      o[size_t(i)] = orient2d(pts_[size_t(v[size_t((i + 1) % 3)])], pts_[size_t(v[size_t((i + 2) % 3)])], p);
+      if (o[size_t(i)] < most) most = o[size_t(i)], worst = i;
     }
     return worst;
   }
-  simplex_weights inside(int t, const point_type& p) const noexcept {
+  /// The walk from triangle t towards p: the triangle containing p (e = −1, `o` its orientations), or the
+  /// hull triangle through whose edge e the walk would leave the mesh.
+  int walk(int t, const point_type& p, std::array<Real, 3>& o, int& e) const noexcept {
+    for (std::size_t step = 0; step <= tris_.size(); ++step) {
+      e = exit_edge(t, p, o);
+      if (e < 0) return t;
+      const int nb = neighbours_[size_t(t)][size_t(e)];
+      if (nb < 0) return t;
+      t = nb;
+    }
+    for (int u = 0; u < int(tris_.size()); ++u)  // a walk never cycles on a Delaunay mesh; be safe anyway
+      if ((e = exit_edge(u, p, o)) < 0) return u;
+    e = 0;
+    return t;
+  }
+  int cell_of(const point_type& p) const noexcept {
+    const int cx = std::clamp(int((p.x() - lo_.x()) * scale_.x()), 0, grid - 1),
+              cy = std::clamp(int((p.y() - lo_.y()) * scale_.y()), 0, grid - 1);
+    return cy * grid + cx;
+  }
+  /// Per cell of a grid over the points' bounding box, the triangle a walk to the cell centre ends in.
+  void build_grid() {
+    lo_ = pts_[0];
+    point_type hi = pts_[0];
+    for (const auto& p : pts_) lo_ = lo_.cwiseMin(p), hi = hi.cwiseMax(p);
+    const point_type size = (hi - lo_).cwiseMax(point_type::Constant(Real(1e-300)));
+    scale_ = point_type(grid / size.x(), grid / size.y());
+    start_.assign(size_t(grid * grid), 0);
+    std::array<Real, 3> o{};
+    int e = 0, t = 0;
+    for (int cy = 0; cy < grid; ++cy)
+      for (int cx = 0; cx < grid; ++cx) {  // each walk starts where the previous one ended: a step or two
+        const point_type c(lo_.x() + (cx + Real(0.5)) * size.x() / grid, lo_.y() + (cy + Real(0.5)) * size.y() / grid);
+        t = walk(t, c, o, e);
+        start_[size_t(cy * grid + cx)] = t;
+      }
+  }
+  /// The weights in triangle t from the orientations `exit_edge` gave (p for the clamp fallback).
+  simplex_weights inside(int t, const std::array<Real, 3>& o, const point_type& p) const noexcept {
     simplex_weights r;
     const auto& v = tris_[size_t(t)];
     double sum = 0;
     for (int i = 0; i < 3; ++i) {
       r.v[size_t(i)] = v[size_t(i)];
-      r.w[size_t(i)] =
-          std::max(0.0, orient2d(pts_[size_t(v[size_t((i + 1) % 3)])], pts_[size_t(v[size_t((i + 2) % 3)])], p));
+      r.w[size_t(i)] = std::max(0.0, double(o[size_t(i)]));
       sum += r.w[size_t(i)];
     }
     if (!(sum > 0)) return clamp(p);
@@ -187,26 +220,16 @@ class planar_delaunay {
   void build_adjacency() {
     std::map<std::pair<int, int>, std::pair<int, int>> owner;  // directed edge → (triangle, opposite vertex slot)
     neighbours_.assign(tris_.size(), {-1, -1, -1});
-    vertex_tri_.assign(pts_.size(), -1);
     for (int t = 0; t < int(tris_.size()); ++t)
       for (int i = 0; i < 3; ++i) {
         const auto& v = tris_[size_t(t)];
         owner[{v[size_t((i + 1) % 3)], v[size_t((i + 2) % 3)]}] = {t, i};
-        if (vertex_tri_[size_t(v[size_t(i)])] < 0) vertex_tri_[size_t(v[size_t(i)])] = t;
       }
     for (const auto& [edge, slot] : owner) {
       const auto twin = owner.find({edge.second, edge.first});
       if (twin != owner.end()) neighbours_[size_t(slot.first)][size_t(slot.second)] = twin->second.first;
       else hull_.push_back({edge.first, edge.second});
     }
-    // Duplicates (and vertices only in dropped slivers) start walks from their twin's triangles.
-    for (int i = 0; i < int(pts_.size()); ++i)
-      if (vertex_tri_[size_t(i)] < 0)
-        for (int j = 0; j < int(pts_.size()); ++j)
-          if (vertex_tri_[size_t(j)] >= 0 && pts_[size_t(j)] == pts_[size_t(i)]) {
-            vertex_tri_[size_t(i)] = vertex_tri_[size_t(j)];
-            break;
-          }
   }
   /// No triangles: the points are (nearly) collinear, so order them along their spread and link neighbours.
   void build_polyline() {
@@ -227,7 +250,8 @@ class planar_delaunay {
   std::vector<std::array<int, 3>> tris_;
   std::vector<double> area_;
   std::vector<std::array<int, 3>> neighbours_;  // across the edge opposite vertex slot i, −1 on the hull
-  std::vector<int> vertex_tri_;
+  std::vector<int> start_;                      // per location-grid cell: where walks start
+  point_type lo_{0, 0}, scale_{0, 0};           // the grid's lower corner and cells per unit
   std::vector<std::array<int, 2>> hull_;
 };
 
