@@ -8,6 +8,7 @@
 #include <btfx/core/image.hpp>
 #include <btfx/core/scan_frame.hpp>
 
+#include <algorithm>
 #include <array>
 #include <limits>
 #include <cmath>
@@ -66,13 +67,21 @@ std::array<image<float>, 4> topview_images(const tsvd_btf<Real>& btf, const topv
     if (!detail::all_finite(btf.eigen_textures().row(t)))
       detail::fail(errc::invalid_input, "sample topview images: the eigen-texture row of texel (", t % btf.width(),
                    ", ", t / btf.width(), ") is not finite");
-  const Eigen::MatrixXd values = btf.eigen_textures().template cast<double>() * u_sel.template cast<double>();
-  if (!detail::all_finite(values) || values.cwiseAbs().maxCoeff() > double(std::numeric_limits<float>::max()))
-    detail::fail(errc::invalid_input, "sample topview images: the BTF's values exceed the float range");
+  // The product in double (k-term sums), a block of texels at a time: a double copy of all of VΣ (13 MB for
+  // a 128² sample at k = 100) cost more in fresh pages than the product itself.
   std::array<image<float>, 4> out;
-  for (index_t o = 0; o < 4; ++o) {
-    out[size_t(o)] = image<float>(btf.width(), btf.height(), nc);
-    out[size_t(o)].planes() = values.middleCols(o * nc, nc).cast<float>();
+  for (index_t o = 0; o < 4; ++o) out[size_t(o)] = image<float>(btf.width(), btf.height(), nc);
+  const Eigen::MatrixXd u_d = u_sel.template cast<double>();
+  constexpr index_t block = 512;
+  Eigen::MatrixXd rows, values;
+  for (index_t t0 = 0; t0 < btf.texels(); t0 += block) {
+    const index_t n = std::min(block, btf.texels() - t0);
+    rows = btf.eigen_textures().middleRows(t0, n).template cast<double>();
+    values.noalias() = rows * u_d;
+    if (!detail::all_finite(values) || values.cwiseAbs().maxCoeff() > double(std::numeric_limits<float>::max()))
+      detail::fail(errc::invalid_input, "sample topview images: the BTF's values exceed the float range");
+    for (index_t o = 0; o < 4; ++o)
+      out[size_t(o)].planes().middleRows(t0, n) = values.middleCols(o * nc, nc).template cast<float>();
   }
   return out;
 }
