@@ -105,10 +105,10 @@ class planar_delaunay {
     e = 0;
     return t;
   }
-  int cell_of(const point_type& p) const noexcept {
-    const int cx = std::clamp(int((p.x() - lo_.x()) * scale_.x()), 0, grid - 1),
-              cy = std::clamp(int((p.y() - lo_.y()) * scale_.y()), 0, grid - 1);
-    return cy * grid + cx;
+  int cell_of(const point_type& p) const noexcept {  // clamped before the conversion, which could overflow
+    const Real fx = std::clamp((p.x() - lo_.x()) * scale_.x(), Real(0), Real(grid - 1)),
+               fy = std::clamp((p.y() - lo_.y()) * scale_.y(), Real(0), Real(grid - 1));
+    return int(fy) * grid + int(fx);
   }
   /// Per cell of a grid over the points' bounding box, the triangle a walk to the cell centre ends in.
   void build_grid() {
