@@ -167,9 +167,10 @@ TEST_CASE("the equal-area map's octant sin, cos and atan agree with libm to 3 ul
     btfx::detail::sin_cos_octant(x, s, c);
     if (x != 0) worst_sin = std::max(worst_sin, ulps(s, std::sin(x)));
     worst_cos = std::max(worst_cos, ulps(c, std::cos(x)));
-    const double t = 2.0 * i / n - 1;  // the range reductions' seams included: c_k and the midpoints between them
+    const double t = 2.0 * i / n - 1;
     if (t != 0) worst_atan = std::max(worst_atan, ulps(btfx::detail::atan_octant(t), std::atan(t)));
   }
+  // tiny arguments, and the range reduction's seams: the c_k and the midpoints between them
   for (double t : {1e-300, 3e-9, 0.098491403357164248, 0.19891236737965801, 0.3033466836073424, 0.41421356237309503,
                    0.53451113595079169, 0.66817863791929888, 0.82067879082866035, 1.0})
     for (double sign : {1.0, -1.0})
