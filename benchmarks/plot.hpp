@@ -52,7 +52,7 @@ inline void write_pareto_plot(const std::vector<plot_point>& pts, const std::str
   p.x.log10 = true;
   p.y.title = "mean relative error e (%)";
   p.y.lo = 0;
-  p.height = 720;
+  p.height = std::max(720, 420 + 24 * int(pts.size() + 1));  // the axes above a legend of a row per point
   btfx::plot_series front;
   front.name = "Pareto front";
   front.kind = btfx::plot_series::style::line;

@@ -155,8 +155,10 @@ method knn(std::string name, index_t k, double bandwidth, unsigned threads) {
           }};
 }
 
-/// Eq. 6 (k = 1) or K-nearest regression in the ridge metric learned on the sample.
-method learned(std::string name, index_t radius, double ws, double wc, index_t k, unsigned threads) {
+/// Eq. 6 (k = 1) or K-nearest regression in the ridge metric learned on the sample, optionally with the residual
+/// model.
+method learned(std::string name, index_t radius, double ws, double wc, index_t k, unsigned threads,
+               bool residual = false) {
   return {std::move(name), [=](const btfx::sim::ground_truth<float>& g) {
             using features = btfx::features<btfx::surface_descriptor, btfx::colour>;
             btfx::learned_metric<> metric(g.sample.eigen_textures());
@@ -166,6 +168,7 @@ method learned(std::string name, index_t radius, double ws, double wc, index_t k
                   .btf;
             btfx::knn_regression_params kp;
             kp.neighbours = k;
+            kp.residual = residual;
             return btfx::knn_regression_extrapolator<features, btfx::learned_metric<>>(kp, metric)
                 .run(g.sample, g.scans, setting(radius, ws, wc, threads))
                 .btf;
@@ -225,6 +228,8 @@ std::vector<method> methods(unsigned t) {
       learned("Learned metric + K-nearest K = 4, R = 0", 0, 0, 1, 4, t),
       learned("Learned metric + K-nearest K = 8, R = 0", 0, 0, 1, 8, t),
       learned("Learned metric + K-nearest K = 4, R = 1, w_s = 1, w_c = 10", 1, 1, 10, 4, t),
+      learned("Learned metric + K-nearest K = 4 + residual model, R = 1, w_s = 1 (--method knn)", 1, 1, 1, 4, t, true),
+      learned("Learned metric + K-nearest K = 4 + residual model, R = 0", 0, 0, 1, 4, t, true),
       bound("Copy oracle (nearest ABRDF; the bound of every copy)", true, t),
       bound("Random copy (the baseline)", false, t),
   };

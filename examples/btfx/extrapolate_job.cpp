@@ -35,7 +35,7 @@ void show_progress(index_t done, index_t total) {
 
 const char* const extrapolate_usage =
     "--sample S.btf --scans A B C D [--radius R] [--ws W] [--wc W] [--method pixel|texture-optimisation|knn] "
-    "[--neighbours K] [--bandwidth H] [--metric learned|euclidean] [--search "
+    "[--neighbours K] [--bandwidth H] [--metric learned|euclidean] [--residual on|off] [--search "
     "default|kd|brute|pca|pca-exact|pca-reduced|naive|random] [--eps E] [--pca-components P] [--pca-candidates C] "
     "--out OUT.btf [--format fmf|dfmf] [--precision f16|f32|f64] [--report R.json] [--calibration calib.json] "
     "[--register] [--max-shift MM] [--repair-defocus] [--scan-dpi N] [--fine-descriptors] [--texel-dpi N] [--debug-dir "
@@ -49,7 +49,7 @@ extrapolate_job parse_extrapolate_job(const std::vector<std::string>& argv) {
                {"sample",      "radius",     "ws",        "wc",        "out",       "report",         "threads",
                 "search",      "seed",       "format",    "precision", "eps",       "pca-components", "pca-candidates",
                 "calibration", "scan-dpi",   "texel-dpi", "debug-dir", "max-shift", "method",         "tile-size",
-                "tiles",       "neighbours", "bandwidth", "metric"},
+                "tiles",       "neighbours", "bandwidth", "metric",    "residual"},
                {"register", "repair-defocus", "fine-descriptors", "quiet"}, {"scans"});
   job.sample_path = a.required("sample");
   btfx::extrapolation_output& out = job.out;
@@ -57,8 +57,12 @@ extrapolate_job parse_extrapolate_job(const std::vector<std::string>& argv) {
   if (!a.has("scans")) btfx::fail(btfx::errc::invalid_argument, "missing --scans A B C D (0°, 90°, 180°, 270°)");
   btfx::pipeline_params& p = job.p;
   btfx::extrapolation_params& e = p.extrapolation;
-  e.features.radius = a.integer("radius", 0, 0, 64);
-  e.features.w_s = a.real("ws", 0.0);
+  p.method = btfx::parse_extrapolation_method(a.get("method", "pixel"), "--method");
+  const bool knn = p.method == btfx::extrapolation_method::knn_regression;
+  // K-nearest regression's defaults: R = 1 with the surface descriptor and the residual model, the lowest e
+  // on the photograph set (docs/fidelity.md); Eq. 6's are R = 0, colour only.
+  e.features.radius = a.integer("radius", knn ? 1 : 0, 0, 64);
+  e.features.w_s = a.real("ws", knn ? 1.0 : 0.0);
   e.features.w_c = a.real("wc", 1.0);
   e.search.threads = unsigned(a.integer("threads", 0, 0, 1024));
   job.threads_given = a.has("threads");
@@ -66,10 +70,12 @@ extrapolate_job parse_extrapolate_job(const std::vector<std::string>& argv) {
   e.search.eps = a.real("eps", 0.0);
   if (e.search.eps < 0) btfx::fail(btfx::errc::invalid_argument, "--eps must be ≥ 0, got ", e.search.eps);
   e.tile_width = e.tile_height = a.integer("tile-size", 256, 1, 1 << 20);
-  p.method = btfx::parse_extrapolation_method(a.get("method", "pixel"), "--method");
-  if ((a.has("neighbours") || a.has("bandwidth") || a.has("metric")) &&
-      p.method != btfx::extrapolation_method::knn_regression)
-    btfx::fail(btfx::errc::invalid_argument, "--neighbours, --bandwidth and --metric need --method knn");
+  if ((a.has("neighbours") || a.has("bandwidth") || a.has("metric") || a.has("residual")) && !knn)
+    btfx::fail(btfx::errc::invalid_argument, "--neighbours, --bandwidth, --metric and --residual need --method knn");
+  const std::string residual = a.get("residual", "on");
+  if (residual != "on" && residual != "off")
+    btfx::fail(btfx::errc::invalid_argument, "--residual must be on or off, got '", residual, "'");
+  p.knn.residual = residual == "on";
   const std::string metric = a.get("metric", "learned");
   if (metric != "learned" && metric != "euclidean")
     btfx::fail(btfx::errc::invalid_argument, "--metric must be learned or euclidean, got '", metric, "'");

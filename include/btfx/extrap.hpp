@@ -14,6 +14,7 @@
 #include <btfx/extrap/pca_search.hpp>
 #include <btfx/extrap/pixel_extrapolator.hpp>
 #include <btfx/extrap/random_search.hpp>
+#include <btfx/extrap/residual_model.hpp>
 #include <btfx/extrap/search.hpp>
 #include <btfx/extrap/texture_optimisation.hpp>
 #include <btfx/extrap/tile.hpp>

@@ -27,9 +27,11 @@ endif()
 expect_failure("--photo needs --material photo" simulate --material leather --photo ${photo} --out ${WORK}/x)
 expect_failure("missing.pat" simulate --material photo --photo ${WORK}/missing.pat --out ${WORK}/y)
 
-# --method knn: K-nearest regression through the pipeline. K = 1 in the Euclidean metric writes Eq. 6's
-# eigen-texture rows (the same e); the default (K = 4, learned metric) is within the bounds; its options need the method.
-btfx(extrapolate --sample ${WORK}/sim/sample.btf --scans ${scans} --method knn --neighbours 1 --metric euclidean --out ${WORK}/k1.btf)
+# --method knn: K-nearest regression through the pipeline. K = 1 in the Euclidean metric at Eq. 6's R = 0, colour
+# only, without the residual model writes Eq. 6's eigen-texture rows (the same e); the default (K = 4, learned
+# metric, R = 1 with the surface descriptor, residual model) is within the bounds; its options need the method.
+btfx(extrapolate --sample ${WORK}/sim/sample.btf --scans ${scans} --method knn --neighbours 1 --metric euclidean
+     --residual off --radius 0 --ws 0 --out ${WORK}/k1.btf)
 btfx(error ${ref} ${WORK}/k1.btf --no-perceptual)
 btfx_value(relative_error_percent e_k1)
 if(NOT e_k1 STREQUAL e)
@@ -42,12 +44,15 @@ if(NOT oracle LESS e_k4 OR NOT e_k4 LESS random)
   message(FATAL_ERROR "K = 4 outside the bounds: oracle ${oracle}, K-nearest ${e_k4}, random ${random}")
 endif()
 file(READ ${WORK}/k4.json report)
-if(NOT report MATCHES "\"method\": \"knn\"" OR NOT report MATCHES "\"metric\": \"learned\"")
+if(NOT report MATCHES "\"method\": \"knn\"" OR NOT report MATCHES "\"metric\": \"learned\""
+   OR NOT report MATCHES "\"residual\": true" OR NOT report MATCHES "\"radius\": 1")
   message(FATAL_ERROR "the report does not name the method:\n${report}")
 endif()
-expect_failure("--neighbours, --bandwidth and --metric need --method knn"
+expect_failure("--neighbours, --bandwidth, --metric and --residual need --method knn"
                extrapolate --sample ${WORK}/sim/sample.btf --scans ${scans} --neighbours 3 --out ${WORK}/x.btf)
 expect_failure("--bandwidth must be a finite number"
                extrapolate --sample ${WORK}/sim/sample.btf --scans ${scans} --method knn --bandwidth -1 --out ${WORK}/x.btf)
 expect_failure("--metric must be learned or euclidean"
                extrapolate --sample ${WORK}/sim/sample.btf --scans ${scans} --method knn --metric cosine --out ${WORK}/x.btf)
+expect_failure("--residual must be on or off"
+               extrapolate --sample ${WORK}/sim/sample.btf --scans ${scans} --method knn --residual maybe --out ${WORK}/x.btf)

@@ -5,9 +5,11 @@
 ///
 /// In a TSVD the ABRDF of a texel is U · (its VΣ row), linear in the row: the weighted mean of K rows is
 /// exactly the weighted mean of the K ABRDFs, with no re-compression and no spatial filtering (each output
-/// texel still depends only on its own constraint vector).
+/// texel still depends only on its own constraint vector). `knn_regression_params::residual` adds a linear
+/// correction learned on the sample (`residual_model.hpp`), linear in the rows as well.
 
 #include <btfx/extrap/pixel_extrapolator.hpp>
+#include <btfx/extrap/residual_model.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -22,6 +24,9 @@ struct knn_regression_params {
   /// h² = bandwidth² · mean_r(d_r² − d_0²). 0 keeps the nearest alone (Eq. 6), large values approach the
   /// plain mean. Relative to the neighbours' own spread, so it needs no tuning per feature scale.
   double bandwidth = 1.0;
+  /// Adds the residual model learned on the sample (`residual_model.hpp`): ȳ + (c − c̄) W. Off: the weighted
+  /// mean alone (K = 1 is then Eq. 6 bit for bit).
+  bool residual = false;
 };
 
 namespace detail {
@@ -80,23 +85,49 @@ class knn_regression_extrapolator {
     r.matches.index.resize(size_t(vs.rows()));
     r.matches.distance.resize(size_t(vs.rows()));
     const auto& rows = sample.eigen_textures();
+    const auto weigh = [&](const double* d, index_t count, std::vector<double>& out) {
+      detail::knn_weights(d, count, kp_.bandwidth, out);
+    };
+    model_ = kp_.residual ? detail::fit_residual_model(ex_.search(), ex_.sample_constraints(), rows, kp_.neighbours,
+                                                       weigh, p.search)
+                          : residual_model{};
+    const constraint_matrix& cb = ex_.sample_constraints();
     const tile_grid grid = ex_.grid(p);
     std::vector<double> weight;
-    Eigen::VectorXd mixed(k);
+    // The model's term (c − c̄) W as products of `block` texels, zeros padding the last (detail::product_rows).
+    constexpr index_t block = detail::product_rows;
+    using row_major = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;  // filled by rows
+    row_major mixed(block, k), diff = row_major::Zero(model_.empty() ? 0 : block, cb.cols()), low;
+    constraint_matrix cs;  // the tile's C^S, for the residual model
     for (index_t g = 0; g < grid.size(); ++g) {
       const tile t = grid[g];
-      const knn_result m = ex_.match_knn(scans, t, kp_.neighbours, p);
-      for (index_t j = 0; j < t.texels(); ++j) {
-        const index_t at = t.texel_of(j, w);
-        const size_t first = size_t(j * m.k);
-        detail::knn_weights(m.distance.data() + first, m.k, kp_.bandwidth, weight);
+      const knn_result m = ex_.match_knn(scans, t, kp_.neighbours, p, model_.empty() ? nullptr : &cs);
+      for (index_t j0 = 0; j0 < t.texels(); j0 += block) {
+        const index_t n_block = std::min(block, t.texels() - j0);
         mixed.setZero();
-        for (index_t n = 0; n < m.k; ++n)
-          if (weight[size_t(n)] > 0)
-            mixed += weight[size_t(n)] * rows.row(m.index[first + size_t(n)]).transpose().template cast<double>();
-        vs.row(at) = mixed.transpose().template cast<typename tsvd_btf<Real>::matrix::Scalar>();
-        r.matches.index[size_t(at)] = m.index[first];
-        r.matches.distance[size_t(at)] = m.distance[first];
+        if (!model_.empty()) diff.setZero();
+        for (index_t b = 0; b < n_block; ++b) {
+          const index_t j = j0 + b;
+          const size_t first = size_t(j * m.k);
+          weigh(m.distance.data() + first, m.k, weight);
+          if (!model_.empty()) diff.row(b) = cs.row(j).cast<double>();
+          for (index_t n = 0; n < m.k; ++n)
+            if (weight[size_t(n)] > 0) {
+              const index_t i = m.index[first + size_t(n)];
+              mixed.row(b) += weight[size_t(n)] * rows.row(i).template cast<double>();
+              if (!model_.empty()) diff.row(b) -= weight[size_t(n)] * cb.row(i).cast<double>();
+            }
+        }
+        if (!model_.empty()) {
+          low.noalias() = diff * model_.a;
+          mixed.noalias() += low * model_.b;
+        }
+        for (index_t b = 0; b < n_block; ++b) {
+          const index_t j = j0 + b, at = t.texel_of(j, w);
+          vs.row(at) = mixed.row(b).template cast<typename tsvd_btf<Real>::matrix::Scalar>();
+          r.matches.index[size_t(at)] = m.index[size_t(j * m.k)];
+          r.matches.distance[size_t(at)] = m.distance[size_t(j * m.k)];
+        }
       }
     }
     r.alignment = stats.alignment;
@@ -108,9 +139,12 @@ class knn_regression_extrapolator {
   }
 
   const knn_regression_params& params() const noexcept { return kp_; }
+  /// The residual model of the last `run` (empty unless `knn_regression_params::residual`).
+  const residual_model& model() const noexcept { return model_; }
 
  private:
   knn_regression_params kp_;
+  residual_model model_;
   pixel_extrapolator<Features, Search> ex_;
 };
 

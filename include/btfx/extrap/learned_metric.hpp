@@ -8,24 +8,23 @@
 /// than others. The regression ŷ = (c − c̄) W predicts a row from a constraint vector; distances between
 /// predictions, ‖(c − c')W‖, are ABRDF distances as far as the constraints can tell them (U is orthonormal),
 /// so nearest in that space is nearest in predicted appearance. With W = A S Bᵀ (thin SVD) that distance is
-/// ‖(c − c') A S‖: the data and the queries are mapped by T = A S, min(d, k) dimensions, and the inner policy
-/// searches there.
+/// ‖(c − c') A S‖: the data and the queries are mapped by T = A S, and the inner policy searches there. T keeps
+/// the leading min(d, k, `dimensions`) singular directions (16 by default): the rest carry little of the metric
+/// (on the photograph set the 16th singular value is a tenth of the first or less; docs/fidelity.md), and an
+/// exact search in more than 24 dimensions falls back to comparing every pair.
 ///
-/// Regulariser: W = (CᵀC + λ I)⁻¹ CᵀY on centred C and Y, λ chosen from a fixed grid (multiples of the mean
-/// eigenvalue of CᵀC / n) by 5-fold cross-validation on the sample (texel i in fold i mod 5), lowest held-out
-/// squared error, ties to the larger λ. The eigen-decomposition of CᵀC makes every λ a diagonal solve, and
-/// λ > 0 keeps it defined for duplicate or constant features; constraint vectors that do not vary at all
-/// leave the plain Euclidean metric. Everything is serial Eigen in double: deterministic for any thread count.
+/// Regulariser: W = (CᵀC + λ I)⁻¹ CᵀY on centred C and Y, λ by 5-fold cross-validation on the sample
+/// (`detail::cross_validated_ridge`, extrap/detail/ridge_regression.hpp); λ > 0 keeps it defined for duplicate
+/// or constant features, and constraint vectors that do not vary at all leave the plain Euclidean metric.
+/// Everything is serial Eigen in double: deterministic for any thread count.
 
 #include <btfx/extrap/default_search.hpp>
+#include <btfx/extrap/detail/ridge_regression.hpp>
 #include <btfx/extrap/search.hpp>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
-#include <array>
-#include <cmath>
-#include <limits>
+#include <algorithm>
 #include <memory>
 #include <utility>
 
@@ -34,61 +33,29 @@ BTFX_BEGIN_NAMESPACE
 /// A ridge regression from constraint vectors to eigen-texture rows, and the metric it induces.
 struct ridge_metric {
   Eigen::RowVectorXd mean;    ///< c̄ of the sample's constraint vectors
-  Eigen::MatrixXd transform;  ///< T = A S (d × min(d, k)); identity when the vectors do not vary
+  Eigen::MatrixXd transform;  ///< T = A S (d × min(d, k, dimensions)); identity when the vectors do not vary
   double lambda = 0;          ///< the cross-validated λ
   double held_out_error = 0;  ///< its 5-fold mean squared error per texel, in squared row units
 };
 
 namespace detail {
-/// Fits `ridge_metric` of `c` (n × d) onto `y` (n × k), rows paired; see learned_metric.hpp.
+/// Fits `ridge_metric` of `c` (n × d) onto `y` (n × k), rows paired, keeping at most `dimensions` directions of
+/// the map (0: all); see learned_metric.hpp.
 template <class = void>
-ridge_metric fit_ridge_metric(const constraint_matrix& c, const Eigen::MatrixXd& y) {
-  const index_t n = c.rows(), d = c.cols();
+ridge_metric fit_ridge_metric(const constraint_matrix& c, const Eigen::MatrixXd& y, index_t dimensions = 0) {
+  const index_t d = c.cols();
   ridge_metric m;
   m.mean = c.cast<double>().colwise().mean();
-  const Eigen::MatrixXd x = c.cast<double>().rowwise() - m.mean;
-  const Eigen::MatrixXd yc = y.rowwise() - y.colwise().mean();
-  const Eigen::MatrixXd g = x.transpose() * x;
-  const double scale = g.trace() / double(std::max<index_t>(1, d));
-  if (!(scale > 0) || !std::isfinite(scale) || n < 10) {  // nothing to learn from: Euclidean
-    m.transform = Eigen::MatrixXd::Identity(d, d);
-    return m;
-  }
-  constexpr int folds = 5;
-  constexpr std::array<double, 8> grid = {1e-4, 1e-3, 1e-2, 3e-2, 1e-1, 3e-1, 1.0, 10.0};
-  // Per fold: the Gram and cross products of the training rows (all minus the held-out fold).
-  std::array<Eigen::MatrixXd, folds> gf, xy;
-  std::array<std::vector<index_t>, folds> held;
-  for (index_t i = 0; i < n; ++i) held[size_t(i % folds)].push_back(i);
-  const Eigen::MatrixXd xty = x.transpose() * yc;
-  // W = (G + λI)⁻¹ B from G = Q diag(e) Qᵀ and qb = Qᵀ B, e clipped at 0 (G is a Gram matrix): one
-  // decomposition serves every λ.
-  using eigen_solver = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>;
-  const auto ridge_solve = [](const eigen_solver& es, const Eigen::MatrixXd& qb, double lambda) -> Eigen::MatrixXd {
-    const Eigen::VectorXd inv = (es.eigenvalues().array().max(0.0) + lambda).inverse();
-    return es.eigenvectors() * (inv.asDiagonal() * qb);
-  };
-  double best = std::numeric_limits<double>::max();
-  std::array<double, grid.size()> error{};
-  for (int f = 0; f < folds; ++f) {
-    Eigen::MatrixXd xh(index_t(held[size_t(f)].size()), d), yh(index_t(held[size_t(f)].size()), yc.cols());
-    for (index_t r = 0; r < xh.rows(); ++r)
-      xh.row(r) = x.row(held[size_t(f)][size_t(r)]), yh.row(r) = yc.row(held[size_t(f)][size_t(r)]);
-    const Eigen::MatrixXd gt = g - xh.transpose() * xh, bt = xty - xh.transpose() * yh;
-    const eigen_solver es(gt);
-    const Eigen::MatrixXd qb = es.eigenvectors().transpose() * bt;
-    for (size_t l = 0; l < grid.size(); ++l) error[l] += (xh * ridge_solve(es, qb, grid[l] * scale) - yh).squaredNorm();
-  }
-  size_t chosen = 0;
-  for (size_t l = 0; l < grid.size(); ++l)
-    if (error[l] <= best) best = error[l], chosen = l;  // ties to the larger λ: the smoother fit
-  m.lambda = grid[chosen] * scale;
-  m.held_out_error = best / double(n);
-  const eigen_solver es(g);
-  const Eigen::MatrixXd w = ridge_solve(es, es.eigenvectors().transpose() * xty, m.lambda);
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(w, Eigen::ComputeThinU);
-  m.transform = svd.matrixU() * svd.singularValues().asDiagonal();
-  if (!(svd.singularValues().size() > 0 && svd.singularValues()(0) > 0)) m.transform = Eigen::MatrixXd::Identity(d, d);
+  const ridge_fit fit = cross_validated_ridge(c.cast<double>().rowwise() - m.mean, y.rowwise() - y.colwise().mean());
+  m.transform = Eigen::MatrixXd::Identity(d, d);  // nothing to learn from: Euclidean
+  if (fit.w.size() == 0) return m;
+  m.lambda = fit.lambda;
+  m.held_out_error = fit.held_out_error;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(fit.w, Eigen::ComputeThinU);
+  const Eigen::Index keep =
+      dimensions > 0 ? std::min<Eigen::Index>(dimensions, svd.singularValues().size()) : svd.singularValues().size();
+  if (keep > 0 && svd.singularValues()(0) > 0)
+    m.transform = svd.matrixU().leftCols(keep) * svd.singularValues().head(keep).asDiagonal();
   return m;
 }
 }  // namespace detail
@@ -102,9 +69,14 @@ class learned_metric {
 
  public:
   /// \param rows the sample's VΣ (#texels × k), copied
+  /// \param dimensions the most directions of the learned map kept (0: all)
   template <class Rows>
-  explicit learned_metric(const Rows& rows, Search inner = {})
-      : rows_(std::make_shared<const Eigen::MatrixXd>(rows.template cast<double>())), inner_(std::move(inner)) {}
+  explicit learned_metric(const Rows& rows, Search inner = {}, index_t dimensions = 16)
+      : rows_(std::make_shared<const Eigen::MatrixXd>(rows.template cast<double>())),
+        inner_(std::move(inner)),
+        dimensions_(dimensions) {
+    if (dimensions < 0) detail::fail(errc::invalid_argument, "learned_metric: dimensions = ", dimensions, " < 0");
+  }
 
   /// The index refers to `data` (see SearchPolicy in search.hpp): a temporary would leave it dangling.
   void build(const constraint_matrix&&) = delete;
@@ -114,7 +86,7 @@ class learned_metric {
       detail::fail(errc::invalid_argument, "learned_metric: ", data.rows(), " constraint vectors for ", rows_->rows(),
                    " eigen-texture rows (one per sample texel, in the same order)");
     auto s = std::make_shared<state>();
-    s->metric = detail::fit_ridge_metric(data, *rows_);
+    s->metric = detail::fit_ridge_metric(data, *rows_, dimensions_);
     s->mapped = map(data, s->metric);
     s->data = &data;
     inner_.build(s->mapped);
@@ -141,8 +113,20 @@ class learned_metric {
     constraint_matrix mapped;                 // what the inner index refers to (at a fixed address)
     const constraint_matrix* data = nullptr;  // C^B, kept by reference as every policy does
   };
+  /// (c − c̄) T in double, `detail::product_rows` rows at a time: one reused buffer, not a double copy of all of c,
+  /// and each row's arithmetic independent of the rows that come with it (tiles map as the whole does).
   static constraint_matrix map(const constraint_matrix& c, const ridge_metric& m) {
-    return ((c.cast<double>().rowwise() - m.mean) * m.transform).template cast<float>();
+    constexpr index_t block = detail::product_rows;
+    constraint_matrix out(c.rows(), m.transform.cols());
+    Eigen::MatrixXd centred = Eigen::MatrixXd::Zero(block, c.cols()), mapped;
+    for (index_t r0 = 0; r0 < c.rows(); r0 += block) {
+      const index_t n = std::min(block, c.rows() - r0);
+      centred.topRows(n) = c.middleRows(r0, n).cast<double>().rowwise() - m.mean;
+      centred.bottomRows(block - n).setZero();
+      mapped.noalias() = centred * m.transform;
+      out.middleRows(r0, n) = mapped.topRows(n).template cast<float>();
+    }
+    return out;
   }
   constraint_matrix mapped_queries(const constraint_matrix& queries) const {
     if (!state_) detail::fail(errc::invalid_argument, "learned_metric: query before build");
@@ -152,6 +136,7 @@ class learned_metric {
 
   std::shared_ptr<const Eigen::MatrixXd> rows_;
   Search inner_;
+  index_t dimensions_;
   std::shared_ptr<const state> state_;
 };
 

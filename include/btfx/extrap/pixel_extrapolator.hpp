@@ -164,17 +164,29 @@ class pixel_extrapolator {
   }
 
   /// \brief The `k` nearest sample texels of every texel of tile `t` (raster order), for K-nearest regression
-  /// (`knn_regression.hpp`); `Search` must be a KnnSearchPolicy. Thread-safe (const).
+  /// (`knn_regression.hpp`), and the tile's C^S into `constraints` when it is not null; `Search` must be a
+  /// KnnSearchPolicy. Thread-safe (const).
   template <class S = Search>
-  knn_result match_knn(const image_set& scans, const tile& t, index_t k, const extrapolation_params& p) const {
+  knn_result match_knn(const image_set& scans, const tile& t, index_t k, const extrapolation_params& p,
+                       constraint_matrix* constraints = nullptr) const {
     static_assert(is_knn_search_policy_v<S>,
                   "btfx: match_knn needs a Search with query_knn (a KnnSearchPolicy: "
                   "default_search, kd_search, naive_search)");
     knn_result m;
-    query_tile(scans, t, p,
-               [&](const constraint_matrix& c, const search_params& sp) { search_.query_knn(c, k, sp, m); });
+    query_tile(scans, t, p, [&](const constraint_matrix& c, const search_params& sp) {
+      search_.query_knn(c, k, sp, m);
+      if (constraints) *constraints = c;
+    });
     return m;
   }
+
+  /// C^B of the last `prepare` (one row per sample texel), which the search policy indexes.
+  const constraint_matrix& sample_constraints() const {
+    if (!sample_) detail::fail(errc::invalid_argument, "pixel_extrapolator: sample_constraints() before prepare()");
+    return *sample_;
+  }
+  /// The search policy, built over `sample_constraints()` by `prepare`.
+  const Search& search() const noexcept { return search_; }
 
   /// \brief The tiles of the output after `prepare`: `p.tile_width` × `p.tile_height`, or one tile when
   /// `Features` does not state its footprint (it is then computed on the whole output).

@@ -71,7 +71,8 @@ std::string extrapolation_report_json(const extrapolation_report& r, const std::
   if (p.method == extrapolation_method::knn_regression)
     j.value("neighbours", (long long)p.knn.neighbours)
         .value("bandwidth", p.knn.bandwidth)
-        .value("metric", p.knn_learned_metric ? "learned" : "euclidean");
+        .value("metric", p.knn_learned_metric ? "learned" : "euclidean")
+        .value("residual", p.knn.residual);
   j.value("search", to_string(p.search))
       .value("fine_descriptors", p.preparation.fine_descriptors)
       .value("threads", resolve_threads(p.extrapolation.search.threads))

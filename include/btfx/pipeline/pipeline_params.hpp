@@ -52,7 +52,7 @@ struct pipeline_params {
   extrapolation_params extrapolation;   ///< --radius, --ws, --wc, --threads, --eps, --tile-size
   scan_preparation_params preparation;  ///< --calibration, --scan-dpi, --texel-dpi, --register, …
   extrapolation_method method = extrapolation_method::pixel;  ///< --method
-  knn_regression_params knn;                                  ///< --neighbours, --bandwidth (method knn)
+  knn_regression_params knn;  ///< --neighbours, --bandwidth, --residual (method knn; the CLI turns the residual on)
   /// --metric (method knn): match in the ridge metric learned on the sample (`learned_metric`, the default:
   /// the lowest e on the photograph set of docs/fidelity.md) or in plain Euclidean constraint space.
   bool knn_learned_metric = true;
