@@ -10,8 +10,8 @@
 /// so nearest in that space is nearest in predicted appearance. With W = A S Bᵀ (thin SVD) that distance is
 /// ‖(c − c') A S‖: the data and the queries are mapped by T = A S, and the inner policy searches there. T keeps
 /// the leading min(d, k, `dimensions`) singular directions (16 by default): the rest carry little of the metric
-/// (on the photograph set the 16th singular value is a tenth of the first or less; docs/fidelity.md), and an
-/// exact search in more than 24 dimensions falls back to comparing every pair.
+/// (at R = 1 on the photograph set of docs/fidelity.md the 16th singular value is an eighth of the first or
+/// less), and an exact search in more than 24 dimensions falls back to comparing every pair.
 ///
 /// Regulariser: W = (CᵀC + λ I)⁻¹ CᵀY on centred C and Y, λ by 5-fold cross-validation on the sample
 /// (`detail::cross_validated_ridge`, extrap/detail/ridge_regression.hpp); λ > 0 keeps it defined for duplicate
