@@ -170,8 +170,8 @@ int render(const std::vector<std::string>& argv) {
     btfx::fail(btfx::errc::invalid_argument, "--filter must be none or mip, got '", filter, "'");
   s.filter = filter == "mip";
   const std::string angular = a.get("angular", "knn");
-  if (angular != "knn" && angular != "nearest")
-    btfx::fail(btfx::errc::invalid_argument, "--angular must be nearest or knn, got '", angular, "'");
+  if (angular != "knn" && angular != "nearest" && angular != "barycentric")
+    btfx::fail(btfx::errc::invalid_argument, "--angular must be nearest, knn or barycentric, got '", angular, "'");
 
   btfx::require_not_an_input(out, {a.positional()[0]});
   const btfx::btf_file in = btfx::btf_file::read(a.positional()[0]);
@@ -191,10 +191,12 @@ int render(const std::vector<std::string>& argv) {
       std::printf("render: %lld of %lld rows\n", (long long)done, (long long)rows);
       std::fflush(stdout);
     };
-  const btfx::image<float> img = dfmf ? (angular == "knn" ? render_with<btfx::knn_directions<3>>(in.dfmf(), s, repeat)
-                                                          : render_with<btfx::nearest_direction>(in.dfmf(), s, repeat))
-                                      : (angular == "knn" ? render_with<btfx::knn_directions<3>>(in.fmf(), s, repeat)
-                                                          : render_with<btfx::nearest_direction>(in.fmf(), s, repeat));
+  const auto render_as = [&](const auto& btf) {
+    if (angular == "nearest") return render_with<btfx::nearest_direction>(btf, s, repeat);
+    if (angular == "barycentric") return render_with<btfx::barycentric_directions>(btf, s, repeat);
+    return render_with<btfx::knn_directions<3>>(btf, s, repeat);
+  };
+  const btfx::image<float> img = dfmf ? render_as(in.dfmf()) : render_as(in.fmf());
   if (exposure == "auto") tone.exposure = btfx::auto_exposure(img);
   write_rendering(img, out, tone);
   std::printf("rendered %s as a %s (%s camera, %zu light(s), %s directions%s, exposure %g) %lldx%lld -> %s\n",
@@ -209,7 +211,7 @@ const command_registrar render_registrar{
     {"render",
      "IN.btf --out IMG.png [--shape plane|sphere|cylinder] [--camera ortho|perspective] [--view THETA,PHI] [--fov DEG] "
      "[--light THETA,PHI[,I][+...]] [--point-light X,Y,Z[,I][+...]] [--size N|WxH] [--supersampling N] [--repeat N] "
-     "[--eye X,Y,Z --target X,Y,Z] [--filter none|mip] [--angular nearest|knn] [--exposure E|auto] "
+     "[--eye X,Y,Z --target X,Y,Z] [--filter none|mip] [--angular nearest|knn|barycentric] [--exposure E|auto] "
      "[--tone clamp|reinhard] [--white W] [--threads T] [--progress]",
      &render}};
 }  // namespace
