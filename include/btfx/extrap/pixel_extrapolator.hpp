@@ -173,9 +173,9 @@ class pixel_extrapolator {
                   "btfx: match_knn needs a Search with query_knn (a KnnSearchPolicy: "
                   "default_search, kd_search, naive_search)");
     knn_result m;
-    query_tile(scans, t, p, [&](const constraint_matrix& c, const search_params& sp) {
+    query_tile(scans, t, p, [&](constraint_matrix& c, const search_params& sp) {
       search_.query_knn(c, k, sp, m);
-      if (constraints) *constraints = c;
+      if (constraints) *constraints = std::move(c);  // the search is done with it
     });
     return m;
   }
@@ -274,11 +274,11 @@ class pixel_extrapolator {
   }
 
  private:
-  /// C^S of tile `t` and the search params addressed to its texels, handed to `query`.
+  /// C^S of tile `t` and the search params addressed to its texels, handed to `query` (which may keep C^S).
   template <class Query>
   void query_tile(const image_set& scans, const tile& t, const extrapolation_params& p, Query&& query) const {
     if (!sample_) detail::fail(errc::invalid_argument, "pixel_extrapolator: match or run of a tile before prepare()");
-    const constraint_matrix c = tile_constraint_vectors(scans, stats_, p.features, t);
+    constraint_matrix c = tile_constraint_vectors(scans, stats_, p.features, t);
     std::vector<index_t> texels(size_t(t.texels()));
     for (index_t y = 0; y < t.height; ++y)
       for (index_t x = 0; x < t.width; ++x) texels[size_t(x + t.width * y)] = t.x + x + stats_.width * (t.y + y);
