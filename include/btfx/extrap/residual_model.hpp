@@ -23,7 +23,7 @@
 BTFX_BEGIN_NAMESPACE
 
 /// The learned correction of K-nearest regression: W = A B, its leading `residual_rank` singular directions
-/// (the rest change e by under 1 % on the photograph set, and cost 4× the arithmetic at k = 100).
+/// (the rest change e by 0.5 % on the photograph set, and cost 3.5× the arithmetic at R = 1, k = 100).
 struct residual_model {
   Eigen::MatrixXd a;          ///< d × r (constraint dimensions × rank); empty: no correction
   Eigen::MatrixXd b;          ///< r × k (rank × components)
