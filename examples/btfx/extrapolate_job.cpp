@@ -38,7 +38,8 @@ const char* const extrapolate_usage =
     "[--neighbours K] [--bandwidth H] [--metric learned|euclidean] [--residual on|off] [--search "
     "default|kd|brute|pca|pca-exact|pca-reduced|naive|random] [--eps E] [--pca-components P] [--pca-candidates C] "
     "--out OUT.btf [--format fmf|dfmf] [--precision f16|f32|f64] [--report R.json] [--calibration calib.json] "
-    "[--register] [--max-shift MM] [--repair-defocus] [--scan-dpi N] [--fine-descriptors] [--texel-dpi N] [--debug-dir "
+    "[--register] [--max-shift MM] [--same-light auto|always|never] [--repair-defocus] [--scan-dpi N] "
+    "[--fine-descriptors] [--texel-dpi N] [--debug-dir "
     "DIR] "
     "[--tile-size T] [--tiles I/N] [--threads N] [--quiet]";
 
@@ -49,7 +50,7 @@ extrapolate_job parse_extrapolate_job(const std::vector<std::string>& argv) {
                {"sample",      "radius",     "ws",        "wc",        "out",       "report",         "threads",
                 "search",      "seed",       "format",    "precision", "eps",       "pca-components", "pca-candidates",
                 "calibration", "scan-dpi",   "texel-dpi", "debug-dir", "max-shift", "method",         "tile-size",
-                "tiles",       "neighbours", "bandwidth", "metric",    "residual"},
+                "tiles",       "neighbours", "bandwidth", "metric",    "residual",  "same-light"},
                {"register", "repair-defocus", "fine-descriptors", "quiet"}, {"scans"});
   job.sample_path = a.required("sample");
   btfx::extrapolation_output& out = job.out;
@@ -93,6 +94,13 @@ extrapolate_job parse_extrapolate_job(const std::vector<std::string>& argv) {
   if (a.has("texel-dpi")) s.texel_dpi = a.real("texel-dpi", 0);
   s.register_scans = a.has("register");
   if (a.has("max-shift")) s.max_shift_mm = a.real("max-shift", 0);
+  if (a.has("same-light")) {
+    using use = btfx::registration_params::same_light_use;
+    const std::string v = a.get("same-light", "");
+    if (v != "auto" && v != "always" && v != "never")
+      btfx::fail(btfx::errc::invalid_argument, "--same-light must be auto, always or never, got '", v, "'");
+    s.same_light = v == "always" ? use::always : v == "never" ? use::never : use::without_hue;
+  }
   s.repair_defocus = a.has("repair-defocus");
   s.fine_descriptors = a.has("fine-descriptors");
   out.report = a.get("report", "");

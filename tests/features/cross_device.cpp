@@ -202,10 +202,11 @@ cross_device_errors run_cross_device(const Scene& base, const std::string& label
 }
 }  // namespace
 
-// Measured (docs/calibration.md#cross-device), every scan misplaced, the 0° one too: at 1200 → 300 dpi
-// e = 12.0 % against 10.4 % for the ground-truth setting (1.16×) and 68.8 % for random assignment, without the
-// defocus repair 19.6 %; seed 3 1.17×; seeds 1–6 1.14–1.17× (median 1.155×). With the 0° scan exact, seeds 1–8
-// gave 1.12–1.23×; before the weighted registration pass seed 3 gave 2.18× and seed 7 1.60×.
+// Measured (docs/calibration.md#materials), every scan misplaced, the 0° one too: at 1200 → 300 dpi with hue and
+// the same-light pass (the default) e = 12.2 % against 10.4 % for the ground-truth setting (1.18×) and 68.8 % for
+// random assignment, without the defocus repair 19.7 %; seed 3 1.20×; seeds 1–6 1.16–1.20× (median 1.18×), with
+// hue alone 1.14–1.17× (median 1.155×). With the 0° scan exact, seeds 1–8 gave 1.12–1.23× on hue; before the
+// weighted registration pass seed 3 gave 2.18× and seed 7 1.60×.
 TEST_CASE("raw 1200 dpi scans → calibrate → register → extrapolate: ≤ 1.25× the ground-truth setting, ≤ 0.6× random",
           "[features][cross_device]") {
   // Seed 3 is the case where noisy hue in dark creases put the 180° scan's rotation off by 0.86° before the
@@ -216,7 +217,7 @@ TEST_CASE("raw 1200 dpi scans → calibrate → register → extrapolate: ≤ 1.
   CHECK(e.width >= 48);
   CHECK(e.cross <= 0.6 * e.random);
   CHECK(e.cross <= 1.25 * e.truth);      // the target of issues 6 and 18 (Sec. 4.2), every scan misplaced
-  CHECK(e.registration_texels <= 0.15);  // issue 18: measured 0.08–0.13 on seeds 1–6
+  CHECK(e.registration_texels <= 0.15);  // issue 18: measured 0.06–0.09 on seeds 1–6 (hue alone 0.08–0.13)
   // The defocus spot is in every scan and the repair is what meets the bound.
   for (index_t b : e.blurred) CHECK(b > 200);
   CHECK(e.unrepaired > 1.5 * e.truth);
@@ -228,19 +229,32 @@ TEST_CASE("raw 1200 dpi scans → calibrate → register → extrapolate: ≤ 1.
   CHECK(e.fine_descriptor != e.descriptor);  // the fine L̃ took effect
 }
 
+// Grey leather (chroma 0.05) has no hue to register on: the same-light pass registers it, with the defocus spot
+// equalised (docs/calibration.md#materials). Seeds 1–6: 1.17–1.20× the ground-truth setting (median 1.185×),
+// registration within 0.05–0.10 texel; before the equalisation 1.45–2.30×, 0.29–1.27 texel.
+TEST_CASE("grey leather across devices: the same-light pass under a defocus spot, ≤ 1.25× the ground-truth setting",
+          "[features][cross_device]") {
+  const std::uint64_t seed = GENERATE(1u, 3u);
+  const auto e = run_cross_device(grey_hide(), "grey leather", 1200, seed);
+  CAPTURE(seed, e.cross, e.truth, e.registration_texels);
+  for (size_t o = 1; o < 4; ++o) CHECK_FALSE(e.hue[o]);
+  CHECK(e.cross <= 1.25 * e.truth);
+  CHECK(e.registration_texels <= 0.15);
+}
+
 // At 300 dpi the registration warps on the texel grid itself (a sub-texel shift interpolates between texels,
-// a low-pass the sample's texels do not have): e = 25.3 % against 10.4 % (2.44×; with the 0° scan exact 25.6 %,
-// 2.35× with one registration pass), 14.6 % with misplacement alone.
+// a low-pass the sample's texels do not have): e = 18.7 % against 10.4 % (1.80×; registered on hue alone 25.3 %,
+// 2.44×), 14.6 % with misplacement alone.
 TEST_CASE("raw 300 dpi scans → calibrate → register → extrapolate: ≤ 0.6× random assignment",
           "[features][cross_device]") {
   const auto e = run_cross_device(btfx::sim::leather{}, "leather", 300);
   CAPTURE(e.cross, e.unrepaired, e.truth, e.random);
   CHECK(e.width >= 48);
   CHECK(e.cross <= 0.6 * e.random);
-  CHECK(e.cross <= 2.6 * e.truth);  // regression guard at the measured 2.44× (2.47× with the 0° scan exact)
+  CHECK(e.cross <= 2.0 * e.truth);  // regression guard at the measured 1.80× (2.44× on hue alone)
 }
 
-// The table of docs/calibration.md#same-light (seeds 1–6, ~20 s each): ./btfx_tests "[.cross_device_table]"
+// The table of docs/calibration.md#materials (seeds 1–6, ~3 s each): ./btfx_tests "[.cross_device_table]"
 TEST_CASE("cross-device table: leather, woven cloth, grey leather, greige cloth, seeds 1–6", "[.cross_device_table]") {
   auto table = [](const auto& scene, const char* label) {
     std::vector<double> ratios;

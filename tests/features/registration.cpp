@@ -11,6 +11,7 @@
 #include "../test_support.hpp"
 #include "true_placement.hpp"
 
+#include <cstdio>
 #include <limits>
 
 using btfx::index_t;
@@ -48,15 +49,17 @@ struct flat_sheet {
   }
 };
 
-/// Four misplaced (unless `misplaced` is false), noisy 1200 dpi scans of `scene` and where the scanner placed them.
-template <class Scene>
+/// Four misplaced (unless `misplaced` is false), noisy 1200 dpi scans of `scene` and where the scanner placed them;
+/// `Extra` effects on top.
+template <class Scene, class... Extra>
 btfx::image_set placed_scans(const Scene& scene, std::uint64_t seed, index_t texels,
                              std::array<btfx::sample_placement, 4>& placed, bool misplaced = true,
                              double misplacement_scale = 1) {
   btfx::simulated_scanner_params sp;
   sp.size = texels;
   sp.seed = seed;
-  btfx::simulated_scanner<Scene, btfx::misplacement, btfx::illumination_falloff, btfx::sensor_noise> scanner(scene, sp);
+  btfx::simulated_scanner<Scene, btfx::misplacement, btfx::illumination_falloff, btfx::sensor_noise, Extra...> scanner(
+      scene, sp);
   auto& m = scanner.template effect_params<btfx::misplacement>();
   if (!misplaced) m = {0, 0};
   m.rotation_sigma_deg *= misplacement_scale, m.shift_sigma_mm *= misplacement_scale;
@@ -204,6 +207,43 @@ TEST_CASE("a uniformly grey material registers on the same-light cue", "[feature
   hue_only.same_light = btfx::registration_params::same_light_use::never;
   CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300, hue_only),
                     Catch::Contains("hue correlation") && Catch::Contains("do not overlap"));
+}
+
+// The realistic scanner's defocus spot (radius 1.5 + 0.7 mm on a 5.4 mm sample) blurs most pixels in one of the four
+// scans, and a blurred scan is not its sharp prediction under its light. Blurring the other scans there to the
+// spot's blur restores the same-light relation (docs/calibration.md#same-light, "Defocus equalisation").
+TEST_CASE("the same-light pass equalises a defocus spot", "[features][registration]") {
+  const std::uint64_t seed = GENERATE(1u, 2u);
+  std::array<btfx::sample_placement, 4> placed;
+  const btfx::image_set raw = placed_scans<grey_leather, btfx::defocus>(grey_leather{}, seed, 64, placed);
+  const auto r = btfx::register_scans(raw, 1200, 300);
+  CAPTURE(seed, r.defocus_sigma_px);
+  CHECK(r.same_light);
+  // The spot's σ is 0.12 mm, 5.7 px; the mix of sharp and blurred at its rim asks for a little more.
+  CHECK(r.defocus_sigma_px >= 4);
+  CHECK(r.defocus_sigma_px <= 10);
+  btfx::registration_params unequalised;
+  unequalised.equalise_defocus = false;
+  double worst_off = 0;
+  try {
+    const auto u = btfx::register_scans(raw, 1200, 300, unequalised);
+    for (size_t o = 1; o < 4; ++o) worst_off = std::max(worst_off, worst_error(u, placed, raw[0], o));
+  } catch (const btfx::error&) {
+    worst_off = std::numeric_limits<double>::infinity();  // refused: the correlation fell below 0.25
+  }
+  double worst = 0;
+  for (size_t o = 1; o < 4; ++o) {
+    worst = std::max(worst, worst_error(r, placed, raw[0], o));
+    CAPTURE(o, worst, worst_off, r.correlation[o]);
+    CHECK(worst <= 0.15 * r.factor);
+    CHECK(r.correlation[o] > 0.5);
+  }
+  std::printf("defocus equalisation, seed %llu: sigma %.1f px, worst %.2f px, without %.2f px\n",
+              (unsigned long long)seed, r.defocus_sigma_px, worst, worst_off);
+  CHECK(worst_off > 1.5 * worst);
+  // Without a spot the pass leaves the features as they are.
+  const btfx::image_set sharp = placed_scans(grey_leather{}, seed, 64, placed);
+  CHECK(btfx::register_scans(sharp, 1200, 300).defocus_sigma_px == 0);
 }
 
 // Neither hue nor relief: nothing to register on, refused rather than registered anywhere.

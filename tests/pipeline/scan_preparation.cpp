@@ -20,6 +20,11 @@ TEST_CASE("prepare_scans refuses the combinations that cannot work, before any w
   CHECK_THAT(refusal([](btfx::pipeline_params& p) { p.preparation.repair_defocus = true; }),
              Contains("--repair-defocus needs --register"));
   CHECK_THAT(refusal([](btfx::pipeline_params& p) {
+               p.preparation.scan_dpi = 600;
+               p.preparation.same_light = btfx::registration_params::same_light_use::never;
+             }),
+             Contains("--same-light needs --register") && Contains("same_light needs register_scans"));
+  CHECK_THAT(refusal([](btfx::pipeline_params& p) {
                p.preparation.scan_dpi = 600, p.preparation.fine_descriptors = true;  // w_s = 0
              }),
              Contains("--fine-descriptors needs --ws > 0") && Contains("features.w_s > 0"));

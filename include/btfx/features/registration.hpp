@@ -68,13 +68,21 @@ struct registration_params {
   /// shift wins (a periodic weave matches one period off about as well: docs/calibration.md#periodic).
   double peak_tolerance = 0.02;
   /// When the same-light pass runs (docs/calibration.md#same-light): every scan registered against the prediction
-  /// of itself under its own light from the other three. `without_hue`: when some scan has no hue to match on
-  /// (on scans with a defocus spot it is less accurate than hue where hue works); `never`: hue only, a material
-  /// without hue is refused.
+  /// of itself under its own light from the other three, after hue has found it. `always` (the default): hue is
+  /// biased by the light on a weave, the pass is not (docs/calibration.md#materials: woven cloth 2.1× → 1.5× the
+  /// ground-truth setting, leather 1.155× → 1.18×); `without_hue`: only when some scan has no hue to match on;
+  /// `never`: hue only, a material without hue is refused.
   enum class same_light_use { never, without_hue, always };
-  same_light_use same_light = same_light_use::without_hue;
+  same_light_use same_light = same_light_use::always;
   int same_light_levels = 2;  ///< the same-light pass runs on this many of the finest pyramid levels
-  unsigned threads = 0;       ///< for the Gauss–Newton sums; 0 = all hardware threads (results do not depend on it)
+  /// The same-light pass blurs, where some scan is out of focus, the other scans to the same blur
+  /// (docs/calibration.md#same-light, "Defocus equalisation"); false: only the sharpness weight.
+  bool equalise_defocus = true;
+  /// Blur of the same-light pass's linear colour, pixels of each level: the pass compares values, not hue, so it
+  /// keeps the detail (grey leather with the defocus spot, seeds 1–6: 0.6 px registers within 0.10 texel, 2 px
+  /// within 0.20, docs/calibration.md#materials).
+  double same_light_sigma = 0.6;
+  unsigned threads = 0;  ///< for the Gauss–Newton sums; 0 = all hardware threads (results do not depend on it)
   resample_params resampling;
 };
 
@@ -84,10 +92,12 @@ struct registration_result {
   std::array<rigid_transform, 4> transforms;           ///< scan o's residual misplacement against scan 0, scan pixels
   std::array<double, 4> correlation{1, 0, 0, 0};       ///< NCC of the aligned feature images (of the last pass)
   std::array<bool, 4> hue{true, false, false, false};  ///< the hue pass found scan o (else it started from luminance)
-  index_t crop_x = 0, crop_y = 0;                      ///< first texel of the crop in scan 0's texel grid
-  index_t width = 0, height = 0;                       ///< the registered grid, texels
-  double factor = 1;                                   ///< scan pixels per texel
-  resample_params resampling;                          ///< the low-pass applied before sampling
+  bool same_light = false;                             ///< the same-light pass refined all four (`same_light_use`)
+  double defocus_sigma_px = 0;     ///< the defocus spot's blur the same-light pass equalised, scan pixels; 0 = none
+  index_t crop_x = 0, crop_y = 0;  ///< first texel of the crop in scan 0's texel grid
+  index_t width = 0, height = 0;   ///< the registered grid, texels
+  double factor = 1;               ///< scan pixels per texel
+  resample_params resampling;      ///< the low-pass applied before sampling
 };
 
 namespace detail {
@@ -597,17 +607,11 @@ void refine_jointly(const std::array<feature_map, 4>& f, const image<float>& sha
   t = x.t;
 }
 
-/// \brief Per pixel of scan 0 at pyramid level `lvl`, how sharp all four scans are there through `t` (that level's
-/// transforms): e_k, the high-pass energy (luminance minus its blur with σ = 1, squared, blurred with σ = 3) of
-/// scan k, against the median of the four: ω = Π_k min(1, e_k / (½ median))². A defocus spot blurs a different
-/// part of the sample in each turned scan, and a prediction from a blurred scan is not the sharp scan's under
-/// its light. The weight multiplies a residual that vanishes at the true placement whatever the weight, so it
-/// cannot move the estimate with the light.
+/// Per scan of `levels` at level `lvl`, in its own frame: e_k, the high-pass energy of its luminance (minus its blur
+/// with σ = 1, squared, blurred with σ = 3). A defocus spot takes it away where it blurs the scan.
 template <class = void>
-image<float> sharpness_weight(const std::array<std::vector<image<float>>, 4>& levels, size_t lvl,
-                              const std::array<rigid_transform, 4>& t) {
+std::array<image<float>, 4> high_pass_energy(const std::array<std::vector<image<float>>, 4>& levels, size_t lvl) {
   const index_t w = levels[0][lvl].width(), h = levels[0][lvl].height();
-  const Eigen::Vector2d c = centre_of(levels[0][lvl]);
   std::array<image<float>, 4> e;
   for (size_t k = 0; k < 4; ++k) {
     const image<float>& img = levels[k][lvl];
@@ -622,17 +626,37 @@ image<float> sharpness_weight(const std::array<std::vector<image<float>>, 4>& le
     detail::separable_filter(lum.planes(), w, h, detail::gaussian_taps(3.0));
     e[k] = std::move(lum);
   }
+  return e;
+}
+
+/// The energies `e` (`high_pass_energy`) of the four scans at the surface point of scan-0 pixel `q`, through `t`;
+/// false where some scan does not cover it.
+template <class = void>
+bool energies_at(const std::array<image<float>, 4>& e, const std::array<rigid_transform, 4>& t,
+                 const Eigen::Vector2d& q, const Eigen::Vector2d& c, std::array<double, 4>& v) {
+  const index_t w = e[0].width(), h = e[0].height();
+  for (size_t k = 0; k < 4; ++k) {
+    const Eigen::Vector2d p = t[k].apply(q, c);
+    if (p.x() < 0 || p.y() < 0 || p.x() > double(w - 1) || p.y() > double(h - 1)) return false;
+    v[k] = bilinear(e[k], p.x(), p.y(), 0);
+  }
+  return true;
+}
+
+/// \brief Per pixel of scan 0, how sharp all four scans are there through `t` (that level's transforms), from their
+/// energies `e` against the median of the four: ω = Π_k min(1, e_k / (½ median))². A defocus spot blurs a different
+/// part of the sample in each turned scan, and a prediction from a blurred scan is not the sharp scan's under its
+/// light. The weight multiplies a residual that vanishes at the true placement whatever the weight, so it cannot
+/// move the estimate with the light.
+template <class = void>
+image<float> sharpness_weight(const std::array<image<float>, 4>& e, const std::array<rigid_transform, 4>& t) {
+  const index_t w = e[0].width(), h = e[0].height();
+  const Eigen::Vector2d c = centre_of(e[0]);
   image<float> omega(w, h, 1, 0.f);
   for (index_t y = 0; y < h; ++y)
     for (index_t x = 0; x < w; ++x) {
       std::array<double, 4> v{};
-      bool inside = true;
-      for (size_t k = 0; k < 4 && inside; ++k) {
-        const Eigen::Vector2d q = t[k].apply({double(x), double(y)}, c);
-        inside = q.x() >= 0 && q.y() >= 0 && q.x() <= double(w - 1) && q.y() <= double(h - 1);
-        if (inside) v[k] = bilinear(e[k], q.x(), q.y(), 0);
-      }
-      if (!inside) continue;
+      if (!energies_at(e, t, {double(x), double(y)}, c, v)) continue;
       std::array<double, 4> sorted = v;
       std::sort(sorted.begin(), sorted.end());
       const double half_median = 0.25 * (sorted[1] + sorted[2]);
@@ -643,16 +667,95 @@ image<float> sharpness_weight(const std::array<std::vector<image<float>>, 4>& le
   return omega;
 }
 
+/// \brief Defocus equalisation (docs/calibration.md#same-light). Where scan j is out of focus it shows
+/// (1 − b_j) S_j + b_j G_σ * S_j (S_j the sharp image, b_j its blur there): the same-light relation Σ_k v_k I_k = 0
+/// is linear, so it holds again once every other scan is blurred alike there: f_k ← (1 − n_k) f_k + n_k G_σ * f_k,
+/// n_k = max_j b_j − b_k. The blur b_j = 1 − √r_j from r_j, scan j's energy over the second largest of the four at
+/// that surface point (the blurred share keeps almost none of it); r above 0.64 counts as sharp (the lights alone
+/// change the detail that much). σ is the candidate with the smallest mean |residual| on the pixels some scan
+/// blurs by half or more, `sigma` < 0 to choose it, ≥ 0 to take it (pixels of the finest level); 0 leaves the
+/// features as they are (no spot). Returns the σ used. The weights come from the start's transforms `t`: the
+/// spot's rim is smooth, so a misplacement of a few pixels moves them little.
+template <class = void>
+double equalise_defocus(const std::array<image<float>, 4>& e, const std::array<rigid_transform, 4>& t, size_t lvl,
+                        std::array<feature_map, 4>& f, double sigma) {
+  const index_t w = f[0].width(), h = f[0].height(), nc = f[0].channels();
+  const Eigen::Vector2d c = centre_of(f[0]);
+  auto blur_at = [&](const Eigen::Vector2d& q, std::array<double, 4>& b) {
+    if (!energies_at(e, t, q, c, b)) return false;
+    std::array<double, 4> sorted = b;
+    std::sort(sorted.begin(), sorted.end());
+    for (double& x : b)
+      x = sorted[2] > 0 ? std::clamp((0.8 - std::sqrt(std::min(1.0, x / sorted[2]))) / 0.8, 0.0, 1.0) : 0;
+    return true;
+  };
+  std::array<image<float>, 4> need;  // n_k in scan k's own frame
+  bool any = false;
+  for (size_t k = 0; k < 4; ++k) {
+    need[k] = image<float>(w, h, 1, 0.f);
+    const rigid_transform back = t[k].inverse();
+    for (index_t y = 0; y < h; ++y)
+      for (index_t x = 0; x < w; ++x) {
+        std::array<double, 4> b{};
+        if (!blur_at(back.apply({double(x), double(y)}, c), b)) continue;
+        need[k](x, y, 0) = float(std::max(0.0, *std::max_element(b.begin(), b.end()) - b[k]));
+        any = any || need[k](x, y, 0) > 0;
+      }
+  }
+  if (!any || sigma == 0) return sigma;
+  auto equalised = [&](double s) {
+    std::array<feature_map, 4> g = f;
+    for (size_t k = 0; k < 4; ++k) {
+      planar_map blurred = f[k].planes();
+      separable_filter(blurred, w, h, gaussian_taps(s));
+      for (index_t i = 0; i < w * h; ++i)
+        g[k].planes().row(i) += need[k].planes()(i, 0) * (blurred.row(i) - f[k].planes().row(i));
+    }
+    return g;
+  };
+  const double to_level = 1.0 / double(index_t(1) << lvl);
+  if (sigma > 0) {
+    f = equalised(std::max(0.3, sigma * to_level));
+    return sigma;
+  }
+  std::vector<Eigen::Vector2d> spot;  // the pixels of scan 0 where some scan is blurred by half or more
+  for (index_t y = 0; y < h; ++y)
+    for (index_t x = 0; x < w; ++x) {
+      std::array<double, 4> b{};
+      if (blur_at({double(x), double(y)}, b) && *std::max_element(b.begin(), b.end()) >= 0.5)
+        spot.emplace_back(double(x), double(y));
+    }
+  double best = std::numeric_limits<double>::infinity(), chosen = 0;
+  std::array<feature_map, 4> kept = f;
+  for (double s : {0.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0, 12.0, 16.0}) {
+    std::array<feature_map, 4> g = s > 0 ? equalised(std::max(0.3, s * to_level)) : f;
+    double sum = 0;
+    for (const Eigen::Vector2d& q : spot)
+      for (index_t ch = 0; ch < nc; ++ch) {
+        double r = 0;
+        for (size_t k = 0; k < 4; ++k) {
+          const Eigen::Vector2d pk = t[k].apply(q, c);
+          r += (k % 2 ? -1.0 : 1.0) * bilinear(g[k], pk.x(), pk.y(), ch);
+        }
+        sum += std::abs(r);
+      }
+    if (sum < best) best = sum, chosen = s, kept = std::move(g);
+  }
+  f = std::move(kept);
+  return chosen;
+}
+
 /// \brief The same-light pass (docs/calibration.md#same-light). Under the four lamps of one elevation at azimuths
 /// 0, 90, 180, 270° a Lambertian pixel's four values I_o = ρ l_o · n satisfy I_0 − I_90 + I_180 − I_270 = 0
 /// (l_0 + l_180 = l_90 + l_270), so photometric stereo on the other three predicts scan o under its own light
 /// exactly: P_o = I_{o+90} + I_{o−90} − I_{o+180}, whatever the albedo and the relief. The scans are registered
 /// against their predictions all at once (`refine_jointly`, on the linear colour blurred by σ) on the finest
 /// `same_light_levels` pyramid levels (coarsest first). Transforms are scan pixels of scan 0 → scan o (t[0] the
-/// identity); `correlation[o]` receives the NCC of scan o and its prediction on the finest level.
+/// identity); `correlation[o]` receives the NCC of scan o and its prediction on the finest level. Returns the
+/// defocus spot's σ it equalised (`equalise_defocus`), pixels of the finest level; 0 = none.
 template <class = void>
-void same_light_pass(const image_set& s, std::array<rigid_transform, 4>& t, const registration_params& p,
-                     std::array<double, 4>& correlation) {
+double same_light_pass(const image_set& s, std::array<rigid_transform, 4>& t, const registration_params& p,
+                       std::array<double, 4>& correlation) {
   std::array<std::vector<image<float>>, 4> levels;
   for (size_t o = 0; o < 4; ++o) levels[o] = pyramid(s[o], p.coarse_size);
   double mean = 0;  // one scale for every scan keeps their relative brightness (the prediction's weights are ±1)
@@ -660,21 +763,36 @@ void same_light_pass(const image_set& s, std::array<rigid_transform, 4>& t, cons
   mean /= 3 * double(std::max<index_t>(1, s[0].texels()));
   const double scale = mean > 1e-12 ? 1 / mean : 1.0;
   const size_t top = std::min(levels[0].size(), size_t(std::max(1, p.same_light_levels)));
-  for (size_t lvl = top; lvl-- > 0;) {
-    const double to_level = 1.0 / double(index_t(1) << lvl);
-    const double sigma = std::max(1.0, p.feature_sigma * to_level);
+  auto features_at = [&](size_t lvl) {
     std::array<feature_map, 4> f;
     for (size_t o = 0; o < 4; ++o) {
       f[o] = levels[o][lvl];
       f[o].planes() *= float(scale);
-      detail::separable_filter(f[o].planes(), f[o].width(), f[o].height(), detail::gaussian_taps(sigma));
+      detail::separable_filter(f[o].planes(), f[o].width(), f[o].height(), detail::gaussian_taps(p.same_light_sigma));
     }
+    return f;
+  };
+  auto transforms_at = [&](size_t lvl) {
+    std::array<rigid_transform, 4> tl = t;
+    for (auto& x : tl) x.dx /= double(index_t(1) << lvl), x.dy /= double(index_t(1) << lvl);
+    return tl;
+  };
+  // The defocus spot's blur, chosen once on the level below the pass where there is one (a quarter of the work of
+  // its coarsest level, and the spot is many pixels wide there too); 0 = no spot.
+  double spot_sigma = 0;
+  if (p.equalise_defocus) {
+    const size_t lvl = std::min(top, levels[0].size() - 1);
+    std::array<feature_map, 4> f = features_at(lvl);
+    spot_sigma = std::max(0.0, equalise_defocus(high_pass_energy(levels, lvl), transforms_at(lvl), lvl, f, -1));
+  }
+  for (size_t lvl = top; lvl-- > 0;) {
+    const double to_level = 1.0 / double(index_t(1) << lvl);
+    std::array<feature_map, 4> f = features_at(lvl);
     const index_t w = f[0].width(), h = f[0].height(), nc = f[0].channels();
     if (nc > 3)
       fail(errc::invalid_input, "registration: the scans have ", nc, " channels; the same-light pass takes up to 3");
     const Eigen::Vector2d c = centre_of(f[0]);
-    std::array<rigid_transform, 4> tl = t;
-    for (auto& x : tl) x.dx *= to_level, x.dy *= to_level;
+    std::array<rigid_transform, 4> tl = transforms_at(lvl);
     feature_map prediction(w, h, nc + 1);
     // Builds P_o and its coverage (the weight channel: 1 where every scan of the prediction covers the pixel).
     auto predict = [&](size_t o) {
@@ -697,7 +815,9 @@ void same_light_pass(const image_set& s, std::array<rigid_transform, 4>& t, cons
           prediction(x, y, nc) = inside ? 1.f : 0.f;
         }
     };
-    refine_jointly(f, sharpness_weight(levels, lvl, tl), tl, p);
+    const std::array<image<float>, 4> e = high_pass_energy(levels, lvl);
+    if (spot_sigma > 0) equalise_defocus(e, tl, lvl, f, spot_sigma);
+    refine_jointly(f, sharpness_weight(e, tl), tl, p);
     for (size_t o = 1; o < 4; ++o) t[o] = {tl[o].rotation_deg, tl[o].dx / to_level, tl[o].dy / to_level};
     if (lvl == 0)
       for (size_t o = 1; o < 4; ++o) {
@@ -705,6 +825,7 @@ void same_light_pass(const image_set& s, std::array<rigid_transform, 4>& t, cons
         correlation[o] = aligned_correlation(prediction, f[o], tl[o], std::max<index_t>(2, w / 32), nc);
       }
   }
+  return spot_sigma;
 }
 }  // namespace detail
 
@@ -766,11 +887,13 @@ registration_result register_scans(const image_set& scans, double scan_dpi, doub
                  " dpi must be finite and positive, the scan at least as fine as the texels");
   if (!(p.max_shift > 0 && p.max_shift < 0.5) || !(p.max_rotation_deg >= 0 && p.max_rotation_deg <= 20) ||
       p.coarse_size < 16 || p.iterations < 1 || !(p.chroma_knee >= 0 && p.chroma_knee <= 100) ||
-      !(p.peak_tolerance >= 0 && p.peak_tolerance <= 1) || p.same_light_levels < 1)
+      !(p.peak_tolerance >= 0 && p.peak_tolerance <= 1) || p.same_light_levels < 1 ||
+      !(p.same_light_sigma >= 0.3 && p.same_light_sigma <= 10))
     detail::fail(errc::invalid_argument, "registration: max shift ", p.max_shift, " (0 … 0.5), max rotation ",
                  p.max_rotation_deg, "° (0 … 20), coarse size ", p.coarse_size, " (≥ 16), ", p.iterations,
                  " iterations (≥ 1), chroma knee ", p.chroma_knee, " (0 … 100), peak tolerance ", p.peak_tolerance,
-                 " (0 … 1), same-light pass on ", p.same_light_levels, " levels (≥ 1)");
+                 " (0 … 1), same-light pass on ", p.same_light_levels, " levels (≥ 1) with σ ", p.same_light_sigma,
+                 " px (0.3 … 10)");
   image_set s;
   for (size_t o = 0; o < 4; ++o) {
     require_finite(scans[o], "scan " + std::to_string(o * 90) + "°");
@@ -800,7 +923,8 @@ registration_result register_scans(const image_set& scans, double scan_dpi, doub
   const bool same_light =
       p.same_light == registration_params::same_light_use::always ||
       (p.same_light == registration_params::same_light_use::without_hue && !(r.hue[1] && r.hue[2] && r.hue[3]));
-  if (same_light) detail::same_light_pass(s, r.transforms, p, r.correlation);
+  r.same_light = same_light;
+  if (same_light) r.defocus_sigma_px = detail::same_light_pass(s, r.transforms, p, r.correlation);
   for (size_t o = 1; o < 4; ++o)
     if (!(r.correlation[o] >= p.min_correlation)) refuse(o, same_light ? "same-light" : "hue");
   // The common area: shrink the first scan's frame until its corners land inside every scan.

@@ -86,6 +86,13 @@ std::string job_description(const btf_file& sample, const prepared_scans& prepar
       << "; tile-size " << e.tile_width << "x" << e.tile_height << "; topview " << e.topview_theta_deg;
   if (s.calibration) job << "; calibration";
   if (s.register_scans) job << "; register";
+  if (s.max_shift_mm) job << "; max-shift " << *s.max_shift_mm;
+  using use = registration_params::same_light_use;
+  if (s.same_light)
+    job << "; same-light "
+        << (*s.same_light == use::always  ? "always"
+            : *s.same_light == use::never ? "never"
+                                          : "auto");
   if (s.fine_descriptors) job << "; fine-descriptors";
   if (s.repair_defocus) job << "; repair-defocus";
   return job.str();

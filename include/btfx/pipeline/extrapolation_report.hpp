@@ -98,6 +98,7 @@ std::string extrapolation_report_json(const extrapolation_report& r, const std::
     const registration_result& reg = *r.registration;
     j.begin_object("registration").value("scan_dpi", r.scan_dpi.value_or(0.0)).value("texel_dpi", r.texel_dpi);
     j.value("crop_x_texels", (long long)reg.crop_x).value("crop_y_texels", (long long)reg.crop_y);
+    j.value("cue", reg.same_light ? "same-light" : "hue").value("defocus_sigma_px", reg.defocus_sigma_px);
     j.begin_array("scans");
     for (size_t o = 0; o < 4; ++o) {
       j.begin_object()

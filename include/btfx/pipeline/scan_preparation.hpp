@@ -74,6 +74,9 @@ void check_scan_preparation(const scan_preparation_params& s, const feature_para
   if (s.max_shift_mm && !(*s.max_shift_mm > 0 && std::isfinite(*s.max_shift_mm)))
     fail(errc::invalid_argument, "--max-shift must be a positive number of mm, got ", *s.max_shift_mm,
          " (scan_preparation_params::max_shift_mm)");
+  if (s.same_light && !s.register_scans)
+    fail(errc::invalid_argument, "--same-light needs --register: it chooses a registration cue (same_light needs ",
+         "register_scans)");
   if (s.repair_defocus && !s.register_scans)
     fail(errc::invalid_argument,
          "--repair-defocus needs --register: it compares the aligned scans (repair_defocus needs register_scans)");
@@ -143,6 +146,7 @@ prepared_scans prepare_scans(raw_scans raw, const btf_file& sample, const pipeli
     registration_params rp;
     rp.threads = p.extrapolation.search.threads;
     if (s.max_shift_mm) rp.max_shift = detail::max_shift_fraction(*s.max_shift_mm, scan_dpi, scans);
+    if (s.same_light) rp.same_light = *s.same_light;
     r.registration = register_scans(scans, scan_dpi, r.texel_dpi, rp);
     scans = std::move(r.registration->images);
     r.registration->images = image_set{};
