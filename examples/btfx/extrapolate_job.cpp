@@ -1,6 +1,8 @@
 // The job of `btfx extrapolate` and `btfx-mpi extrapolate`: options, inputs, scan preparation, summary.
 #include "extrapolate_job.hpp"
 
+#include <btfx/features/feature_figures.hpp>
+
 #include "bonn_files.hpp"
 #include "calibration_file.hpp"
 #include "pictures.hpp"
@@ -138,6 +140,8 @@ prepared_job read_and_prepare(extrapolate_job& job, bool pictures) {
     for (size_t o = 0; o < 4; ++o)
       write_preview(prepared.images[o], debug + "/aligned_" + std::to_string(o * 90) + ".png");
     write_feature_figures(debug, btfx::sample_topviews(sample, prepared), prepared.images);
+    if (prepared.registration)
+      btfx::write_png_srgb8(btfx::registration_figure(prepared.images), debug + "/registration.png");
   }
   return {std::move(sample), std::move(prepared)};
 }

@@ -48,7 +48,7 @@ if(NOT out MATCHES "registered scan 90 deg: rotation")
   message(FATAL_ERROR "extrapolate did not report the registration:\n${out}")
 endif()
 foreach(f aligned_0.png aligned_90.png aligned_180.png aligned_270.png histograms_r.png histograms_g.png histograms_b.png
-          descriptors_scans.png descriptors_sample.png)
+          descriptors_scans.png descriptors_sample.png registration.png)
   if(NOT EXISTS ${WORK}/debug/${f})
     message(FATAL_ERROR "--debug-dir did not write ${f}")
   endif()

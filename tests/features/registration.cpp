@@ -1,6 +1,7 @@
 // Registration of four differently lit, misplaced scans of relief (Sec. 3.2.1), and dpi → texel resampling.
 #include <btfx/device/four_orientation_scan.hpp>
 #include <btfx/device/simulated_scanner.hpp>
+#include <btfx/features/feature_figures.hpp>
 #include <btfx/features/registration.hpp>
 #include <btfx/sim/cobblestones.hpp>
 #include <btfx/sim/leather.hpp>
@@ -246,6 +247,42 @@ TEST_CASE("the same-light pass equalises a defocus spot", "[features][registrati
   CHECK(btfx::register_scans(sharp, 1200, 300).defocus_sigma_px == 0);
 }
 
+// --debug-dir's registration picture: on registered scans the same-light residual is small; one scan a texel off
+// leaves the relief in it.
+TEST_CASE("the registration figure shows the same-light residual of the registered scans", "[features][registration]") {
+  std::array<btfx::sample_placement, 4> placed;
+  const btfx::image_set raw = placed_scans(grey_leather{}, 1, 48, placed);
+  const auto r = btfx::register_scans(raw, 1200, 300);
+  const index_t w = r.images[0].width(), h = r.images[0].height();
+  const btfx::image<float> fig = btfx::registration_figure(r.images);
+  const index_t m = (128 + std::min(w, h) - 1) / std::min(w, h);
+  CHECK(fig.width() == 4 * m * w + 3 * 4);
+  CHECK(fig.height() == 4 * m * h + 3 * 4);
+  CHECK(fig.channels() == 3);
+  CHECK(fig.all_finite());
+  CHECK(fig.planes().minCoeff() >= 0);
+  CHECK(fig.planes().maxCoeff() <= 1);
+  auto mean_abs = [](const btfx::image<float>& img, index_t x0, index_t x1) {  // over columns [x0, x1)
+    double sum = 0;
+    for (index_t y = 1; y + 1 < img.height(); ++y)
+      for (index_t x = x0; x < x1; ++x)
+        for (index_t c = 0; c < img.channels(); ++c) sum += std::abs(double(img(x, y, c)));
+    return sum / double((img.height() - 2) * (x1 - x0) * img.channels());
+  };
+  btfx::image_set shifted = r.images;  // the 180° scan one texel to the left
+  for (index_t y = 0; y < h; ++y)
+    for (index_t x = 0; x + 1 < w; ++x)
+      for (index_t c = 0; c < 3; ++c) shifted[2](x, y, c) = r.images[2](x + 1, y, c);
+  for (size_t o = 0; o < 4; ++o) {
+    const double good = mean_abs(btfx::same_light_residual(r.images, o), 1, w - 2),
+                 bad = mean_abs(btfx::same_light_residual(shifted, o), 1, w - 2),
+                 signal = mean_abs(r.images[o], 1, w - 2);
+    CAPTURE(o, good, bad, signal);
+    CHECK(good < 0.05 * signal);  // measured 0.015 of it (seed 1)
+    CHECK(bad > 5 * good);        // measured 15×
+  }
+}
+
 // Neither hue nor relief: nothing to register on, refused rather than registered anywhere.
 TEST_CASE("a flat uniform sheet is refused as not matching", "[features][registration][hard]") {
   btfx::simulated_scanner_params sp;
@@ -268,6 +305,12 @@ TEST_CASE("registration refuses scans that do not show the same area", "[feature
     b.place(90);
     raw[1] = b.acquire(req);
     CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300), Catch::Contains("do not overlap"));
+  }
+  SECTION("scans in the wrong order are named") {
+    std::swap(raw[1], raw[3]);
+    CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300),
+                      Catch::Contains("scan 90° matches scan 0° when turned as the 270° scan") &&
+                          Catch::Contains("not in the order 0°, 90°, 180°, 270°"));
   }
   SECTION("scans of different sizes") {
     raw[2] = btfx::image<float>(raw[0].width() - 4, raw[0].height(), 3, 0.5f);

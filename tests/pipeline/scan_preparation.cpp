@@ -69,3 +69,18 @@ TEST_CASE("prepare_scans: scans on the texel grid pass through; with a scan dpi 
   const auto expected = btfx::fine_lightness(g.scans, 300, 150, f);
   for (size_t o = 0; o < 4; ++o) CHECK(fine.images.lightness[o].planes() == expected[o].planes());
 }
+
+TEST_CASE("prepare_scans refuses saturated raw scans, naming the scan", "[pipeline][hard]") {
+  const btfx::btf_file sample = btfx_test::pipeline_sample();
+  auto clipped = [&](btfx::index_t per_mille) {
+    btfx::raw_scans raw = btfx_test::pipeline_scans();
+    btfx::image<float>& img = raw.images[2];
+    for (btfx::index_t t = 0; t < img.texels() * per_mille / 1000; ++t) img.planes()(t, 1) = 1.f;
+    btfx::pipeline_params p;
+    p.preparation.scan_dpi = 600, p.preparation.register_scans = true;
+    return error_of([&] { btfx::prepare_scans(std::move(raw), sample, p); });
+  };
+  CHECK_THAT(clipped(50), Catch::Contains("scan 180°: 5 % of its pixels are saturated") &&
+                              Catch::Contains("scan again with less brightness or exposure"));
+  CHECK_THAT(clipped(5), !Catch::Contains("saturated"));  // a few clipped highlights pass
+}

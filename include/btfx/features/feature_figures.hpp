@@ -2,8 +2,9 @@
 /// \file
 /// \brief Pictures of the constraint pipeline: `histogram_figure` (Fig. 2: one channel's histogram of the BTF
 /// images, of the scans before and after histogram alignment) and `descriptor_figure` (Fig. 3: a scan and its
-/// surface descriptors n₁, n₂). Both return linear images in [0, 1] (white background), ready for
-/// `write_png_srgb8`. `histogram_plot` is Fig. 2 as a chart with titled axes and a legend (core/plot.hpp).
+/// surface descriptors n₁, n₂) and `registration_figure` (the registered scans over each other and against their
+/// same-light predictions). All return linear images in [0, 1] (white background), ready for `write_png_srgb8`.
+/// `histogram_plot` is Fig. 2 as a chart with titled axes and a legend (core/plot.hpp).
 
 #include <btfx/core/image_montage.hpp>
 #include <btfx/core/image_set.hpp>
@@ -150,6 +151,62 @@ inline image<float> descriptor_figure(const image_set& images) {
       n2.planes()(t, c) = float(std::clamp(0.5 + double(n(t, 1)) / 6, 0.0, 1.0));
     }
   return side_by_side({scan, n1, n2}, 4, 1.f);
+}
+
+/// \brief I_o − P_o for registered scans: P_o = I_{o+90°} + I_{o−90°} − I_{o+180°}, scan o's prediction under its own
+/// light from the other three (docs/calibration.md#same-light), zero for Lambertian shading where the four are
+/// registered; a misregistered scan leaves the relief's edges in it.
+inline image<float> same_light_residual(const image_set& registered, size_t o) {
+  validate_image_set(registered, "same-light residual");
+  if (o > 3) detail::fail(errc::invalid_argument, "same-light residual: scan ", o, " of 4");
+  image<float> r = registered[o];
+  r.planes() += registered[(o + 2) % 4].planes() - registered[(o + 1) % 4].planes() - registered[(o + 3) % 4].planes();
+  return r;
+}
+
+/// \brief What registration found, to check by eye: a row per scan o of the registered set (at the texel pitch,
+/// magnified to ≥ 128 px) — scan 0 and scan o in a checkerboard of `cell`-texel squares, each scaled by its own
+/// mean so the light's brightness does not hide the edges (row 0: scan 0 alone); scan o; its same-light
+/// prediction P_o; and I_o − P_o as grey, 0.5 ± 2 (I_o − P_o) on the scale of the scans (`same_light_residual`).
+/// A misplaced scan shows as edges that break at the checkerboard's squares and as relief in the residual.
+inline image<float> registration_figure(const image_set& registered, index_t cell = 8) {
+  validate_image_set(registered, "registration figure");
+  if (cell < 1) detail::fail(errc::invalid_argument, "registration figure: checkerboard squares of ", cell, " texels");
+  const index_t w = registered[0].width(), h = registered[0].height(), nc = registered[0].channels();
+  double p99 = 0;
+  std::array<double, 4> mean{};
+  for (size_t o = 0; o < 4; ++o) {
+    for (index_t c = 0; c < nc; ++c) p99 = std::max(p99, detail::channel_quantile({&registered[o]}, c, 0.99));
+    mean[o] = registered[o].planes().template cast<double>().mean();
+  }
+  const double scale = p99 > 0 ? 0.9 / p99 : 1.0;
+  auto grey_or_rgb = [&](auto&& value) {  // value(t, c) in scan units → a 3-channel panel
+    image<float> panel(w, h, 3);
+    for (index_t t = 0; t < w * h; ++t)
+      for (index_t c = 0; c < 3; ++c) panel.planes()(t, c) = float(std::clamp(value(t, std::min(c, nc - 1)), 0.0, 1.0));
+    return panel;
+  };
+  const index_t magnify = std::max<index_t>(1, (128 + std::min(w, h) - 1) / std::max<index_t>(1, std::min(w, h)));
+  std::vector<image<float>> rows;
+  for (size_t o = 0; o < 4; ++o) {
+    const image<float> residual = same_light_residual(registered, o);
+    // Both scans of the checkerboard at scan 0's mean brightness.
+    const double k0 = scale, ko = mean[o] > 0 ? scale * mean[0] / mean[o] : scale;
+    const image<float> checker = grey_or_rgb([&](index_t t, index_t c) {
+      const bool other = ((t % w) / cell + (t / w) / cell) % 2 == 1;
+      return other ? ko * double(registered[o].planes()(t, c)) : k0 * double(registered[0].planes()(t, c));
+    });
+    const image<float> scan =
+        grey_or_rgb([&](index_t t, index_t c) { return scale * double(registered[o].planes()(t, c)); });
+    const image<float> prediction = grey_or_rgb(
+        [&](index_t t, index_t c) { return scale * double(registered[o].planes()(t, c) - residual.planes()(t, c)); });
+    const image<float> difference =
+        grey_or_rgb([&](index_t t, index_t c) { return 0.5 + 2 * scale * double(residual.planes()(t, c)); });
+    rows.push_back(side_by_side(
+        {enlarge(checker, magnify), enlarge(scan, magnify), enlarge(prediction, magnify), enlarge(difference, magnify)},
+        4, 1.f));
+  }
+  return one_above_another(rows, 4, 1.f);
 }
 
 BTFX_END_NAMESPACE

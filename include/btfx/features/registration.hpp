@@ -873,11 +873,29 @@ rigid_transform estimate_rigid_transform(const image<float>& reference, const im
   return t;
 }
 
+namespace detail {
+/// Before refusing scan o of `scans` (glass frame) as not matching `first` (scan 0 in the sample frame): does it
+/// match when turned as one of the other orientations? Then the set is out of order, and the user is told which.
+template <class = void>
+void check_turns(const image_set& scans, const image<float>& first, size_t o, const registration_params& p) {
+  for (size_t other = 1; other < 4; ++other) {
+    if (other == o) continue;
+    double correlation = 0;
+    estimate_rigid_transform(first, to_sample_frame(scans[o], double(other) * 90.0), p, correlation);
+    if (correlation >= p.min_correlation)
+      fail(errc::invalid_input, "registration: scan ", o * 90, "° matches scan 0° when turned as the ", other * 90,
+           "° scan (hue correlation ", correlation,
+           "): the scans are not in the order 0°, 90°, 180°, 270°; pass them in that order");
+  }
+}
+}  // namespace detail
+
 /// \brief Registers four scans of one sample taken at 0/90/180/270° (`glass_frame` true: as the scanner
 /// delivered them; false: already turned into the sample frame), crops them to their common area and
 /// resamples from `scan_dpi` to `texel_dpi`.
 /// \throws btfx::error when the images differ in size, do not match (NCC below `min_correlation`: they show
-/// different areas or do not overlap) or their common area is below `min_overlap`.
+/// different areas or do not overlap; a scan that matches when turned as another orientation is named, the set
+/// being out of order) or their common area is below `min_overlap`.
 template <class = void>
 registration_result register_scans(const image_set& scans, double scan_dpi, double texel_dpi,
                                    const registration_params& p = {}, bool glass_frame = true) {
@@ -902,6 +920,8 @@ registration_result register_scans(const image_set& scans, double scan_dpi, doub
   validate_image_set(s, "scan");
   registration_result r;
   auto refuse = [&](size_t o, const char* cue) {
+    for (size_t k = 1; k < 4 && glass_frame; ++k)  // a scan out of order also spoils the same-light pass of others
+      if (!r.hue[k]) detail::check_turns(scans, s[0], k, p);
     detail::fail(errc::invalid_input, "registration: scan ", o * 90, "° does not match scan 0° (", cue, " correlation ",
                  r.correlation[o], " < ", p.min_correlation,
                  "): the scans do not show the same area or do not overlap");

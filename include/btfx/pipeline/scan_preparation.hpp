@@ -99,6 +99,23 @@ inline double max_shift_fraction(double mm, double scan_dpi, const image_set& sc
          double(side) * 25.4 / scan_dpi, " mm at ", scan_dpi, " dpi); give less");
   return fraction;
 }
+/// \brief Refuses raw scans with more than `max_fraction` of their pixels saturated (some channel at the top
+/// code, 1 after reading): there the colour the constraints are built from is lost, and no calibration gets it
+/// back. A few clipped highlights pass.
+inline void check_saturation(const image_set& scans, const std::vector<std::string>& files,
+                             double max_fraction = 0.01) {
+  for (size_t o = 0; o < 4; ++o) {
+    const auto& px = scans[o].planes();
+    index_t clipped = 0;
+    for (index_t t = 0; t < px.rows(); ++t) clipped += px.row(t).maxCoeff() >= 1.0f - 0.5f / 65535.0f;
+    const double fraction = double(clipped) / double(std::max<index_t>(1, px.rows()));
+    if (fraction > max_fraction)
+      fail(errc::invalid_input, "scan ", o < files.size() ? files[o] : std::to_string(o * 90) + "°", ": ",
+           fraction * 100, " % of its pixels are saturated (a channel at the scanner's maximum), more than ",
+           max_fraction * 100, " %: its colour is lost there; scan again with less brightness or exposure");
+  }
+}
+
 /// Wall time since `t0` as stage `name`; restarts `t0`.
 inline void record_stage(std::vector<std::pair<std::string, double>>& stages, const char* name,
                          std::chrono::steady_clock::time_point& t0) {
@@ -129,6 +146,7 @@ prepared_scans prepare_scans(raw_scans raw, const btf_file& sample, const pipeli
   r.topview = find_topview(sample.sampling(), p.extrapolation.topview_theta_deg);
   image_set& scans = r.images;
   scans = std::move(raw.images);
+  if (s.calibration || s.register_scans) detail::check_saturation(scans, raw.files);  // raw scanner output
   if (s.calibration) {
     for (size_t o = 0; o < 4; ++o)
       s.calibration->apply(scans[o], "scan " + (o < raw.files.size() ? raw.files[o] : std::to_string(o * 90) + "°"));
