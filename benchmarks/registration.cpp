@@ -35,25 +35,25 @@ TEST_CASE("register_scans: four 1200 dpi scans to 300 dpi", "[registration]") {
   for (index_t texels : {index_t(64), index_t(256)}) {
     const btfx::image_set raw = calibrated_scans(texels);
     const std::string px = std::to_string(4 * texels) + "² px";
-    btfx::registration_params hue, one_pass;  // hue alone (`without_hue`: leather has hue), with its two passes or one
-    hue.same_light = one_pass.same_light = btfx::registration_params::same_light_use::without_hue;
+    btfx::registration_params one_pass;  // leather has hue: the default registers it on hue alone
     one_pass.chroma_knee = 0;
     BENCHMARK("hue, one pass, " + px) { return btfx::register_scans(raw, 1200, 300, one_pass).factor; };
-    BENCHMARK("hue + chroma-weighted pass (auto), " + px) { return btfx::register_scans(raw, 1200, 300, hue).factor; };
-    const btfx::registration_result reg = btfx::register_scans(raw, 1200, 300, hue);
+    BENCHMARK("hue + chroma-weighted pass (default), " + px) { return btfx::register_scans(raw, 1200, 300).factor; };
+    const btfx::registration_result reg = btfx::register_scans(raw, 1200, 300);
     const std::vector<double> f{1.0, 1.0, 1.0};
     BENCHMARK("L* before downsampling (fine_lightness), " + px) {
       return btfx::fine_lightness(raw, reg, f)[0].width();
     };
-    // The same-light pass after hue (docs/calibration.md#same-light), with the defocus spot equalised (default) and
-    // with the sharpness weight only.
-    BENCHMARK("hue + same-light, defocus equalised (default), " + px) {
-      return btfx::register_scans(raw, 1200, 300).factor;
+    // The same-light pass after hue (`always`; docs/calibration.md#same-light), with the defocus spot equalised
+    // (default) and with the sharpness weight only.
+    btfx::registration_params same_light;
+    same_light.same_light = btfx::registration_params::same_light_use::always;
+    BENCHMARK("hue + same-light, defocus equalised, " + px) {
+      return btfx::register_scans(raw, 1200, 300, same_light).factor;
     };
-    btfx::registration_params unequalised;
-    unequalised.equalise_defocus = false;
+    same_light.equalise_defocus = false;
     BENCHMARK("hue + same-light, sharpness weight only, " + px) {
-      return btfx::register_scans(raw, 1200, 300, unequalised).factor;
+      return btfx::register_scans(raw, 1200, 300, same_light).factor;
     };
   }
 }

@@ -97,18 +97,18 @@ expect_failure("--max-shift 1000 mm is at least half the scans' shorter side" ex
 expect_failure("--max-shift needs --register" extrapolate --sample ${WORK}/sim/sample.btf --scans ${raw} --scan-dpi 600
                --max-shift 2 --out ${WORK}/x.btf)
 
-# --same-light: by default (always) registration's same-light pass refines every scan after hue (the report's cue);
-# auto leaves this leather, which has hue, to hue alone; the option needs --register and one of auto, always, never.
+# --same-light always: registration's same-light pass refines every scan of this leather, whose hue registers it
+# by default (the report's cue); the option needs --register and one of auto, always, never.
 string(JSON cue GET "${report}" registration cue)
-if(NOT cue STREQUAL "same-light")
-  message(FATAL_ERROR "leather registered by default on '${cue}', expected same-light")
+if(NOT cue STREQUAL "hue")
+  message(FATAL_ERROR "leather registered by default on '${cue}', expected hue")
 endif()
 btfx(extrapolate --sample ${WORK}/sim/sample.btf --scans ${raw} --calibration ${WORK}/calib.json --register --scan-dpi 600
-     --same-light auto --out ${WORK}/same_light.btf --report ${WORK}/same_light.json)
+     --same-light always --out ${WORK}/same_light.btf --report ${WORK}/same_light.json)
 file(READ ${WORK}/same_light.json same_light)
 string(JSON cue GET "${same_light}" registration cue)
-if(NOT cue STREQUAL "hue")
-  message(FATAL_ERROR "--same-light auto registered leather on '${cue}', expected hue")
+if(NOT cue STREQUAL "same-light")
+  message(FATAL_ERROR "--same-light always registered leather on '${cue}', expected same-light")
 endif()
 expect_failure("--same-light must be auto, always or never" extrapolate --sample ${WORK}/sim/sample.btf --scans ${raw}
                --register --scan-dpi 600 --same-light sometimes --out ${WORK}/x.btf)

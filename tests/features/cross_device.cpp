@@ -5,6 +5,8 @@
 // texel, the scanner at 1200 dpi, so a texel and a resampled scan pixel see the same surface.
 #include <btfx/btfx.hpp>
 #include <btfx/extrap/defocus_repair.hpp>
+#include <btfx/io/gimp_pattern.hpp>
+#include <btfx/sim/photo_material.hpp>
 
 #include "true_placement.hpp"
 
@@ -13,9 +15,12 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <fstream>
 #include <map>
+#include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 using btfx::index_t;
 
@@ -80,7 +85,8 @@ btfx::sim::woven_cloth greige_cloth() {
 
 template <class Scene>
 cross_device_errors run_cross_device(const Scene& base, const std::string& label, double scan_dpi,
-                                     std::uint64_t seed = 1, bool descriptors = false) {
+                                     std::uint64_t seed = 1, bool descriptors = false,
+                                     const btfx::registration_params& rp = {}) {
   const scene_setup<Scene>& S = setup(base, label, seed);
   const auto& gp = S.gp;
   const auto& truth = S.truth;
@@ -109,7 +115,7 @@ cross_device_errors run_cross_device(const Scene& base, const std::string& label
   chart.gap_px = 24;
   const auto cal = btfx::calibrate_colour(btfx::sim::colour_checker_scan(chart));
   for (auto& s : raw) cal.correction.apply(s);
-  const auto found = btfx::register_scans(raw, req.dpi, sp.texel_dpi);
+  const auto found = btfx::register_scans(raw, req.dpi, sp.texel_dpi, rp);
 
   // The output frame is the misplaced 0° scan's; the ground truth's is that of a scan placed exactly. Express the
   // registration in the ground truth's frame through the known placement of the 0° scan (A: exact → scan 0) and
@@ -202,11 +208,11 @@ cross_device_errors run_cross_device(const Scene& base, const std::string& label
 }
 }  // namespace
 
-// Measured (docs/calibration.md#materials), every scan misplaced, the 0° one too: at 1200 → 300 dpi with hue and
-// the same-light pass (the default) e = 12.2 % against 10.4 % for the ground-truth setting (1.18×) and 68.8 % for
-// random assignment, without the defocus repair 19.7 %; seed 3 1.20×; seeds 1–6 1.16–1.20× (median 1.18×), with
-// hue alone 1.14–1.17× (median 1.155×). With the 0° scan exact, seeds 1–8 gave 1.12–1.23× on hue; before the
-// weighted registration pass seed 3 gave 2.18× and seed 7 1.60×.
+// Measured (docs/calibration.md#materials), every scan misplaced, the 0° one too: at 1200 → 300 dpi
+// e = 12.0 % against 10.4 % for the ground-truth setting (1.16×) and 68.8 % for random assignment, without the
+// defocus repair 19.6 %; seed 3 1.17×; seeds 1–6 1.14–1.17× (median 1.155×; with `same_light = always`
+// 1.16–1.20×). With the 0° scan exact, seeds 1–8 gave 1.12–1.23×; before the weighted registration pass seed 3
+// gave 2.18× and seed 7 1.60×.
 TEST_CASE("raw 1200 dpi scans → calibrate → register → extrapolate: ≤ 1.25× the ground-truth setting, ≤ 0.6× random",
           "[features][cross_device]") {
   // Seed 3 is the case where noisy hue in dark creases put the 180° scan's rotation off by 0.86° before the
@@ -217,7 +223,7 @@ TEST_CASE("raw 1200 dpi scans → calibrate → register → extrapolate: ≤ 1.
   CHECK(e.width >= 48);
   CHECK(e.cross <= 0.6 * e.random);
   CHECK(e.cross <= 1.25 * e.truth);      // the target of issues 6 and 18 (Sec. 4.2), every scan misplaced
-  CHECK(e.registration_texels <= 0.15);  // issue 18: measured 0.06–0.09 on seeds 1–6 (hue alone 0.08–0.13)
+  CHECK(e.registration_texels <= 0.15);  // issue 18: measured 0.08–0.13 on seeds 1–6
   // The defocus spot is in every scan and the repair is what meets the bound.
   for (index_t b : e.blurred) CHECK(b > 200);
   CHECK(e.unrepaired > 1.5 * e.truth);
@@ -243,15 +249,15 @@ TEST_CASE("grey leather across devices: the same-light pass under a defocus spot
 }
 
 // At 300 dpi the registration warps on the texel grid itself (a sub-texel shift interpolates between texels,
-// a low-pass the sample's texels do not have): e = 18.7 % against 10.4 % (1.80×; registered on hue alone 25.3 %,
-// 2.44×), 14.6 % with misplacement alone.
+// a low-pass the sample's texels do not have): e = 25.3 % against 10.4 % (2.44×; with `same_light = always`
+// 18.7 %, 1.80×), 14.6 % with misplacement alone.
 TEST_CASE("raw 300 dpi scans → calibrate → register → extrapolate: ≤ 0.6× random assignment",
           "[features][cross_device]") {
   const auto e = run_cross_device(btfx::sim::leather{}, "leather", 300);
   CAPTURE(e.cross, e.unrepaired, e.truth, e.random);
   CHECK(e.width >= 48);
   CHECK(e.cross <= 0.6 * e.random);
-  CHECK(e.cross <= 2.0 * e.truth);  // regression guard at the measured 1.80× (2.44× on hue alone)
+  CHECK(e.cross <= 2.6 * e.truth);  // regression guard at the measured 2.44× (2.47× with the 0° scan exact)
 }
 
 // The table of docs/calibration.md#materials (seeds 1–6, ~3 s each): ./btfx_tests "[.cross_device_table]"
@@ -274,4 +280,43 @@ TEST_CASE("cross-device table: leather, woven cloth, grey leather, greige cloth,
   table(btfx::sim::woven_cloth{}, "woven cloth");
   table(grey_hide(), "grey leather");
   table(greige_cloth(), "greige cloth");
+}
+
+// A texture photograph as a scene with the seed `setup` sets (the seed changes the scanner, not the photo).
+struct photo_scene {
+  std::shared_ptr<const btfx::sim::photo_material> material;
+  std::uint64_t seed = 1;
+  using effects = btfx::sim::photo_material::effects;
+  static std::string name() { return "photo"; }
+  btfx::sim::effect_params effect_settings() const noexcept { return material->effect_settings(); }
+  btfx::sim::surface_point at(double x, double y) const noexcept { return material->at(x, y); }
+};
+
+// The photographs of docs/calibration.md#materials (gimp-data), seeds 1–6, the default registration and
+// `same_light = always`: ./btfx_tests "[.cross_device_photos]" (~4 min).
+TEST_CASE("cross-device table: gimp-data photographs, seeds 1–6", "[.cross_device_photos]") {
+  btfx::registration_params always;
+  always.same_light = btfx::registration_params::same_light_use::always;
+  for (const char* name : {"Stone/rock", "Stone/cracked", "Fabric/burlap", "Paper/crinklepaper", "Wood/walnut"}) {
+    const std::string path = std::string("/usr/share/gimp/2.0/patterns/") + name + ".pat";
+    if (!std::ifstream(path)) {
+      WARN(path << " is missing (scripts/install-deps installs gimp-data): skipped");
+      continue;
+    }
+    btfx::sim::photo_params pp;
+    pp.texels_per_pixel = 1;
+    const photo_scene scene{std::make_shared<const btfx::sim::photo_material>(btfx::read_gimp_pattern(path), pp), 1};
+    const btfx::registration_params default_params;
+    for (const btfx::registration_params* rp :
+         std::array<const btfx::registration_params*, 2>{&default_params, &always}) {
+      std::vector<double> ratios;
+      for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+        const auto e = run_cross_device(scene, name, 1200, seed, false, *rp);
+        ratios.push_back(e.cross / e.truth);
+      }
+      std::sort(ratios.begin(), ratios.end());
+      std::printf("%s, %s: ratio %.2f–%.2f, median %.3f\n", name, rp == &always ? "always" : "default", ratios.front(),
+                  ratios.back(), 0.5 * (ratios[2] + ratios[3]));
+    }
+  }
 }

@@ -68,12 +68,12 @@ struct registration_params {
   /// shift wins (a periodic weave matches one period off about as well: docs/calibration.md#periodic).
   double peak_tolerance = 0.02;
   /// When the same-light pass runs (docs/calibration.md#same-light): every scan registered against the prediction
-  /// of itself under its own light from the other three, after hue has found it. `always` (the default): hue is
-  /// biased by the light on a weave, the pass is not (docs/calibration.md#materials: woven cloth 2.1× → 1.5× the
-  /// ground-truth setting, leather 1.155× → 1.18×); `without_hue`: only when some scan has no hue to match on;
-  /// `never`: hue only, a material without hue is refused.
+  /// of itself under its own light from the other three. `without_hue` (the default): when some scan has no hue to
+  /// match on; `always`: after hue too, which registers woven cloth better (hue moves with the light on a weave:
+  /// 2.1× → 1.5× the ground-truth setting) but deep relief with cast shadows worse (a rock photograph: 1.09× →
+  /// 1.24×, docs/calibration.md#materials); `never`: hue only, a material without hue is refused.
   enum class same_light_use { never, without_hue, always };
-  same_light_use same_light = same_light_use::always;
+  same_light_use same_light = same_light_use::without_hue;
   int same_light_levels = 2;  ///< the same-light pass runs on this many of the finest pyramid levels
   /// The same-light pass blurs, where some scan is out of focus, the other scans to the same blur
   /// (docs/calibration.md#same-light, "Defocus equalisation"); false: only the sharpness weight.

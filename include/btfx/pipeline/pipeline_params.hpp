@@ -27,9 +27,9 @@ struct scan_preparation_params {
   /// --max-shift: the largest misplacement registration searches, in mm on the scanner glass (needs
   /// register_scans); unset = 15 % of the scans' shorter side (`registration_params::max_shift`).
   std::optional<double> max_shift_mm;
-  /// --same-light always|auto|never: when registration's same-light pass runs (`registration_params::same_light`;
-  /// unset = always; auto = without_hue, only for a material without hue, which registers leather a little better
-  /// and is 3× faster, docs/calibration.md#materials).
+  /// --same-light auto|always|never: when registration's same-light pass runs (`registration_params::same_light`;
+  /// unset = auto, i.e. without_hue). `always` registers woven cloth better than its hue does, deep relief with
+  /// cast shadows worse (docs/calibration.md#materials).
   std::optional<registration_params::same_light_use> same_light;
   bool repair_defocus = false;    ///< --repair-defocus: needs register_scans
   bool fine_descriptors = false;  ///< --fine-descriptors: L̃ before downsampling (needs scan_dpi, w_s > 0)
