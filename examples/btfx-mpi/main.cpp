@@ -8,7 +8,7 @@
 #include "../btfx/extrapolate_job.hpp"
 #include "../btfx/import_job.hpp"
 
-#include <btfx/io/pfm.hpp>
+#include <btfx/io/image_file.hpp>
 #include <btfx/mpi/collective_btf_writer.hpp>
 #include <btfx/mpi/distributed_conversion.hpp>
 #include <btfx/mpi/distributed_extrapolation.hpp>
@@ -65,20 +65,18 @@ int extrapolate(const communicator& comm, const std::vector<std::string>& argv) 
     if (done == 1) inject_failure(comm);
     if (progress && comm.rank() == 0) progress(done, total);  // rank 0's own tiles
   };
-  // Row shares: when the preparation is row-local and the scans are PFM, each rank reads only its rows.
+  // Row shares: when the preparation is row-local, each rank reads only its rows of the scans (PNG, PGM/PPM, PFM).
   const btfx::scan_preparation_params& s = job.p.preparation;
-  bool pfm = true;
-  for (const std::string& f : job.raw.files) pfm = pfm && f.size() > 4 && f.compare(f.size() - 4, 4, ".pfm") == 0;
-  if (pfm && !s.register_scans && !s.scan_dpi && !s.fine_descriptors && !s.repair_defocus) {
+  if (!s.register_scans && !s.scan_dpi && !s.fine_descriptors && !s.repair_defocus) {
     comm.step("extrapolate: the scans' size", [&] {
-      const auto [w, h] = btfx::pfm_size(job.raw.files[0]);
+      const btfx::image_shape shape = btfx::read_image_shape(job.raw.files[0]);
       const index_t halo = job.p.extrapolation.features.radius +
                            btfx::detail::tiled_features<btfx::detail::pipeline_features>::footprint;
-      const auto share = btfx::mpi::plan_row_share(w, h, job.p.extrapolation.tile_width,
+      const auto share = btfx::mpi::plan_row_share(shape.width, shape.height, job.p.extrapolation.tile_width,
                                                    job.p.extrapolation.tile_height, halo, comm.rank(), comm.size());
-      job.first_row = share.first_row, job.whole_rows = h;
+      job.first_row = share.first_row, job.whole_rows = shape.height;
       job.read_scan = [share](const std::string& f) {
-        return btfx::read_pfm_rows(f, share.first_row, share.first_row + share.rows);
+        return btfx::read_image_rows(f, share.first_row, share.first_row + share.rows);
       };
     });
   }

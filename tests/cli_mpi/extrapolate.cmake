@@ -26,25 +26,29 @@ foreach(n 1 2 3)
   endif()
 endforeach()
 
-# PFM scans and a row-local preparation: each rank reads only its rows (plus the halo) and the ranks measure the
-# statistics together; still btfx's file byte for byte. 160 rows are 3 bands of the statistics.
+# PFM and 16-bit PNG scans and a row-local preparation: each rank reads only its rows (plus the halo; PNG decoded
+# row by row) and the ranks measure the statistics together; still btfx's file byte for byte. 160 rows are 3 bands
+# of the statistics.
 btfx(simulate --material leather --size 160 --sample-size 16 --k 6 --out ${WORK}/tall)
-set(pfm ${WORK}/tall/scan_000.pfm ${WORK}/tall/scan_090.pfm ${WORK}/tall/scan_180.pfm ${WORK}/tall/scan_270.pfm)
-set(rjob --sample ${WORK}/tall/sample.btf --scans ${pfm} --radius 2 --ws 1 --wc 4 --tile-size 16 --quiet)
-btfx(extrapolate ${rjob} --out ${WORK}/rows_one.btf --report ${WORK}/rows_one.json)
-file(SHA256 ${WORK}/rows_one.btf h_rows)
-file(SHA256 ${WORK}/rows_one.match_distance.pfm hm_rows)
-foreach(n 1 2 3)
-  btfx_mpi(${n} extrapolate ${rjob} --threads 1 --out ${WORK}/rows${n}.btf --report ${WORK}/rows${n}.json)
-  file(SHA256 ${WORK}/rows${n}.btf h)
-  file(SHA256 ${WORK}/rows${n}.match_distance.pfm hm)
-  if(NOT h STREQUAL h_rows OR NOT hm STREQUAL hm_rows)
-    message(FATAL_ERROR "btfx-mpi on ${n} ranks with row shares wrote another file than btfx")
-  endif()
-  string(REGEX MATCH "rank 0 read scan rows 0 to ([0-9]+) of 160" m "${out}")
-  if(NOT m OR (n GREATER 1 AND CMAKE_MATCH_1 GREATER 130))
-    message(FATAL_ERROR "rank 0 of ${n} should read only its rows of the scans:\n${out}")
-  endif()
+foreach(ext pfm png)
+  set(tall ${WORK}/tall/scan_000.${ext} ${WORK}/tall/scan_090.${ext} ${WORK}/tall/scan_180.${ext}
+           ${WORK}/tall/scan_270.${ext})
+  set(rjob --sample ${WORK}/tall/sample.btf --scans ${tall} --radius 2 --ws 1 --wc 4 --tile-size 16 --quiet)
+  btfx(extrapolate ${rjob} --out ${WORK}/rows_one.btf --report ${WORK}/rows_one.json)
+  file(SHA256 ${WORK}/rows_one.btf h_rows)
+  file(SHA256 ${WORK}/rows_one.match_distance.pfm hm_rows)
+  foreach(n 1 2 3)
+    btfx_mpi(${n} extrapolate ${rjob} --threads 1 --out ${WORK}/rows${n}.btf --report ${WORK}/rows${n}.json)
+    file(SHA256 ${WORK}/rows${n}.btf h)
+    file(SHA256 ${WORK}/rows${n}.match_distance.pfm hm)
+    if(NOT h STREQUAL h_rows OR NOT hm STREQUAL hm_rows)
+      message(FATAL_ERROR "btfx-mpi on ${n} ranks with row shares of ${ext} scans wrote another file than btfx")
+    endif()
+    string(REGEX MATCH "rank 0 read scan rows 0 to ([0-9]+) of 160" m "${out}")
+    if(NOT m OR (n GREATER 1 AND CMAKE_MATCH_1 GREATER 130))
+      message(FATAL_ERROR "rank 0 of ${n} should read only its rows of the ${ext} scans:\n${out}")
+    endif()
+  endforeach()
 endforeach()
 
 # Without --threads each rank takes its share of the node's cores; the file is the same.

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// \brief `read_image` / `write_image`: one entry point for PNG, binary PGM/PPM and PFM files (and GIMP patterns, read
-/// only).
+/// only); `read_image_shape` and `read_image_rows` for images too large to hold whole.
 
 #include <btfx/io/detail/file_bytes.hpp>
 #include <btfx/io/gimp_pattern.hpp>
@@ -28,18 +28,30 @@ inline std::string lower_extension(const std::string& path) {
   for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   return ext;
 }
+/// The formats `read_image` recognises by their first bytes.
+enum class image_format { png, pfm, pnm, other };
+inline image_format sniff_image_format(const std::vector<unsigned char>& b) {
+  if (b.size() >= 4 && b[0] == 0x89 && b[1] == 'P' && b[2] == 'N' && b[3] == 'G') return image_format::png;
+  if (b.size() >= 2 && b[0] == 'P' && (b[1] == 'F' || b[1] == 'f')) return image_format::pfm;
+  if (b.size() >= 2 && b[0] == 'P' && b[1] >= '1' && b[1] <= '7') return image_format::pnm;
+  return image_format::other;
+}
+inline image_format image_format_of(const std::string& path) {
+  std::ifstream f;
+  return sniff_image_format(read_file_head(f, path, 8).bytes);
+}
 }  // namespace detail
 
 /// \brief Decodes a PNG, binary PGM/PPM (P5/P6), PFM or GIMP pattern (.pat) file held in memory, recognised by its
 /// content. Integer samples v become v / maxval (linear); row 0 is the top row. `name` names the bytes in errors.
 /// \throws btfx::error `errc::format` if the content is not one of these formats or is truncated or corrupt.
 inline image<float> decode_image(const std::vector<unsigned char>& bytes, const std::string& name) {
-  if (bytes.size() >= 4 && bytes[0] == 0x89 && bytes[1] == 'P' && bytes[2] == 'N' && bytes[3] == 'G')
-    return detail::decode_png(bytes, name);
-  if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == 'F' || bytes[1] == 'f'))
-    return detail::decode_pfm(bytes, name);
-  if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '7')
-    return detail::decode_pnm(bytes, name);
+  switch (detail::sniff_image_format(bytes)) {
+    case detail::image_format::png: return detail::decode_png(bytes, name);
+    case detail::image_format::pfm: return detail::decode_pfm(bytes, name);
+    case detail::image_format::pnm: return detail::decode_pnm(bytes, name);
+    default: break;
+  }
   if (detail::is_gimp_pattern(bytes)) return detail::decode_gimp_pattern(bytes, name);
   detail::fail(errc::format, "'", name, "': not a PNG, binary PGM/PPM (P5/P6), PFM or GIMP pattern file",
                bytes.empty() ? " (the file is empty)" : "", "; read_image recognises files by their content");
@@ -49,6 +61,60 @@ inline image<float> decode_image(const std::vector<unsigned char>& bytes, const 
 /// extension). Integer samples v become v / maxval (linear); row 0 is the top row. \throws btfx::error `errc::io` if
 /// the file cannot be read, `errc::format` if the content is not one of these formats or is truncated or corrupt.
 inline image<float> read_image(const std::string& path) { return decode_image(detail::read_file_bytes(path), path); }
+
+/// Width, height and channel count of an image file.
+struct image_shape {
+  index_t width = 0, height = 0, channels = 0;
+};
+
+/// \brief The shape of the image file at `path` from its header alone (a GIMP pattern is decoded whole), for
+/// the formats `read_image` reads; the channels are those `read_image` gives.
+/// \throws btfx::error as `read_image`.
+inline image_shape read_image_shape(const std::string& path) {
+  switch (detail::image_format_of(path)) {
+    case detail::image_format::png: {
+      const detail::png_row_reader r(path);
+      return {r.width(), r.height(), r.channels()};
+    }
+    case detail::image_format::pfm: {
+      std::ifstream f;
+      const detail::pfm_header h = detail::read_pfm_header(f, path);
+      return {h.width, h.height, h.channels};
+    }
+    case detail::image_format::pnm: {
+      std::ifstream f;
+      const detail::file_head head = detail::read_file_head(f, path, detail::pnm_max_header_bytes);
+      const detail::pnm_header h = detail::parse_pnm_header(head.bytes, head.size, path);
+      return {h.width, h.height, h.channels};
+    }
+    default: {
+      const image<float> img = read_image(path);
+      return {img.width(), img.height(), img.channels()};
+    }
+  }
+}
+
+/// \brief Image rows [y0, y1) (row 0 the top one) of the image file at `path`: for PNG, PGM/PPM and PFM only
+/// those rows are held (and, for PNG, only the rows above y1 decoded); a GIMP pattern is decoded whole. The values
+/// are those of `read_image`'s rows.
+/// \throws btfx::error as `read_image`, and `errc::invalid_argument` unless 0 ≤ y0 < y1 ≤ height.
+inline image<float> read_image_rows(const std::string& path, index_t y0, index_t y1) {
+  switch (detail::image_format_of(path)) {
+    case detail::image_format::png: return read_png_rows(path, y0, y1);
+    case detail::image_format::pfm: return read_pfm_rows(path, y0, y1);
+    case detail::image_format::pnm: return read_pnm_rows(path, y0, y1);
+    default: break;
+  }
+  const image<float> whole = read_image(path);
+  if (y0 < 0 || y1 <= y0 || y1 > whole.height())
+    detail::fail(errc::invalid_argument, "'", path, "': rows [", y0, ", ", y1, ") of an image of ", whole.height(),
+                 " rows");
+  image<float> img(whole.width(), y1 - y0, whole.channels());
+  for (index_t y = y0; y < y1; ++y)
+    for (index_t x = 0; x < whole.width(); ++x)
+      for (index_t c = 0; c < whole.channels(); ++c) img(x, y - y0, c) = whole(x, y, c);
+  return img;
+}
 
 /// \brief Writes `img` in the format its extension names (case-insensitive): `.png` (1–4 channels), `.pgm`
 /// (1 channel), `.ppm` (3 channels), `.pnm` (1 or 3), `.pfm` (1 or 3, 32-bit float).

@@ -91,15 +91,8 @@ inline image<float> read_pfm(const std::string& path) {
 namespace detail {
 /// The header of the PFM file at `path` (its first bytes read) and the file's stream.
 inline pfm_header read_pfm_header(std::ifstream& f, const std::string& path) {
-  f.open(path, std::ios::binary);
-  if (!f) fail(errc::io, "cannot open '", path, "': ", std::strerror(errno));
-  f.seekg(0, std::ios::end);
-  const auto size = std::size_t(f.tellg());
-  f.seekg(0);
-  std::vector<unsigned char> head(std::min<std::size_t>(size, 512));
-  f.read(reinterpret_cast<char*>(head.data()), std::streamsize(head.size()));
-  if (!f) fail(errc::io, "cannot read '", path, "'");
-  return parse_pfm_header(head, size, path);
+  const file_head head = read_file_head(f, path, 512);
+  return parse_pfm_header(head.bytes, head.size, path);
 }
 }  // namespace detail
 
@@ -120,9 +113,8 @@ inline image<float> read_pfm_rows(const std::string& path, index_t y0, index_t y
     detail::fail(errc::invalid_argument, "'", path, "': rows [", y0, ", ", y1, ") of a PFM of ", h.height, " rows");
   const std::size_t row = std::size_t(h.width) * std::size_t(h.channels) * 4;
   std::vector<unsigned char> bytes(row * std::size_t(y1 - y0));
-  f.seekg(std::streamoff(h.offset + row * std::size_t(h.height - y1)));  // the stored rows of y1 − 1 … y0
-  f.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
-  if (!f) detail::fail(errc::io, "cannot read rows ", y0, " to ", y1, " of '", path, "'");
+  detail::read_file_range(f, path, h.offset + row * std::size_t(h.height - y1), bytes.data(), bytes.size(),
+                          "rows " + std::to_string(y0) + " to " + std::to_string(y1));  // stored as y1 − 1 … y0
   image<float> img(h.width, y1 - y0, h.channels);
   detail::decode_pfm_rows(h, bytes.data(), y0, y1 - y0, y0, img, path);
   return img;

@@ -20,6 +20,7 @@
 #include <stb/stb_image.h>  // declarations only: the implementation is Debian's libstb
 
 #include <climits>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -187,6 +188,149 @@ void write_png_encoded(const image<float>& img, const std::string& path, int bit
 /// (the message carries stb's reason).
 inline image<float> read_png(const std::string& path) {
   return detail::decode_png(detail::read_file_bytes(path), path);
+}
+
+namespace detail {
+/// The message of a libpng reader's error. Trivially destructible: libpng longjmps across the frames that hold it.
+struct png_read_message {
+  char text[256];
+};
+inline void png_read_error(png_structp png, png_const_charp message) {
+  auto* m = static_cast<png_read_message*>(png_get_error_ptr(png));
+  std::snprintf(m->text, sizeof m->text, "%s", message);
+  png_longjmp(png, 1);
+}
+
+/// \brief A PNG file decoded by libpng one row at a time, top to bottom: the rows `read_png` gives (palette and
+/// low bit depths expanded, transparency as alpha, 8-bit v read as 257 v / 65535 like stb), without the image in
+/// memory. Interlaced files cannot be read this way (`interlaced()`): their rows arrive in seven passes.
+///
+/// Every call into libpng sits in a member with its own `setjmp` and no object with a destructor in its frame.
+class png_row_reader {
+ public:
+  explicit png_row_reader(const std::string& path) : path_(path) {
+    file_ = std::fopen(path.c_str(), "rb");
+    if (!file_) fail(errc::io, "cannot open '", path, "': ", std::strerror(errno));
+    try {  // a constructor that throws runs no destructor
+      open();
+    } catch (...) {
+      close();
+      throw;
+    }
+  }
+  ~png_row_reader() { close(); }
+  png_row_reader(const png_row_reader&) = delete;
+  png_row_reader& operator=(const png_row_reader&) = delete;
+
+  index_t width() const noexcept { return index_t(width_); }
+  index_t height() const noexcept { return index_t(height_); }
+  index_t channels() const noexcept { return channels_; }
+  bool interlaced() const noexcept { return interlaced_; }
+  /// The row the next `next` decodes.
+  index_t row() const noexcept { return row_; }
+
+  /// \brief Decodes the next row into `out` (width · channels interleaved values).
+  /// \throws btfx::error `errc::format` naming the row when the file is truncated or corrupt there.
+  void next(float* out) {
+    if (interlaced_ || row_ >= index_t(height_))
+      fail(errc::invalid_argument, "'", path_, "': no row ", row_, " to read row by row (", height_, " rows",
+           interlaced_ ? ", interlaced" : "", ")");
+    if (!read_row())
+      fail(errc::format, "'", path_, "': truncated or corrupt PNG at row ", row_, ": libpng: ", message_.text);
+    const std::size_t n = std::size_t(width_) * std::size_t(channels_);
+    if (depth_ == 16)
+      for (std::size_t i = 0; i < n; ++i) out[i] = value_[load_be16(&buffer_[2 * i])];
+    else
+      for (std::size_t i = 0; i < n; ++i) out[i] = value_[257u * buffer_[i]];
+    ++row_;
+  }
+
+ private:
+  void open() {
+    unsigned char signature[8] = {};
+    if (std::fread(signature, 1, 8, file_) != 8 || png_sig_cmp(signature, 0, 8) != 0)
+      fail(errc::format, "'", path_, "': not a PNG file (no PNG signature)");
+    png_ = png_create_read_struct(PNG_LIBPNG_VER_STRING, &message_, png_read_error, png_sink_warning);
+    info_ = png_ ? png_create_info_struct(png_) : nullptr;
+    if (!info_) fail(errc::io, "cannot read '", path_, "': cannot create the libpng reader (out of memory?)");
+    if (!start())
+      fail(errc::format, "'", path_, "': cannot read the PNG header: libpng: ", message_.text,
+           " (truncated or corrupt file?)");
+    require_dimensions(path_, "PNG", width_, height_);
+    if (std::uint64_t(width_) * std::uint64_t(height_) > png_max_texels)
+      fail(errc::format, "'", path_, "': PNG header claims a ", width_, "x", height_,
+           " image, more than the 2^28 pixels btfx reads (corrupt file?)");
+    for (unsigned v = 0; v <= 65535; ++v) value_[v] = static_cast<float>(double(v) / 65535.0);
+  }
+  bool start() {
+    if (setjmp(png_jmpbuf(png_))) return false;
+    png_init_io(png_, file_);
+    png_set_sig_bytes(png_, 8);
+    png_set_user_limits(png_, PNG_UINT_31_MAX, PNG_UINT_31_MAX);  // libpng's default cap is 10^6 pixels across
+    png_read_info(png_, info_);
+    width_ = png_get_image_width(png_, info_);
+    height_ = png_get_image_height(png_, info_);
+    interlaced_ = png_get_interlace_type(png_, info_) != PNG_INTERLACE_NONE;
+    png_set_expand(png_);  // palette → RGB, gray below 8 bits → 8, tRNS → alpha
+    png_read_update_info(png_, info_);
+    channels_ = index_t(png_get_channels(png_, info_));
+    depth_ = png_get_bit_depth(png_, info_);
+    buffer_.resize(png_get_rowbytes(png_, info_));
+    return true;
+  }
+  bool read_row() {
+    if (setjmp(png_jmpbuf(png_))) return false;
+    png_read_row(png_, buffer_.data(), nullptr);
+    return true;
+  }
+  void close() noexcept {
+    if (png_) png_destroy_read_struct(&png_, info_ ? &info_ : nullptr, nullptr);
+    if (file_) std::fclose(file_);
+    png_ = nullptr, info_ = nullptr, file_ = nullptr;
+  }
+
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  png_structp png_ = nullptr;
+  png_infop info_ = nullptr;
+  png_read_message message_{};
+  png_uint_32 width_ = 0, height_ = 0;
+  index_t channels_ = 0;
+  int depth_ = 8;
+  bool interlaced_ = false;
+  index_t row_ = 0;
+  std::vector<unsigned char> buffer_;
+  std::vector<float> value_ = std::vector<float>(65536);
+};
+}  // namespace detail
+
+/// \brief Image rows [y0, y1) (row 0 the top one) of the PNG at `path`, decoding it row by row with libpng and
+/// keeping only those (a scan larger than memory, one process's share of it: btfx/mpi); the values of
+/// `read_png`'s rows. An interlaced PNG is decoded whole first. Reading stops at row y1, so damage after it goes
+/// unnoticed.
+/// \throws btfx::error as `read_png`, and `errc::invalid_argument` unless 0 ≤ y0 < y1 ≤ height.
+inline image<float> read_png_rows(const std::string& path, index_t y0, index_t y1) {
+  detail::png_row_reader reader(path);
+  if (y0 < 0 || y1 <= y0 || y1 > reader.height())
+    detail::fail(errc::invalid_argument, "'", path, "': rows [", y0, ", ", y1, ") of a PNG of ", reader.height(),
+                 " rows");
+  const index_t w = reader.width(), nc = reader.channels();
+  image<float> img(w, y1 - y0, nc);
+  if (reader.interlaced()) {
+    const image<float> whole = read_png(path);
+    for (index_t y = y0; y < y1; ++y)
+      for (index_t x = 0; x < w; ++x)
+        for (index_t c = 0; c < nc; ++c) img(x, y - y0, c) = whole(x, y, c);
+    return img;
+  }
+  std::vector<float> row(std::size_t(w * nc));
+  for (index_t y = 0; y < y1; ++y) {
+    reader.next(row.data());
+    if (y < y0) continue;
+    for (index_t x = 0; x < w; ++x)
+      for (index_t c = 0; c < nc; ++c) img(x, y - y0, c) = row[std::size_t(x * nc + c)];
+  }
+  return img;
 }
 
 /// \brief Writes `img` (1–4 channels: gray, gray+alpha, RGB, RGBA) as a linear PNG of `bit_depth` 8 or 16;

@@ -59,10 +59,11 @@ std::vector<unsigned char> quantise(const image<float>& img, int bit_depth, Enco
 /// \brief The `width`×`height` image of `channels` interleaved samples, sample i = (x + width·y)·channels + c
 /// read by `sample_at(i)`, each mapped v ↦ v / maxval.
 ///
-/// A sample above `maxval` is a corrupt file: throws `errc::format` naming `path` and the pixel.
+/// A sample above `maxval` is a corrupt file: throws `errc::format` naming `path` and the pixel (row 0 of the
+/// image is the file's row `first_row`).
 template <class SampleAt>
 image<float> dequantise(index_t width, index_t height, index_t channels, unsigned maxval, SampleAt sample_at,
-                        const std::string& path) {
+                        const std::string& path, index_t first_row = 0) {
   // One division per code, not per sample; v / maxval rather than v · (1 / maxval) keeps codes exact.
   std::vector<float> value(std::size_t(maxval) + 1);
   for (unsigned v = 0; v <= maxval; ++v) value[v] = static_cast<float>(double(v) / double(maxval));
@@ -72,8 +73,8 @@ image<float> dequantise(index_t width, index_t height, index_t channels, unsigne
     for (index_t c = 0; c < channels; ++c, ++i) {
       const unsigned v = sample_at(i);
       if (v > maxval)
-        fail(errc::format, "'", path, "': sample ", v, " of pixel (", t % width, ", ", t / width, ") channel ", c,
-             " exceeds the file's maxval ", maxval, " (corrupt file?)");
+        fail(errc::format, "'", path, "': sample ", v, " of pixel (", t % width, ", ", first_row + t / width,
+             ") channel ", c, " exceeds the file's maxval ", maxval, " (corrupt file?)");
       img.planes()(t, c) = value[v];
     }
   return img;
