@@ -20,6 +20,12 @@ set_source_files_properties(main.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)  
 btfx_unity(btfx_benchmarks)
 target_link_libraries(btfx_benchmarks PRIVATE btfx::image_io Catch2::Catch2 btfx_warnings btfx_native)
 
+# The paper's scale: four A4 scans at 1200 dpi, made once by "[.a4_fixture]", then "[.a4]" (a4.cpp; its own
+# program, so the fixture's generator is not part of the other benchmarks' run).
+btfx_benchmark_program(btfx_a4 main.cpp median_listener.cpp a4.cpp)
+target_compile_definitions(btfx_a4 PRIVATE CATCH_CONFIG_ENABLE_BENCHMARKING)
+target_link_libraries(btfx_a4 PRIVATE btfx::image_io Catch2::Catch2 btfx_warnings btfx_native)
+
 # Table 2 of the paper on the simulated materials: one program, Markdown + PNG into a directory (table2.cpp).
 btfx_benchmark_program(btfx_table2 table2.cpp)
 target_link_libraries(btfx_table2 PRIVATE btfx::image_io btfx_warnings btfx_native)

@@ -2,6 +2,7 @@
 #include "extrapolate_job.hpp"
 
 #include <btfx/features/feature_figures.hpp>
+#include <btfx/pipeline/read_scans.hpp>
 
 #include "bonn_files.hpp"
 #include "calibration_file.hpp"
@@ -96,13 +97,7 @@ extrapolate_job parse_extrapolate_job(const std::vector<std::string>& argv) {
   if (a.has("texel-dpi")) s.texel_dpi = a.real("texel-dpi", 0);
   s.register_scans = a.has("register");
   if (a.has("max-shift")) s.max_shift_mm = a.real("max-shift", 0);
-  if (a.has("same-light")) {
-    using use = btfx::registration_params::same_light_use;
-    const std::string v = a.get("same-light", "");
-    if (v != "auto" && v != "always" && v != "never")
-      btfx::fail(btfx::errc::invalid_argument, "--same-light must be auto, always or never, got '", v, "'");
-    s.same_light = v == "always" ? use::always : v == "never" ? use::never : use::without_hue;
-  }
+  if (a.has("same-light")) s.same_light = btfx::parse_same_light_use(a.get("same-light", ""), "--same-light");
   s.repair_defocus = a.has("repair-defocus");
   s.fine_descriptors = a.has("fine-descriptors");
   out.report = a.get("report", "");
@@ -123,11 +118,12 @@ extrapolate_job parse_extrapolate_job(const std::vector<std::string>& argv) {
 
 prepared_job read_and_prepare(extrapolate_job& job, bool pictures) {
   btfx::btf_file sample = btfx::btf_file::read(job.sample_path);
-  for (size_t o = 0; o < 4; ++o)
-    job.raw.images[o] = job.read_scan ? job.read_scan(job.raw.files[o]) : btfx::read_image(job.raw.files[o]);
-  job.out.read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - job.start).count();
   btfx::scan_preparation_params& s = job.p.preparation;
   if (!s.calibration_file.empty()) s.calibration = read_calibration(s.calibration_file);
+  if (job.read_scan)  // a row share (btfx-mpi)
+    for (size_t o = 0; o < 4; ++o) job.raw.images[o] = job.read_scan(job.raw.files[o]);
+  else job.raw = btfx::read_scans(job.raw.files, sample, job.p);  // large scans binned as they are read
+  job.out.read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - job.start).count();
   btfx::prepared_scans prepared = btfx::prepare_scans(std::move(job.raw), sample, job.p);
   prepared.images.first_row = job.first_row, prepared.images.whole_rows = job.whole_rows;
   if (pictures && prepared.defocus)

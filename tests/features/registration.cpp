@@ -51,11 +51,12 @@ struct flat_sheet {
 };
 
 /// Four misplaced (unless `misplaced` is false), noisy 1200 dpi scans of `scene` and where the scanner placed them;
-/// `Extra` effects on top.
+/// `Extra` effects on top. With `width_fraction` < 1 the scan area is that fraction of the sample's square wide,
+/// centred: a portrait glass, whose 90° and 270° scans are landscape in the sample frame.
 template <class Scene, class... Extra>
 btfx::image_set placed_scans(const Scene& scene, std::uint64_t seed, index_t texels,
                              std::array<btfx::sample_placement, 4>& placed, bool misplaced = true,
-                             double misplacement_scale = 1) {
+                             double misplacement_scale = 1, double width_fraction = 1) {
   btfx::simulated_scanner_params sp;
   sp.size = texels;
   sp.seed = seed;
@@ -66,6 +67,10 @@ btfx::image_set placed_scans(const Scene& scene, std::uint64_t seed, index_t tex
   m.rotation_sigma_deg *= misplacement_scale, m.shift_sigma_mm *= misplacement_scale;
   btfx::scan_request req;
   req.dpi = 1200;
+  if (width_fraction < 1) {
+    const double side = scanner.sample_mm();
+    req.x_mm = 0.5 * (1 - width_fraction) * side, req.width_mm = width_fraction * side, req.height_mm = side;
+  }
   btfx::image_set raw;
   for (size_t o = 0; o < 4; ++o) {
     scanner.place(btfx::scan_orientations_deg[o]);
@@ -146,6 +151,61 @@ TEST_CASE("registration recovers the misplacement of relief scans lit from four 
 // The weave repeats every 32 scan pixels, less than the 38 px the search spans: shifted by one period the threads
 // match about as well (coarse NCC within 0.01 of the true shift's, often above it), so the search takes the
 // smallest shift among near-equal peaks. Without that (peak_tolerance = 0) scans lock one period off.
+TEST_CASE("scans of a portrait glass register on the square all four share, also estimated on halved scans",
+          "[features][registration]") {
+  std::array<btfx::sample_placement, 4> placed;
+  const btfx::image_set raw = placed_scans(btfx::sim::leather{}, 4, 64, placed, true, 1, 0.75);
+  REQUIRE((raw[0].width() == 192 && raw[0].height() == 256));  // portrait on the glass
+  const double pitch = 25.4 / 1200;
+  // Where pixel q of the cut scan 0 lies in the uncut scan o, from the placements (each scan about its own centre).
+  auto worst = [&](const btfx::registration_result& r, size_t o) {
+    double w = 0;
+    const btfx::image<float> s0 = btfx::to_sample_frame(raw[0], 0), so = btfx::to_sample_frame(raw[o], double(o) * 90);
+    const Eigen::Vector2d c0(0.5 * double(s0.width() - 1), 0.5 * double(s0.height() - 1)),
+        co(0.5 * double(so.width() - 1), 0.5 * double(so.height() - 1)),
+        cc(0.5 * double(r.cut_width - 1), 0.5 * double(r.cut_height - 1));
+    for (double fx : {0.1, 0.5, 0.9})
+      for (double fy : {0.1, 0.5, 0.9}) {
+        const Eigen::Vector2d q(fx * double(r.cut_width), fy * double(r.cut_height));
+        const Eigen::Vector2d full0 = q + Eigen::Vector2d(double(r.cut_x[0]), double(r.cut_y[0]));
+        const Eigen::Vector2d truth = co + (expected(placed[0], placed[o], full0, c0, pitch) - c0);
+        const Eigen::Vector2d found =
+            Eigen::Vector2d(double(r.cut_x[o]), double(r.cut_y[o])) + r.transforms[o].apply(q, cc);
+        w = std::max(w, (found - truth).norm());
+      }
+    return w;
+  };
+  const auto r = btfx::register_scans(raw, 1200, 300);
+  CHECK((r.cut_width == 192 && r.cut_height == 192));
+  // In the sample frame the 0° and 180° scans are landscape (the lamp's side is up), the others portrait.
+  CHECK((r.cut_x[0] == 32 && r.cut_y[0] == 0 && r.cut_x[1] == 0 && r.cut_y[1] == 32 && r.cut_x[2] == 32));
+  CHECK(r.halvings == 0);
+  CHECK(r.images[0].width() <= 48);
+  CHECK(r.images[0].width() >= 36);
+  btfx::registration_params small;
+  small.coarse_size = 16, small.max_pixels = 192 * 192 / 4;  // one halving: estimated at 600 dpi
+  const auto h = btfx::register_scans(raw, 1200, 300, small);
+  CHECK(h.halvings == 1);
+  for (size_t o = 1; o < 4; ++o) {
+    INFO("scan " << o * 90 << "°: worst error " << worst(r, o) << " px, estimated on halved scans " << worst(h, o)
+                 << " px");
+    CHECK(worst(r, o) <= 0.15 * r.factor);  // measured 0.07–0.26 px, 0.17–0.43 px halved (seed 4)
+    CHECK(worst(h, o) <= 0.15 * r.factor);
+  }
+  // resample_registered takes the uncut scans and resamples them as the registration did; only where the
+  // low-pass reaches across the cut (2 texels) do the pixels beyond it enter.
+  for (size_t o = 0; o < 4; ++o) {
+    const btfx::image<float> again =
+        btfx::resample_registered(btfx::to_sample_frame(raw[o], btfx::scan_orientations_deg[o]), o, r);
+    REQUIRE((again.width() == r.images[o].width() && again.height() == r.images[o].height()));
+    float differs = 0;
+    for (index_t y = 2; y + 2 < again.height(); ++y)
+      for (index_t x = 2; x + 2 < again.width(); ++x)
+        for (index_t c = 0; c < 3; ++c) differs = std::max(differs, std::abs(again(x, y, c) - r.images[o](x, y, c)));
+    CHECK(differs == 0.0f);
+  }
+}
+
 TEST_CASE("a periodic weave registers at the smallest of its equally good shifts", "[features][registration]") {
   std::array<btfx::sample_placement, 4> placed;
   const btfx::image_set raw = placed_scans(btfx::sim::woven_cloth{}, 1, 64, placed);
@@ -314,7 +374,8 @@ TEST_CASE("registration refuses scans that do not show the same area", "[feature
   }
   SECTION("scans of different sizes") {
     raw[2] = btfx::image<float>(raw[0].width() - 4, raw[0].height(), 3, 0.5f);
-    CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300), Catch::Contains("one grid"));
+    CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300),
+                      Catch::Contains("scan 180° is") && Catch::Contains("one area of the glass"));
   }
   SECTION("a flat scan has nothing to register on") {
     raw[3] = btfx::image<float>(raw[0].width(), raw[0].height(), 3, 0.5f);

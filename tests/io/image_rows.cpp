@@ -201,3 +201,40 @@ TEST_CASE("read_image_rows refuses a bad range and names a file damaged within t
   CHECK_THROWS_MATCHES(btfx::read_image_shape(missing), btfx::error,
                        is_error(errc::io, {"cannot open", "io_rows_missing.png"}));
 }
+
+TEST_CASE("read_binned_image bins b x b blocks of every format as it reads them, after the row step",
+          "[io][image][rows]") {
+  std::vector<std::string> paths;
+  for (const char* ext : {".png", ".ppm", ".pfm"}) {
+    paths.push_back(data_path(std::string("io_binned") + ext));
+    btfx::write_image(coded_image(37, 23, 3, 65535, 301), paths.back());
+  }
+  paths.push_back(data_path("io_binned_adam7.png"));
+  REQUIRE(write_png_raw(paths.back(), 37, 23, {16, PNG_COLOR_TYPE_RGB, true}));
+  for (const std::string& path : paths)
+    for (index_t b : {index_t(1), index_t(2), index_t(3), index_t(4), index_t(23)}) {
+      INFO(path << " binned by " << b);
+      const btfx::image<float> whole = btfx::read_image(path);
+      const btfx::image<float> got = btfx::read_binned_image(path, b);
+      REQUIRE(got.width() == 37 / b);
+      REQUIRE(got.height() == 23 / b);
+      // Summation order may differ (rows interleaved, then x, against x then rows): equal to float rounding.
+      CHECK((got.planes() - io_test::binned(whole, b).planes()).cwiseAbs().maxCoeff() <= 1e-6f);
+      // The row step sees raw rows, once each, in order, before the sum: squaring them bins the squares.
+      index_t next = 0;
+      bool in_order = true;
+      const btfx::image<float> squared =
+          btfx::read_binned_image(path, b, [&](index_t y, float* v, index_t width, index_t channels) {
+            in_order = in_order && y == next++ && width == 37 && channels == 3;
+            for (index_t i = 0; i < width * channels; ++i) v[i] *= v[i];
+          });
+      CHECK(in_order);
+      CHECK(next == (23 / b) * b);
+      btfx::image<float> sq = whole;
+      sq.planes() = whole.planes().cwiseProduct(whole.planes());
+      CHECK((squared.planes() - io_test::binned(sq, b).planes()).cwiseAbs().maxCoeff() <= 1e-6f);
+    }
+  for (index_t b : {index_t(0), index_t(24)})
+    CHECK_THROWS_MATCHES(btfx::read_binned_image(paths[0], b), btfx::error,
+                         is_error(errc::invalid_argument, {"io_binned.png", "binning by"}));
+}

@@ -93,4 +93,18 @@ inline std::vector<unsigned char> header_then(const std::string& header, const s
   return bytes;
 }
 
+/// `img` binned by b as `read_binned_image` defines it (the mean of b × b blocks, partial ones dropped).
+inline btfx::image<float> binned(const btfx::image<float>& img, index_t b) {
+  btfx::image<float> out(img.width() / b, img.height() / b, img.channels());
+  for (index_t y = 0; y < out.height(); ++y)
+    for (index_t c = 0; c < img.channels(); ++c)
+      for (index_t x = 0; x < out.width(); ++x) {
+        double sum = 0;
+        for (index_t yy = y * b; yy < (y + 1) * b; ++yy)
+          for (index_t xx = x * b; xx < (x + 1) * b; ++xx) sum += double(img(xx, yy, c));
+        out(x, y, c) = float(sum * (1.0 / double(b * b)));
+      }
+  return out;
+}
+
 }  // namespace io_test

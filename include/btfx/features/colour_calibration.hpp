@@ -11,9 +11,11 @@
 
 #include <btfx/features/colour_checker_chart.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
+#include <vector>
 
 BTFX_BEGIN_NAMESPACE
 
@@ -43,6 +45,36 @@ struct colour_correction {
         detail::fail(errc::invalid_argument, "colour correction channel ", c, ": o = ", offset[c],
                      ", m = ", multiplier[c], ", γ = ", gamma[c], " must be finite with m, γ > 0");
   }
+};
+
+/// \brief `colour_correction` tabulated at the 2^16 codes of a 16-bit scan (v = code / 65535), one pow per code
+/// instead of per sample: the rows of a scan far larger than memory are linearised as they are read
+/// (`read_scans`). A value that is not a 16-bit code goes through `colour_correction::linear`.
+class tabulated_correction {
+ public:
+  explicit tabulated_correction(const colour_correction& c) : c_(c) {
+    c.check();
+    for (size_t k = 0; k < 3; ++k) {
+      table_[k].resize(65536);
+      for (unsigned v = 0; v <= 65535; ++v)  // the value as read (a float), so rows equal `colour_correction::apply`
+        table_[k][v] = float(c.linear(index_t(k), double(float(double(v) / 65535.0))));
+    }
+  }
+  /// Linearises `pixels` interleaved pixels of `channels` values in place.
+  void apply(float* values, index_t pixels, index_t channels) const {
+    for (index_t i = 0; i < pixels; ++i)
+      for (index_t ch = 0; ch < channels; ++ch) {
+        float& v = values[i * channels + ch];
+        const double code = double(v) * 65535.0;
+        const double k = std::nearbyint(code);
+        v = k >= 0 && k <= 65535 && float(k / 65535.0) == v ? table_[size_t(std::min<index_t>(ch, 2))][size_t(k)]
+                                                            : float(c_.linear(ch, double(v)));
+      }
+  }
+
+ private:
+  colour_correction c_;
+  std::array<std::vector<float>, 3> table_;
 };
 
 /// Knobs of the fit.

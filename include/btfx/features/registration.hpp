@@ -1,8 +1,9 @@
 #pragma once
 /// \file
 /// \brief Registration of the four scans (Sec. 3.2.1, done by hand in the paper): undo the nominal 0/90/180/270°
-/// turn (`to_sample_frame`), estimate each scan's residual rotation and translation against the first to
-/// sub-pixel accuracy, crop to the area all four cover and resample to the BTF's texel pitch.
+/// turn (`to_sample_frame`; on a glass that is not square, cut to the part all four turns share), estimate each
+/// scan's residual rotation and translation against the first to sub-pixel accuracy, crop to the area all four
+/// cover and resample to the BTF's texel pitch.
 ///
 /// The light comes from another side in every scan, so raw intensities do not match: the scans are compared
 /// through their hue, lightly blurred: shading and illumination falloff scale all channels of a pixel alike and
@@ -31,6 +32,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 BTFX_BEGIN_NAMESPACE
@@ -82,9 +84,26 @@ struct registration_params {
   /// keeps the detail (grey leather with the defocus spot, seeds 1–6: 0.6 px registers within 0.10 texel, 2 px
   /// within 0.20, docs/calibration.md#materials).
   double same_light_sigma = 0.6;
+  /// The transforms are estimated on the scans halved until they have at most this many pixels (the finer levels
+  /// cost most of the time and memory): a full A4 glass binned to 600 dpi, cut to the 216 mm square all four
+  /// orientations share, is 26 Mpx and is registered at 6.5 Mpx (docs/performance.md#a4).
+  index_t max_pixels = index_t(1) << 23;
   unsigned threads = 0;  ///< for the Gauss–Newton sums; 0 = all hardware threads (results do not depend on it)
   resample_params resampling;
 };
+
+/// The CLI's name of a `same_light_use`: "never", "auto" (`without_hue`) or "always".
+inline const char* to_string(registration_params::same_light_use u) noexcept {
+  using use = registration_params::same_light_use;
+  return u == use::always ? "always" : u == use::never ? "never" : "auto";
+}
+/// "never", "auto" or "always" as a `same_light_use`; `what` names the setting in the message (e.g. "--same-light").
+inline registration_params::same_light_use parse_same_light_use(const std::string& name, const std::string& what) {
+  using use = registration_params::same_light_use;
+  for (use u : {use::never, use::without_hue, use::always})
+    if (name == to_string(u)) return u;
+  detail::fail(errc::invalid_argument, what, " must be auto, always or never, got '", name, "'");
+}
 
 /// What `register_scans` found and made.
 struct registration_result {
@@ -93,8 +112,15 @@ struct registration_result {
   std::array<double, 4> correlation{1, 0, 0, 0};       ///< NCC of the aligned feature images (of the last pass)
   std::array<bool, 4> hue{true, false, false, false};  ///< the hue pass found scan o (else it started from luminance)
   bool same_light = false;                             ///< the same-light pass refined all four (`same_light_use`)
-  double defocus_sigma_px = 0;     ///< the defocus spot's blur the same-light pass equalised, scan pixels; 0 = none
-  index_t crop_x = 0, crop_y = 0;  ///< first texel of the crop in scan 0's texel grid
+  double defocus_sigma_px = 0;  ///< the defocus spot's blur the same-light pass equalised, scan pixels; 0 = none
+  /// Scans whose sample-frame shapes differ (a 90° scan of a portrait glass is landscape) are cut about their
+  /// centres to the size all four share, `cut_width` × `cut_height` pixels from (`cut_x[o]`, `cut_y[o]`) of scan o
+  /// in the sample frame; `transforms` and the crop below are in the cut scans' pixels. 0 × 0 (a result made by
+  /// hand): no cut.
+  std::array<index_t, 4> cut_x{}, cut_y{};
+  index_t cut_width = 0, cut_height = 0;
+  int halvings = 0;                ///< the transforms were estimated on the scans halved this often (`max_pixels`)
+  index_t crop_x = 0, crop_y = 0;  ///< first texel of the crop in the cut scan 0's texel grid
   index_t width = 0, height = 0;   ///< the registered grid, texels
   double factor = 1;               ///< scan pixels per texel
   resample_params resampling;      ///< the low-pass applied before sampling
@@ -833,19 +859,40 @@ double same_light_pass(const image_set& s, std::array<rigid_transform, 4>& t, co
 /// scans' resolution (any channels, e.g. its L* computed before downsampling), low-passed and resampled onto the
 /// registered grid exactly as the colour was.
 template <class = void>
-image<float> resample_registered(const image<float>& scan, size_t o, const registration_result& r) {
-  if (o > 3) detail::fail(errc::invalid_argument, "resample_registered: scan ", o, " of 4");
+image<float> resample_registered(const image<float>& scan, size_t o, const registration_result& r);
+
+namespace detail {
+/// Scan o of `r` resampled onto the registered grid: the cut is `cut_w` × `cut_h` pixels of `scan` from (x0, y0).
+template <class = void>
+image<float> resample_from(const image<float>& scan, size_t o, const registration_result& r, index_t x0, index_t y0,
+                           index_t cut_w, index_t cut_h) {
   const double f = r.factor;
-  const Eigen::Vector2d c = detail::centre_of(scan);
+  const Eigen::Vector2d c(0.5 * double(cut_w - 1), 0.5 * double(cut_h - 1));
+  const Eigen::Vector2d at{double(x0), double(y0)};
   const image<float> blurred = low_pass(scan, f, r.resampling);
   image<float> out(r.width, r.height, scan.channels());
   for (index_t y = 0; y < r.height; ++y)
     for (index_t x = 0; x < r.width; ++x) {
       const Eigen::Vector2d q =
+          at +
           r.transforms[o].apply({(double(x + r.crop_x) + 0.5) * f - 0.5, (double(y + r.crop_y) + 0.5) * f - 0.5}, c);
-      for (index_t ch = 0; ch < out.channels(); ++ch) out(x, y, ch) = float(detail::bicubic(blurred, q.x(), q.y(), ch));
+      for (index_t ch = 0; ch < out.channels(); ++ch) out(x, y, ch) = float(bicubic(blurred, q.x(), q.y(), ch));
     }
   return out;
+}
+}  // namespace detail
+
+template <class>
+image<float> resample_registered(const image<float>& scan, size_t o, const registration_result& r) {
+  if (o > 3) detail::fail(errc::invalid_argument, "resample_registered: scan ", o, " of 4");
+  const bool cut = r.cut_width > 0 || r.cut_height > 0;  // 0 × 0: no cut, the whole scans (a result made by hand)
+  if (cut && (r.cut_width < 1 || r.cut_height < 1 || scan.width() < r.cut_x[o] + r.cut_width ||
+              scan.height() < r.cut_y[o] + r.cut_height))
+    detail::fail(errc::invalid_argument, "resample_registered: a ", scan.width(), "x", scan.height(), " scan ", o * 90,
+                 "°, but the registration cut ", r.cut_width, "x", r.cut_height, " pixels from (", r.cut_x[o], ", ",
+                 r.cut_y[o], ") of it");
+  return cut ? detail::resample_from(scan, o, r, r.cut_x[o], r.cut_y[o], r.cut_width, r.cut_height)
+             : detail::resample_from(scan, o, r, 0, 0, scan.width(), scan.height());
 }
 
 /// \brief Estimates the rigid transform that maps `reference` pixels onto the same surface points of `moving`
@@ -874,28 +921,52 @@ rigid_transform estimate_rigid_transform(const image<float>& reference, const im
 }
 
 namespace detail {
-/// Before refusing scan o of `scans` (glass frame) as not matching `first` (scan 0 in the sample frame): does it
-/// match when turned as one of the other orientations? Then the set is out of order, and the user is told which.
-template <class = void>
-void check_turns(const image_set& scans, const image<float>& first, size_t o, const registration_params& p) {
+/// Before refusing scan o as not matching `first` (scan 0 in the sample frame, as registered): does it match when
+/// turned as one of the other orientations (`turned(o, other)`: scan o so turned and brought to `first`'s frame,
+/// empty where it cannot be)? Then the set is out of order, and the user is told which.
+template <class Turned>
+void check_turns(const image<float>& first, size_t o, const registration_params& p, const Turned& turned) {
   for (size_t other = 1; other < 4; ++other) {
     if (other == o) continue;
+    const image<float> candidate = turned(o, other);
+    if (candidate.empty()) continue;
     double correlation = 0;
-    estimate_rigid_transform(first, to_sample_frame(scans[o], double(other) * 90.0), p, correlation);
+    estimate_rigid_transform(first, candidate, p, correlation);
     if (correlation >= p.min_correlation)
       fail(errc::invalid_input, "registration: scan ", o * 90, "° matches scan 0° when turned as the ", other * 90,
            "° scan (hue correlation ", correlation,
            "): the scans are not in the order 0°, 90°, 180°, 270°; pass them in that order");
   }
 }
+
+/// The `w` × `h` pixels of `img` from (x0, y0).
+inline image<float> cut_image(const image<float>& img, index_t x0, index_t y0, index_t w, index_t h) {
+  image<float> out(w, h, img.channels());
+  for (index_t c = 0; c < img.channels(); ++c)
+    for (index_t y = 0; y < h; ++y)
+      for (index_t x = 0; x < w; ++x) out(x, y, c) = img(x0 + x, y0 + y, c);
+  return out;
+}
+
+/// \brief `t`, estimated between images halved (`halve`) from `w` × `h` pixels, in the pixels of the unhalved
+/// ones: q' = R(q − c) + c + t there with q = 2 q_h + ½ gives t = 2 t_h + (R − I) d, d = c − (2 c_h + ½)
+/// (0 for even sizes).
+inline rigid_transform unhalved(const rigid_transform& t, index_t w, index_t h) {
+  const double a = t.rotation_deg * 3.14159265358979323846 / 180, cs = std::cos(a), sn = std::sin(a);
+  const double dx = 0.5 * double(w - 1) - (double(std::max<index_t>(1, w / 2)) - 0.5),
+               dy = 0.5 * double(h - 1) - (double(std::max<index_t>(1, h / 2)) - 0.5);
+  return {t.rotation_deg, 2 * t.dx + (cs - 1) * dx - sn * dy, 2 * t.dy + sn * dx + (cs - 1) * dy};
+}
 }  // namespace detail
 
 /// \brief Registers four scans of one sample taken at 0/90/180/270° (`glass_frame` true: as the scanner
 /// delivered them; false: already turned into the sample frame), crops them to their common area and
-/// resamples from `scan_dpi` to `texel_dpi`.
-/// \throws btfx::error when the images differ in size, do not match (NCC below `min_correlation`: they show
-/// different areas or do not overlap; a scan that matches when turned as another orientation is named, the set
-/// being out of order) or their common area is below `min_overlap`.
+/// resamples from `scan_dpi` to `texel_dpi`. Scans of a glass that is not square are cut to the part of the
+/// sample frame all four share (`registration_result::cut_x`); scans above `registration_params::max_pixels`
+/// are registered halved.
+/// \throws btfx::error when the scans cover different areas of the glass (sizes), do not match (NCC below
+/// `min_correlation`: they show different areas or do not overlap; a scan that matches when turned as another
+/// orientation is named, the set being out of order) or their common area is below `min_overlap`.
 template <class = void>
 registration_result register_scans(const image_set& scans, double scan_dpi, double texel_dpi,
                                    const registration_params& p = {}, bool glass_frame = true) {
@@ -912,29 +983,71 @@ registration_result register_scans(const image_set& scans, double scan_dpi, doub
                  " iterations (≥ 1), chroma knee ", p.chroma_knee, " (0 … 100), peak tolerance ", p.peak_tolerance,
                  " (0 … 1), same-light pass on ", p.same_light_levels, " levels (≥ 1) with σ ", p.same_light_sigma,
                  " px (0.3 … 10)");
+  registration_result r;
+  // A glass that is not square shows, turned into the sample frame, areas of other shapes: cut each scan about its
+  // centre to the size all four share (the rest no other orientation covers), in the same pass as the turn.
+  std::array<std::pair<index_t, index_t>, 4> turned_size;
+  for (size_t o = 0; o < 4; ++o) {
+    const index_t w0 = scans[0].width(), h0 = scans[0].height(), w = scans[o].width(), h = scans[o].height();
+    if (!((w == w0 && h == h0) || (!glass_frame && w == h0 && h == w0)))
+      detail::fail(errc::invalid_input, "registration: scan ", o * 90, "° is ", w, "x", h, " pixels but scan 0° is ",
+                   w0, "x", h0, ": the four scans must cover one area of the glass (one size",
+                   glass_frame ? "" : ", or turned", ")");
+    require_finite(scans[o], "scan " + std::to_string(o * 90) + "°");
+    turned_size[o] = glass_frame ? sample_frame_size(w, h, double(o) * 90.0) : std::pair{w, h};
+  }
+  r.cut_width = turned_size[0].first, r.cut_height = turned_size[0].second;
+  for (size_t o = 1; o < 4; ++o)
+    r.cut_width = std::min(r.cut_width, turned_size[o].first),
+    r.cut_height = std::min(r.cut_height, turned_size[o].second);
   image_set s;
   for (size_t o = 0; o < 4; ++o) {
-    require_finite(scans[o], "scan " + std::to_string(o * 90) + "°");
-    s[o] = glass_frame ? to_sample_frame(scans[o], double(o) * 90.0) : scans[o];
+    r.cut_x[o] = (turned_size[o].first - r.cut_width) / 2, r.cut_y[o] = (turned_size[o].second - r.cut_height) / 2;
+    const bool whole = turned_size[o] == std::pair{r.cut_width, r.cut_height};
+    if (glass_frame)
+      s[o] = to_sample_frame(scans[o], double(o) * 90.0, r.cut_x[o], r.cut_y[o], r.cut_width, r.cut_height);
+    else s[o] = whole ? scans[o] : detail::cut_image(scans[o], r.cut_x[o], r.cut_y[o], r.cut_width, r.cut_height);
   }
   validate_image_set(s, "scan");
-  registration_result r;
+  // Estimated on the scans halved down to `max_pixels`, the features' blur halved alike.
+  registration_params rq = p;
+  image_set reduced;
+  const image_set* est = &s;
+  std::vector<std::pair<index_t, index_t>> sizes;  // before each halving
+  while ((*est)[0].texels() > std::max<index_t>(1, p.max_pixels) &&
+         std::min((*est)[0].width(), (*est)[0].height()) >= 4 * p.coarse_size) {
+    sizes.emplace_back((*est)[0].width(), (*est)[0].height());
+    image_set halved;
+    for (size_t o = 0; o < 4; ++o) halved[o] = detail::halve((*est)[o]);
+    reduced = std::move(halved), est = &reduced;
+    rq.feature_sigma /= 2;
+  }
+  r.halvings = int(sizes.size());
+  const image_set& e = *est;
+  // Scan o of the glass turned as orientation `other`, cut and halved as `e`; empty if it is too small for that.
+  auto turned = [&](size_t o, size_t other) {
+    image<float> v = to_sample_frame(scans[o], double(other) * 90.0);
+    if (v.width() < r.cut_width || v.height() < r.cut_height) return image<float>{};
+    v = detail::cut_image(v, (v.width() - r.cut_width) / 2, (v.height() - r.cut_height) / 2, r.cut_width, r.cut_height);
+    for (size_t k = 0; k < sizes.size(); ++k) v = detail::halve(v);
+    return v;
+  };
   auto refuse = [&](size_t o, const char* cue) {
     for (size_t k = 1; k < 4 && glass_frame; ++k)  // a scan out of order also spoils the same-light pass of others
-      if (!r.hue[k]) detail::check_turns(scans, s[0], k, p);
+      if (!r.hue[k]) detail::check_turns(e[0], k, rq, turned);
     detail::fail(errc::invalid_input, "registration: scan ", o * 90, "° does not match scan 0° (", cue, " correlation ",
                  r.correlation[o], " < ", p.min_correlation,
                  "): the scans do not show the same area or do not overlap");
   };
   for (size_t o = 1; o < 4; ++o) {
-    r.transforms[o] = estimate_rigid_transform(s[0], s[o], p, r.correlation[o]);
+    r.transforms[o] = estimate_rigid_transform(e[0], e[o], rq, r.correlation[o]);
     r.hue[o] = r.correlation[o] >= p.min_correlation;
     if (r.hue[o]) continue;
     if (p.same_light == registration_params::same_light_use::never) refuse(o, "hue");
     // No hue to match on: start from luminance, biased by the light but inside the same-light pass's basin.
-    const auto l0 = detail::pyramid(s[0], p.coarse_size), l1 = detail::pyramid(s[o], p.coarse_size);
+    const auto l0 = detail::pyramid(e[0], p.coarse_size), l1 = detail::pyramid(e[o], p.coarse_size);
     r.transforms[o] = detail::coarse_to_fine(
-        l0, l1, nullptr, nullptr, nullptr, p, r.correlation[o],
+        l0, l1, nullptr, nullptr, nullptr, rq, r.correlation[o],
         [](const image<float>& img, double sigma, const image<float>*) {
           return detail::luminance_feature(img, sigma);
         },
@@ -944,9 +1057,13 @@ registration_result register_scans(const image_set& scans, double scan_dpi, doub
       p.same_light == registration_params::same_light_use::always ||
       (p.same_light == registration_params::same_light_use::without_hue && !(r.hue[1] && r.hue[2] && r.hue[3]));
   r.same_light = same_light;
-  if (same_light) r.defocus_sigma_px = detail::same_light_pass(s, r.transforms, p, r.correlation);
+  if (same_light) r.defocus_sigma_px = detail::same_light_pass(e, r.transforms, rq, r.correlation);
   for (size_t o = 1; o < 4; ++o)
     if (!(r.correlation[o] >= p.min_correlation)) refuse(o, same_light ? "same-light" : "hue");
+  for (size_t k = sizes.size(); k-- > 0;) {
+    for (size_t o = 1; o < 4; ++o) r.transforms[o] = detail::unhalved(r.transforms[o], sizes[k].first, sizes[k].second);
+    r.defocus_sigma_px *= 2;
+  }
   // The common area: shrink the first scan's frame until its corners land inside every scan.
   const index_t w = s[0].width(), h = s[0].height();
   const Eigen::Vector2d c = detail::centre_of(s[0]);
@@ -971,7 +1088,8 @@ registration_result register_scans(const image_set& scans, double scan_dpi, doub
                  std::max<index_t>(ny, 0), " texels only, below ", p.min_overlap * 100,
                  " % of the first scan: the scans do not overlap enough");
   r.width = nx, r.height = ny, r.resampling = p.resampling;
-  for (size_t o = 0; o < 4; ++o) r.images[o] = resample_registered(s[o], o, r);
+  for (size_t o = 0; o < 4; ++o)  // `s` is cut already
+    r.images[o] = detail::resample_from(s[o], o, r, 0, 0, r.cut_width, r.cut_height);
   return r;
 }
 

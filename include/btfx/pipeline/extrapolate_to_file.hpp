@@ -87,12 +87,7 @@ std::string job_description(const btf_file& sample, const prepared_scans& prepar
   if (s.calibration) job << "; calibration";
   if (s.register_scans) job << "; register";
   if (s.max_shift_mm) job << "; max-shift " << *s.max_shift_mm;
-  using use = registration_params::same_light_use;
-  if (s.same_light)
-    job << "; same-light "
-        << (*s.same_light == use::always  ? "always"
-            : *s.same_light == use::never ? "never"
-                                          : "auto");
+  if (s.same_light) job << "; same-light " << to_string(*s.same_light);
   if (s.fine_descriptors) job << "; fine-descriptors";
   if (s.repair_defocus) job << "; repair-defocus";
   return job.str();
@@ -143,6 +138,7 @@ extrapolation_report begin_report(const btf_file& sample, const prepared_scans& 
   if (out.tiles) r.part = out.tiles->part, r.parts = out.tiles->parts;
   r.topview = prepared.topview;
   r.scan_dpi = prepared.scan_dpi;
+  r.scan_binning = prepared.binned;
   r.texel_dpi = prepared.texel_dpi;
   r.registration = prepared.registration;
   r.defocus = prepared.defocus;

@@ -37,6 +37,7 @@ struct extrapolation_report : match_report {
   index_t ranks = 1;                                ///< MPI ranks that wrote the file (btfx/mpi)
   topview_selection topview;                        ///< the sample directions paired with the scans
   std::optional<double> scan_dpi;                   ///< the raw scans' resolution, when given
+  index_t scan_binning = 1;                         ///< the raw scans were binned by this as they were read
   double texel_dpi = 0;                             ///< the texel pitch
   std::optional<registration_result> registration;  ///< with register_scans (no images)
   std::optional<defocus_map> defocus;               ///< with repair_defocus
@@ -99,6 +100,8 @@ std::string extrapolation_report_json(const extrapolation_report& r, const std::
     j.begin_object("registration").value("scan_dpi", r.scan_dpi.value_or(0.0)).value("texel_dpi", r.texel_dpi);
     j.value("crop_x_texels", (long long)reg.crop_x).value("crop_y_texels", (long long)reg.crop_y);
     j.value("cue", reg.same_light ? "same-light" : "hue").value("defocus_sigma_px", reg.defocus_sigma_px);
+    j.value("scan_binning", (long long)r.scan_binning).value("estimated_halved", (long long)reg.halvings);
+    j.values("cut_px", std::vector<long long>{reg.cut_x[0], reg.cut_y[0], reg.cut_width, reg.cut_height});
     j.begin_array("scans");
     for (size_t o = 0; o < 4; ++o) {
       j.begin_object()

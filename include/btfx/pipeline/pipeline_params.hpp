@@ -31,6 +31,9 @@ struct scan_preparation_params {
   /// unset = auto, i.e. without_hue). `always` registers woven cloth better than its hue does, deep relief with
   /// cast shadows worse (docs/calibration.md#materials).
   std::optional<registration_params::same_light_use> same_light;
+  /// `read_scans` bins a scan of more pixels than this as it reads it, to no less than twice the texel pitch (a
+  /// full A4 glass at 1200 dpi, 143 Mpx, to 600 dpi for 300 dpi texels; docs/performance.md#a4).
+  index_t bin_above_pixels = index_t(1) << 26;
   bool repair_defocus = false;    ///< --repair-defocus: needs register_scans
   bool fine_descriptors = false;  ///< --fine-descriptors: L̃ before downsampling (needs scan_dpi, w_s > 0)
 };

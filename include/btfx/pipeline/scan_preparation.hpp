@@ -13,6 +13,7 @@
 #include <btfx/io/btf_file.hpp>
 #include <btfx/pipeline/pipeline_params.hpp>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -26,6 +27,11 @@ BTFX_BEGIN_NAMESPACE
 struct raw_scans {
   image_set images;
   std::vector<std::string> files;
+  /// Binned by this factor as they were read (`read_scans`): their dpi is `scan_preparation_params::scan_dpi` / it.
+  index_t binned = 1;
+  bool calibrated = false;  ///< `scan_preparation_params::calibration` was applied as they were read
+  /// Per scan, the fraction of raw pixels saturated, counted as they were read; negative: `prepare_scans` counts.
+  std::array<double, 4> saturated{-1, -1, -1, -1};
 };
 
 /// The constraint images and what `prepare_scans` did to make them.
@@ -34,6 +40,7 @@ struct prepared_scans {
   std::vector<std::string> inputs;  ///< files read: the scans, the calibration
   double texel_dpi = 0;             ///< the texel pitch the scans were brought to
   std::optional<double> scan_dpi;   ///< the scans' own resolution, when given
+  index_t binned = 1;               ///< the scans were binned by this factor as they were read (`read_scans`)
   std::optional<registration_result> registration;  ///< with register_scans (its images moved to `images`)
   std::optional<defocus_map> defocus;               ///< with repair_defocus: `blurred[o]` texels repaired in scan o
   bool fine_descriptors = false;                    ///< L̃ came from the scans before downsampling
@@ -43,6 +50,12 @@ struct prepared_scans {
   std::vector<std::pair<std::string, double>> stage_seconds;  ///< calibrate, register / resample, defocus, fine
   double seconds = 0;                                         ///< the whole preparation, wall time
 };
+
+/// The texel pitch `prepare_scans` brings the scans to: `s.texel_dpi`, else the sample's ppmm, else 300 dpi.
+inline double scan_texel_dpi(const scan_preparation_params& s, const btf_file& sample) {
+  const double ppmm = double(sample.metadata().ppmm);
+  return s.texel_dpi ? *s.texel_dpi : ppmm > 0 && std::isfinite(ppmm) ? ppmm * 25.4 : 300.0;
+}
 
 /// \brief The sample's four topview images for `prepared.topview`, decoded on first use and kept in `prepared`.
 template <class = void>
@@ -99,18 +112,21 @@ inline double max_shift_fraction(double mm, double scan_dpi, const image_set& sc
          double(side) * 25.4 / scan_dpi, " mm at ", scan_dpi, " dpi); give less");
   return fraction;
 }
-/// \brief Refuses raw scans with more than `max_fraction` of their pixels saturated (some channel at the top
-/// code, 1 after reading): there the colour the constraints are built from is lost, and no calibration gets it
-/// back. A few clipped highlights pass.
-inline void check_saturation(const image_set& scans, const std::vector<std::string>& files,
-                             double max_fraction = 0.01) {
+/// The fraction of pixels of `scan` with some channel at the top code (1 after reading).
+inline double saturated_fraction(const image<float>& scan) {
+  const auto& px = scan.planes();
+  index_t clipped = 0;
+  for (index_t t = 0; t < px.rows(); ++t) clipped += px.row(t).maxCoeff() >= 1.0f - 0.5f / 65535.0f;
+  return double(clipped) / double(std::max<index_t>(1, px.rows()));
+}
+/// \brief Refuses raw scans with more than `max_fraction` of their pixels saturated (`saturated_fraction`, or
+/// `raw.saturated` where it was counted as they were read): there the colour the constraints are built from is
+/// lost, and no calibration gets it back. A few clipped highlights pass.
+inline void check_saturation(const raw_scans& raw, double max_fraction = 0.01) {
   for (size_t o = 0; o < 4; ++o) {
-    const auto& px = scans[o].planes();
-    index_t clipped = 0;
-    for (index_t t = 0; t < px.rows(); ++t) clipped += px.row(t).maxCoeff() >= 1.0f - 0.5f / 65535.0f;
-    const double fraction = double(clipped) / double(std::max<index_t>(1, px.rows()));
+    const double fraction = raw.saturated[o] >= 0 ? raw.saturated[o] : saturated_fraction(raw.images[o]);
     if (fraction > max_fraction)
-      fail(errc::invalid_input, "scan ", o < files.size() ? files[o] : std::to_string(o * 90) + "°", ": ",
+      fail(errc::invalid_input, "scan ", o < raw.files.size() ? raw.files[o] : std::to_string(o * 90) + "°", ": ",
            fraction * 100, " % of its pixels are saturated (a channel at the scanner's maximum), more than ",
            max_fraction * 100, " %: its colour is lost there; scan again with less brightness or exposure");
   }
@@ -144,21 +160,21 @@ prepared_scans prepare_scans(raw_scans raw, const btf_file& sample, const pipeli
   r.scan_dpi = s.scan_dpi;
   r.fine_descriptors = s.fine_descriptors;
   r.topview = find_topview(sample.sampling(), p.extrapolation.topview_theta_deg);
+  if (s.calibration || s.register_scans) detail::check_saturation(raw);  // raw scanner output
   image_set& scans = r.images;
   scans = std::move(raw.images);
-  if (s.calibration || s.register_scans) detail::check_saturation(scans, raw.files);  // raw scanner output
-  if (s.calibration) {
+  r.binned = raw.binned;
+  if (s.calibration && !raw.calibrated) {
     for (size_t o = 0; o < 4; ++o)
       s.calibration->apply(scans[o], "scan " + (o < raw.files.size() ? raw.files[o] : std::to_string(o * 90) + "°"));
     detail::record_stage(r.stage_seconds, "calibrate", t0);
   }
-  const double ppmm = double(sample.metadata().ppmm);
-  r.texel_dpi = s.texel_dpi ? *s.texel_dpi : ppmm > 0 && std::isfinite(ppmm) ? ppmm * 25.4 : 300.0;
+  r.texel_dpi = scan_texel_dpi(s, sample);
   if (!s.scan_dpi) {
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return r;
   }
-  const double scan_dpi = *s.scan_dpi;
+  const double scan_dpi = *s.scan_dpi / double(raw.binned);
   const image_set unsampled = s.fine_descriptors ? scans : image_set{};  // at the scans' resolution, for L̃
   if (s.register_scans) {
     registration_params rp;
