@@ -1,5 +1,6 @@
 // Registration of four differently lit, misplaced scans of relief (Sec. 3.2.1), and dpi → texel resampling.
 #include <btfx/device/four_orientation_scan.hpp>
+#include <btfx/device/simulated_colour_checker.hpp>
 #include <btfx/device/simulated_scanner.hpp>
 #include <btfx/features/feature_figures.hpp>
 #include <btfx/features/registration.hpp>
@@ -371,6 +372,31 @@ TEST_CASE("registration refuses scans that do not show the same area", "[feature
     CHECK_THROWS_WITH(btfx::register_scans(raw, 1200, 300),
                       Catch::Contains("scan 90° matches scan 0° when turned as the 270° scan") &&
                           Catch::Contains("not in the order 0°, 90°, 180°, 270°"));
+  }
+  SECTION("a chart's scan among the material's is named") {
+    btfx::sim::colour_checker_params cp;
+    cp.patch_px = 18;  // 184 × 140 px with its margin, placed on 192² px of lid
+    const btfx::image<float> chart = btfx::sim::colour_checker_scan(cp);
+    btfx::image<float> scan(raw[0].width(), raw[0].height(), 3);
+    const index_t ox = (scan.width() - chart.width()) / 2, oy = (scan.height() - chart.height()) / 2;
+    for (index_t c = 0; c < 3; ++c)
+      for (index_t y = 0; y < scan.height(); ++y)
+        for (index_t x = 0; x < scan.width(); ++x)
+          scan(x, y, c) = chart(std::clamp<index_t>(x - ox, 0, chart.width() - 1),
+                                std::clamp<index_t>(y - oy, 0, chart.height() - 1), c);
+    CHECK(btfx::colour_checker_likeness(scan) > 0.95);
+    CHECK(btfx::colour_checker_likeness(raw[0]) < 0.5);  // a material's "patches" rank as noise
+    btfx::image_set other_size = raw;                    // scanned on its own, as a smaller area
+    other_size[3] = chart;
+    CHECK_THROWS_WITH(btfx::register_scans(other_size, 1200, 300),
+                      Catch::Contains("scan 270° is a scan of a ColorChecker chart"));
+    for (size_t k : {size_t(0), size_t(2)}) {
+      btfx::image_set mixed = raw;
+      mixed[k] = k == 0 ? scan : btfx::to_sample_frame(scan, 0);  // either way up on the glass
+      CHECK_THROWS_WITH(btfx::register_scans(mixed, 1200, 300),
+                        Catch::Contains("scan " + std::to_string(k * 90) + "° is a scan of a ColorChecker chart") &&
+                            Catch::Contains("calibrate with it"));
+    }
   }
   SECTION("scans of different sizes") {
     raw[2] = btfx::image<float>(raw[0].width() - 4, raw[0].height(), 3, 0.5f);

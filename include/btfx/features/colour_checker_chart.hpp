@@ -193,4 +193,43 @@ colour_checker_patches find_colour_checker(const image<float>& scan, const colou
   return r;
 }
 
+/// \brief How much `scan` looks like a ColorChecker: the rank correlation (Spearman) of the 72 raw patch values
+/// `find_colour_checker` reads with the chart's reference colours (any monotonic scanner response keeps the
+/// ranks), −1 where it finds no chart. A material read as a chart gives 24 "patches" of about one colour, whose
+/// ranks are noise (a simulated chart scan: 0.996; the built-in materials and gimp-data's 51 RGB photographs:
+/// at most 0.25).
+template <class = void>
+double colour_checker_likeness(const image<float>& scan) {
+  colour_checker_patches found;
+  try {
+    found = find_colour_checker(scan);
+  } catch (const error&) {
+    return -1;
+  }
+  std::vector<double> read, reference;
+  for (index_t i = 0; i < colour_checker_rows * colour_checker_cols; ++i) {
+    const std::array<double, 3> ref = colour_checker_patch(i / colour_checker_cols, i % colour_checker_cols);
+    for (size_t c = 0; c < 3; ++c) read.push_back(found.mean[size_t(i)][c]), reference.push_back(ref[c]);
+  }
+  auto ranks = [](const std::vector<double>& v) {  // ties share their mean rank
+    std::vector<size_t> order(v.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return v[a] < v[b]; });
+    std::vector<double> r(v.size());
+    for (size_t i = 0; i < order.size();) {
+      size_t j = i;
+      while (j + 1 < order.size() && v[order[j + 1]] == v[order[i]]) ++j;
+      for (size_t k = i; k <= j; ++k) r[order[k]] = 0.5 * double(i + j);
+      i = j + 1;
+    }
+    return r;
+  };
+  const std::vector<double> a = ranks(read), b = ranks(reference);
+  const double mean = 0.5 * double(a.size() - 1);
+  double ab = 0, aa = 0, bb = 0;
+  for (size_t i = 0; i < a.size(); ++i)
+    ab += (a[i] - mean) * (b[i] - mean), aa += (a[i] - mean) * (a[i] - mean), bb += (b[i] - mean) * (b[i] - mean);
+  return aa > 0 && bb > 0 ? ab / std::sqrt(aa * bb) : 0.0;
+}
+
 BTFX_END_NAMESPACE

@@ -25,6 +25,7 @@
 #include <btfx/core/parallel.hpp>
 #include <btfx/core/resample.hpp>
 #include <btfx/core/scan_frame.hpp>
+#include <btfx/features/colour_checker_chart.hpp>
 
 #include <Eigen/Dense>
 
@@ -939,6 +940,18 @@ void check_turns(const image<float>& first, size_t o, const registration_params&
   }
 }
 
+/// Before refusing: is scan `k` (as given, or turned by a quarter) a ColorChecker chart's scan passed as one of the
+/// material's? Its patches then rank as the chart's colours (`colour_checker_likeness`), and the user is told.
+template <class = void>
+void check_not_a_chart(const image<float>& scan, size_t k) {
+  if (scan.channels() < 3) return;
+  const double likeness = std::max(colour_checker_likeness(scan), colour_checker_likeness(to_sample_frame(scan, 0.0)));
+  if (likeness >= 0.9)
+    fail(errc::invalid_input, "registration: scan ", k * 90,
+         "° is a scan of a ColorChecker chart (its 24 patches rank ", "as the chart's colours, correlation ", likeness,
+         "), not of the material: calibrate with it (btfx ", "calibrate) and give four scans of the material");
+}
+
 /// The `w` × `h` pixels of `img` from (x0, y0).
 inline image<float> cut_image(const image<float>& img, index_t x0, index_t y0, index_t w, index_t h) {
   image<float> out(w, h, img.channels());
@@ -966,7 +979,8 @@ inline rigid_transform unhalved(const rigid_transform& t, index_t w, index_t h) 
 /// are registered halved.
 /// \throws btfx::error when the scans cover different areas of the glass (sizes), do not match (NCC below
 /// `min_correlation`: they show different areas or do not overlap; a scan that matches when turned as another
-/// orientation is named, the set being out of order) or their common area is below `min_overlap`.
+/// orientation is named, the set being out of order, and so is a scan of a colour chart) or their common area is
+/// below `min_overlap`.
 template <class = void>
 registration_result register_scans(const image_set& scans, double scan_dpi, double texel_dpi,
                                    const registration_params& p = {}, bool glass_frame = true) {
@@ -989,10 +1003,12 @@ registration_result register_scans(const image_set& scans, double scan_dpi, doub
   std::array<std::pair<index_t, index_t>, 4> turned_size;
   for (size_t o = 0; o < 4; ++o) {
     const index_t w0 = scans[0].width(), h0 = scans[0].height(), w = scans[o].width(), h = scans[o].height();
-    if (!((w == w0 && h == h0) || (!glass_frame && w == h0 && h == w0)))
+    if (!((w == w0 && h == h0) || (!glass_frame && w == h0 && h == w0))) {
+      for (size_t k : {size_t(0), o}) detail::check_not_a_chart(scans[k], k);  // a chart scanned on its own
       detail::fail(errc::invalid_input, "registration: scan ", o * 90, "° is ", w, "x", h, " pixels but scan 0° is ",
                    w0, "x", h0, ": the four scans must cover one area of the glass (one size",
                    glass_frame ? "" : ", or turned", ")");
+    }
     require_finite(scans[o], "scan " + std::to_string(o * 90) + "°");
     turned_size[o] = glass_frame ? sample_frame_size(w, h, double(o) * 90.0) : std::pair{w, h};
   }
@@ -1026,13 +1042,16 @@ registration_result register_scans(const image_set& scans, double scan_dpi, doub
   const image_set& e = *est;
   // Scan o of the glass turned as orientation `other`, cut and halved as `e`; empty if it is too small for that.
   auto turned = [&](size_t o, size_t other) {
-    image<float> v = to_sample_frame(scans[o], double(other) * 90.0);
-    if (v.width() < r.cut_width || v.height() < r.cut_height) return image<float>{};
-    v = detail::cut_image(v, (v.width() - r.cut_width) / 2, (v.height() - r.cut_height) / 2, r.cut_width, r.cut_height);
+    const double a = double(other) * 90.0;
+    const auto [w, h] = sample_frame_size(scans[o].width(), scans[o].height(), a);
+    if (w < r.cut_width || h < r.cut_height) return image<float>{};
+    image<float> v =
+        to_sample_frame(scans[o], a, (w - r.cut_width) / 2, (h - r.cut_height) / 2, r.cut_width, r.cut_height);
     for (size_t k = 0; k < sizes.size(); ++k) v = detail::halve(v);
     return v;
   };
   auto refuse = [&](size_t o, const char* cue) {
+    for (size_t k = 0; k < 4; ++k) detail::check_not_a_chart(scans[k], k);
     for (size_t k = 1; k < 4 && glass_frame; ++k)  // a scan out of order also spoils the same-light pass of others
       if (!r.hue[k]) detail::check_turns(e[0], k, rq, turned);
     detail::fail(errc::invalid_input, "registration: scan ", o * 90, "° does not match scan 0° (", cue, " correlation ",
