@@ -3,7 +3,8 @@
 # nothing else, compiled at -O0 into the OBJECT library btfx_header_check (a header-only library emits almost no
 # code unless a template is instantiated, so this costs about a parse per header; CMake's dependency scan
 # re-checks only the headers whose includes changed). Headers of the optional targets are checked when the
-# target exists: io/png, io/jpeg, io/image_file, io/image_folder, io/image_io with btfx::image_io,
+# target exists: io/png, io/jpeg, io/image_file, io/binned_image, io/image_folder, io/image_io and
+# pipeline/read_scans with btfx::image_io,
 # device/sane_scanner with btfx::sane (its detail/sane_* headers refuse to be included alone, by design), mpi/*
 # with btfx::mpi. pipeline/instances.hpp instantiates the whole pipeline: btfx_pipeline_instances (examples/)
 # compiles it alone already.
@@ -11,7 +12,8 @@ file(GLOB_RECURSE _btfx_public_headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOUR
      ${PROJECT_SOURCE_DIR}/include/btfx/*.hpp)
 set(_btfx_header_tus "")
 foreach(_h IN LISTS _btfx_public_headers)
-  if(_h MATCHES "^btfx/io/(png|jpeg|image_file|image_folder|image_io)\\.hpp$" AND NOT BTFX_HAVE_IMAGE_IO)
+  if(_h MATCHES "^btfx/(io/(png|jpeg|image_file|binned_image|image_folder|image_io)|pipeline/read_scans)\\.hpp$"
+     AND NOT BTFX_HAVE_IMAGE_IO)
     continue()
   endif()
   if(_h MATCHES "^btfx/device/detail/sane_")  # they refuse to be included but through device/sane_scanner.hpp
