@@ -17,8 +17,9 @@
 using btfx::index_t;
 
 namespace {
-/// Four raw 16-bit PNG scans of leather at 1200 dpi, every scanner effect on (192² pixels).
-std::vector<std::string> leather_scan_files() {
+/// Four raw 16-bit PNG scans of leather at 1200 dpi, every scanner effect on (192² pixels), named `name`_0.png …
+/// (one name per test case: ctest runs them in parallel).
+std::vector<std::string> leather_scan_files(const std::string& name) {
   btfx::simulated_scanner_params sp;
   sp.size = 48;
   sp.seed = 5;
@@ -28,7 +29,7 @@ std::vector<std::string> leather_scan_files() {
   const btfx::image_set raw = btfx::four_orientation_scan(scanner, req, [&](double phi) { scanner.place(phi); }).images;
   std::vector<std::string> files;
   for (size_t o = 0; o < 4; ++o) {
-    files.push_back(btfx_test::data_path("read_scans_" + std::to_string(o * 90) + ".png"));
+    files.push_back(btfx_test::data_path(name + "_" + std::to_string(o * 90) + ".png"));
     btfx::write_image(raw[o], files.back());
   }
   return files;
@@ -37,7 +38,7 @@ std::vector<std::string> leather_scan_files() {
 
 TEST_CASE("read_scans bins large scans as it reads them, after the saturation count and the colour correction",
           "[pipeline]") {
-  const std::vector<std::string> files = leather_scan_files();
+  const std::vector<std::string> files = leather_scan_files("read_scans");
   const btfx::btf_file sample = btfx_test::pipeline_sample();
   btfx::pipeline_params p;
   p.preparation.scan_dpi = 1200, p.preparation.texel_dpi = 300;
@@ -89,7 +90,7 @@ TEST_CASE("read_scans bins large scans as it reads them, after the saturation co
 
 TEST_CASE("read_scans counts saturated pixels raw, so prepare_scans still refuses a clipped binned scan",
           "[pipeline][hard]") {
-  std::vector<std::string> files = leather_scan_files();
+  std::vector<std::string> files = leather_scan_files("read_scans_clipped");
   btfx::image<float> img = btfx::read_image(files[1]);
   for (index_t t = 0; t < img.texels() / 20; ++t) img.planes()(t, 0) = 1.f;  // 5 % clipped in red
   btfx::write_image(img, files[1]);
@@ -101,5 +102,5 @@ TEST_CASE("read_scans counts saturated pixels raw, so prepare_scans still refuse
   REQUIRE(raw.binned == 2);
   CHECK(raw.saturated[1] >= 0.049);
   CHECK_THAT(btfx_test::error_of([&] { btfx::prepare_scans(std::move(raw), sample, p); }),
-             Catch::Contains("read_scans_90.png") && Catch::Contains("% of its pixels are saturated"));
+             Catch::Contains("read_scans_clipped_90.png") && Catch::Contains("% of its pixels are saturated"));
 }
